@@ -1,0 +1,76 @@
+cmake_minimum_required(VERSION 3.22)
+project(radiant VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(embree 3.13 REQUIRED)
+find_package(OpenImageIO REQUIRED)
+# Debian's OpenImageIO config names /usr/include/opencv4 even when OpenCV's
+# headers are not installed; radiant does not use OpenCV, so drop missing paths.
+get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+set(_oiio_existing)
+foreach(_dir IN LISTS _oiio_includes)
+  if(EXISTS "${_dir}")
+    list(APPEND _oiio_existing "${_dir}")
+  endif()
+endforeach()
+set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_existing}")
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(glm QUIET)
+
+# One library holds all of radiant; the executable and the tests are thin.
+file(GLOB_RECURSE RADIANT_LIB_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_SOURCE_DIR}/src/core/*.cpp ${CMAKE_SOURCE_DIR}/src/accel/*.cpp
+     ${CMAKE_SOURCE_DIR}/src/lights/*.cpp ${CMAKE_SOURCE_DIR}/src/bsdfs/*.cpp
+     ${CMAKE_SOURCE_DIR}/src/samplers/*.cpp ${CMAKE_SOURCE_DIR}/src/integrators/*.cpp
+     ${CMAKE_SOURCE_DIR}/src/io/*.cpp ${CMAKE_SOURCE_DIR}/src/tools/*.cpp)
+add_library(radiant_lib STATIC ${RADIANT_LIB_SOURCES})
+target_include_directories(radiant_lib PUBLIC ${CMAKE_SOURCE_DIR}/include
+                                       PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_compile_definitions(radiant_lib PUBLIC RADIANT_VERSION="${PROJECT_VERSION}"
+                                              GLM_FORCE_XYZW_ONLY)
+target_compile_options(radiant_lib PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(radiant_lib PUBLIC embree OpenImageIO::OpenImageIO TBB::tbb
+                                         nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader)
+
+add_executable(radiant src/app/main.cpp)
+target_include_directories(radiant PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(radiant PRIVATE radiant_lib)
+
+option(RADIANT_BUILD_TESTS "Build the test suite" ON)
+if(RADIANT_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  file(GLOB_RECURSE RADIANT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+  add_executable(radiant_tests ${RADIANT_TEST_SOURCES})
+  target_include_directories(radiant_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/src)
+  target_link_libraries(radiant_tests PRIVATE radiant_lib GTest::gtest GTest::gtest_main)
+  target_compile_definitions(radiant_tests PRIVATE
+      RADIANT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+      RADIANT_BINARY="$<TARGET_FILE:radiant>")
+  add_dependencies(radiant_tests radiant)
+  include(GoogleTest)
+  # Long statistical runs carry the prefix Slow and run under the label "slow".
+  gtest_discover_tests(radiant_tests TEST_FILTER "-*Slow*" PROPERTIES LABELS "unit"
+                       DISCOVERY_TIMEOUT 60)
+  add_test(NAME slow_statistics COMMAND radiant_tests --gtest_filter=*Slow*)
+  set_tests_properties(slow_statistics PROPERTIES LABELS "slow")
+endif()
+
+option(RADIANT_BUILD_BENCH "Build the benchmarks" ON)
+if(RADIANT_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB RADIANT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
+  add_executable(radiant_bench ${RADIANT_BENCH_SOURCES})
+  target_include_directories(radiant_bench PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_link_libraries(radiant_bench PRIVATE radiant_lib benchmark::benchmark)
+  target_compile_definitions(radiant_bench PRIVATE RADIANT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()

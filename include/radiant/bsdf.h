@@ -1,0 +1,44 @@
+// Reflectance models. All directions are in the local shading frame (normal
+// +z), both pointing away from the surface: wo towards the viewer, wi towards
+// the light. eval() returns the BRDF f(wo, wi) in sr^-1 WITHOUT the cosine
+// factor; pdf() is per unit solid angle of wi.
+#pragma once
+
+#include <radiant/math.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace radiant {
+
+struct BsdfSample {
+  Rgb f;        // f(wo, wi), no cosine
+  Vec3 wi;      // sampled direction (local frame)
+  float pdf;    // solid-angle density of wi
+};
+
+class Bsdf {
+ public:
+  virtual ~Bsdf() = default;
+  virtual Rgb eval(Vec3 wo, Vec3 wi) const = 0;
+  // Importance-samples wi for the given wo from two uniform numbers and a
+  // third one (u_lobe) for the choice between lobes. Returns nothing where
+  // the sample falls below the horizon.
+  virtual std::optional<BsdfSample> sample(Vec3 wo, float u_lobe, Vec2 u) const = 0;
+  virtual float pdf(Vec3 wo, Vec3 wi) const = 0;
+  // The diffuse reflectance (used by the ambient term, the albedo AOV and
+  // the classic models' "diffuse" colour).
+  virtual Rgb diffuse_albedo() const = 0;
+  // Name for messages and headers ("lambert", "phong/normalized", ...).
+  virtual std::string name() const = 0;
+
+  // Splits eval into the diffuse and the specular part, for shading modes
+  // that treat them differently (toon). Default: all diffuse.
+  virtual Rgb eval_specular(Vec3 wo, Vec3 wi) const { return Rgb(0.0f); }
+};
+
+// Below the shading horizon on either side, every BRDF is zero (SPEC.md).
+inline bool same_hemisphere_above(Vec3 wo, Vec3 wi) { return wo.z > 0.0f && wi.z > 0.0f; }
+
+}  // namespace radiant

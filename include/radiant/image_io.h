@@ -1,0 +1,24 @@
+// Reading and writing images through OpenImageIO.
+#pragma once
+
+#include <radiant/film.h>
+
+#include <string>
+
+namespace radiant {
+
+// Writes `image` to `path`; the extension chooses the format. .exr: every
+// channel as 32-bit float with the metadata as string attributes. .png (or
+// other 8-bit formats): the RGB channels, scaled by 2^exposure, sRGB-encoded.
+// Written to a temporary file first and renamed, so no file is ever left
+// half-written. Throws RenderError.
+void write_image(const Image& image, const std::string& path, float exposure = 0.0f);
+
+// Reads any image OpenImageIO can read, all channels as float, with the
+// header's string attributes as metadata. Throws InputError naming the file.
+Image read_image(const std::string& path);
+
+// Linear to sRGB-encoded value in [0, 1].
+float linear_to_srgb(float linear);
+
+}  // namespace radiant

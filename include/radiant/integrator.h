@@ -1,0 +1,83 @@
+// What runs at every camera sample: the Monte Carlo estimators of the
+// reflectance equation, the analytic mode and the classic local shading
+// models. The options mirror the command line (SPEC.md) and the scene's
+// "render" block.
+#pragma once
+
+#include <radiant/light.h>
+#include <radiant/sampler.h>
+#include <radiant/scene.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace radiant {
+
+class ParamSet;
+
+// How extended lights are integrated (delta lights are always exact).
+enum class Estimator { Uniform, Cosine, Bsdf, Light, LightArea, Mis, Analytic };
+enum class ShadingMode { Reference, Flat, Gouraud, Phong, Toon };
+enum class LightSelection { All, Uniform, Power };
+
+struct RenderOptions {
+  int spp = 16;
+  Estimator estimator = Estimator::Mis;
+  SamplerType sampler = SamplerType::Sobol;
+  uint64_t seed = 0;
+  bool shadows = true;
+  ShadingMode shading = ShadingMode::Reference;
+  LightSelection light_selection = LightSelection::All;
+  int light_samples = 1;   // per hit and selected light
+  int bsdf_samples = 1;    // per hit
+  int threads = 0;         // 0: all cores
+  bool quiet = false;
+  float exposure = 0.0f;   // stops, for the PNG preview
+  std::optional<std::pair<int, int>> resolution;
+};
+
+Estimator parse_estimator(const std::string& name);
+ShadingMode parse_shading_mode(const std::string& name);
+LightSelection parse_light_selection(const std::string& name);
+std::string to_string(Estimator e);
+std::string to_string(ShadingMode m);
+std::string to_string(LightSelection s);
+
+// Reads the scene's "render" block into options (flags applied afterwards
+// override it).
+void apply_render_block(const ParamSet& render, RenderOptions& options);
+
+// Extra per-sample outputs, for AOVs.
+struct SampleAovs {
+  Rgb albedo{0.0f};
+  Vec3 normal{0.0f};
+  float depth = 0.0f;
+};
+
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+  // Radiance arriving at the camera along `ray`, whose closest hit is `hit`
+  // (nullopt: it escaped). The sampler is positioned after the camera's own
+  // dimensions.
+  virtual Rgb li(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler& sampler) const = 0;
+};
+
+// The integrator the options ask for (throws InputError when the scene has
+// something the chosen mode cannot handle, e.g. an analytic render of a light
+// without a closed form).
+std::unique_ptr<Integrator> make_integrator(const Scene& scene, const RenderOptions& options);
+
+// Exact direct light from every delta light at sp, seen from wo (world), with
+// shadow rays when `shadows`: sum_k f(wo, wi_k) li_k cos(theta_k).
+// `frame` is the shading frame at sp.
+Rgb delta_lights_radiance(const Scene& scene, const ShadingPoint& sp, const Frame& frame, Vec3 wo_world,
+                          const Bsdf& bsdf, bool shadows);
+
+// Radiance of the lights a ray sees directly: the emitter it hit, or every
+// environment when it escaped.
+Rgb emitted_radiance(const Scene& scene, const Ray& ray, const std::optional<SurfaceHit>& hit);
+
+}  // namespace radiant

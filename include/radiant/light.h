@@ -1,0 +1,71 @@
+// Light sources. Delta lights (point, spot, directional) are evaluated
+// exactly; extended lights (sphere, quad, mesh, environment) are sampled.
+// Radiometry: radiance L in W/(m^2 sr), intensity I in W/sr, irradiance E in
+// W/m^2 (SPEC.md). All positions and directions are in world space.
+#pragma once
+
+#include <radiant/math.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace radiant {
+
+// The receiver: position and its front-facing normals (flipped towards the
+// viewer), geometric ng and shading n.
+struct ShadingPoint {
+  Vec3 p{0.0f};
+  Vec3 n{0, 0, 1};
+  Vec3 ng{0, 0, 1};
+};
+
+// A light sample. li is the incident radiance (or, for a delta light, the
+// irradiance-like term I / r^2 or E), NOT divided by pdf: MIS needs both.
+// pdf is per unit solid angle (1 for delta lights). dist is the distance to
+// the sampled point (infinity for directional and environment lights): a
+// shadow ray towards wi up to dist decides visibility.
+struct LightSample {
+  Rgb li{0.0f};
+  Vec3 wi{0.0f};
+  float pdf = 0.0f;
+  float dist = kInfinity;
+  bool delta = false;
+};
+
+// Where a ray hit a light's surface: the point, the light's own (unflipped)
+// geometric normal, the distance from the receiver and the light-local
+// primitive index (triangle of a mesh light). For environments only the
+// direction matters and dist is infinity.
+struct LightHit {
+  Vec3 p{0.0f};
+  Vec3 n{0.0f};
+  float dist = kInfinity;
+  int prim = 0;
+};
+
+// Which sampling technique a light uses: its best one (solid angle where the
+// light allows it) or plain uniform area sampling (`--estimator light-area`).
+enum class LightStrategy { Best, Area };
+
+class Light {
+ public:
+  virtual ~Light() = default;
+  virtual std::optional<LightSample> sample_li(const ShadingPoint& sp, Vec2 u, LightStrategy strategy) const = 0;
+  // Solid-angle density with which sample_li would have produced wi reaching
+  // the point `hit` on the light; 0 for delta lights.
+  virtual float pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit& hit, LightStrategy strategy) const = 0;
+  // Radiance leaving the light at `hit` towards the receiver, along the
+  // direction -wi (wi points from the receiver towards the light).
+  virtual Rgb le(Vec3 wi, const LightHit& hit) const { return Rgb(0.0f); }
+  virtual bool is_delta() const = 0;
+  virtual bool is_environment() const { return false; }
+  // Emitted power (luminance of W) for power-proportional light selection.
+  virtual float power() const = 0;
+  virtual std::string name() const = 0;
+  // Called once the scene's bounding sphere is known (environments need it
+  // for their power).
+  virtual void set_scene_bounds(Vec3 center, float radius) {}
+};
+
+}  // namespace radiant

@@ -1,0 +1,30 @@
+// The tile loop: camera samples -> Embree (a tile at a time) -> integrator
+// -> per-pixel statistics -> an Image with its header metadata.
+#pragma once
+
+#include <radiant/film.h>
+#include <radiant/integrator.h>
+#include <radiant/scene.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace radiant {
+
+// AOVs a render can add (SPEC.md --aov): "albedo", "normal", "depth", "stderr".
+std::vector<std::string> parse_aov_list(const std::string& list);
+
+struct RenderStats {
+  double seconds = 0.0;                 // rendering only, not loading
+  double mean_relative_stderr = 0.0;    // mean over pixels of stderr / max(mean, 1e-3), luminance
+  uint64_t camera_samples = 0;
+};
+
+// Renders the scene. The result has channels R, G, B and the requested AOVs,
+// and metadata for the EXR header. `progress`, if set, is called with the
+// fraction done (from worker threads, serialised).
+Image render(const Scene& scene, const RenderOptions& options, const std::vector<std::string>& aovs,
+             RenderStats* stats = nullptr, const std::function<void(double)>& progress = {});
+
+}  // namespace radiant

@@ -1,0 +1,128 @@
+// The renderable scene: camera, materials, lights and the surfaces Embree
+// traces. Built from a SceneDescription (scene_file.h); read-only while
+// rendering.
+#pragma once
+
+#include <radiant/bsdf.h>
+#include <radiant/camera.h>
+#include <radiant/embree_scene.h>
+#include <radiant/light.h>
+#include <radiant/math.h>
+
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace radiant {
+
+// An indexed triangle mesh in world space. normals (per vertex) and uvs are
+// either empty or as long as positions. `positions` carries one padding
+// element at the end (Embree may read past the last vertex); vertex_count()
+// excludes it.
+struct TriangleMesh {
+  std::vector<Vec3> positions;
+  std::vector<Vec3> normals;
+  std::vector<Vec2> uvs;
+  std::vector<uint32_t> indices;  // 3 per triangle, counter-clockwise = front
+
+  size_t vertex_count() const { return positions.empty() ? 0 : positions.size() - 1; }
+  size_t triangle_count() const { return indices.size() / 3; }
+  Vec3 vertex(size_t tri, int corner) const { return positions[indices[3 * tri + corner]]; }
+  Vec3 face_normal(size_t tri) const;  // normalised, counter-clockwise
+  float area(size_t tri) const;
+  // Fills `normals` with area-weighted vertex normals.
+  void compute_vertex_normals();
+  // Appends the padding element; call once after filling positions.
+  void finish();
+};
+
+// One Embree geometry: a triangle mesh or a true sphere, with its material
+// (per triangle for OBJ files with several materials) and, when it is an
+// emitter's visible surface, the index of its light.
+struct Surface {
+  enum class Kind { Triangles, Sphere };
+  Kind kind = Kind::Triangles;
+  const TriangleMesh* mesh = nullptr;  // Kind::Triangles
+  Vec3 center{0.0f};                   // Kind::Sphere
+  float radius = 0.0f;
+  Vec3 tangent{0.0f};                  // optional tangent hint (quads)
+  std::vector<int> face_bsdf;          // per triangle, or one entry for all
+  int light = -1;                      // index into Scene::lights, or -1
+
+  int bsdf_of(unsigned prim) const { return face_bsdf.empty() ? -1 : face_bsdf[face_bsdf.size() == 1 ? 0 : prim]; }
+};
+
+// A primary or secondary hit. ng and ns face the side the ray came from
+// (SPEC.md: surfaces reflect on both sides); ng_light is the unflipped
+// geometric normal, which decides which side an emitter lights.
+struct SurfaceHit {
+  Vec3 p{0.0f};
+  Vec3 ng{0.0f};
+  Vec3 ns{0.0f};
+  Vec3 ng_light{0.0f};
+  Vec3 dpdu{0.0f};     // tangent hint: along u of the surface
+  Vec2 bary{0.0f};     // Embree's (u, v) for triangles
+  float t = 0.0f;
+  unsigned surface = 0;
+  unsigned prim = 0;
+  const Bsdf* bsdf = nullptr;  // null for a light's surface (it only emits)
+  int light = -1;
+
+  ShadingPoint shading_point() const { return {p, ns, ng}; }
+  LightHit light_hit() const { return {p, ng_light, t, static_cast<int>(prim)}; }
+};
+
+enum class AmbientMode { None, Constant, Auto };
+struct Ambient {
+  AmbientMode mode = AmbientMode::None;
+  Rgb value{0.0f};  // c_a, resolved for Auto when the scene is built
+};
+
+class Scene {
+ public:
+  Scene();
+  ~Scene();
+  Scene(Scene&&) noexcept;
+  Scene& operator=(Scene&&) noexcept;
+
+  Camera camera;
+  std::vector<std::unique_ptr<Bsdf>> bsdfs;
+  std::vector<std::string> bsdf_names;
+  std::vector<std::unique_ptr<Light>> lights;
+  std::vector<std::unique_ptr<TriangleMesh>> meshes;
+  std::vector<Surface> surfaces;  // index = Embree geometry id
+  Ambient ambient;
+  std::string source;             // the scene file, for messages and headers
+
+  // Builds the acceleration structure and hands lights the scene bounds.
+  // After commit() the scene is read-only.
+  void commit();
+
+  std::optional<SurfaceHit> intersect(const Ray& ray) const;
+  // Closest hits for a tile's worth of rays.
+  void intersect(std::span<const Ray> rays, std::span<std::optional<SurfaceHit>> hits) const;
+  // True when something blocks the segment from sp.p along wi up to dist
+  // (dist = infinity: the whole ray). The origin is offset off the surface.
+  bool occluded(const ShadingPoint& sp, Vec3 wi, float dist) const;
+  // Ray leaving sp along wi with its origin offset off the surface.
+  Ray spawn_ray(const ShadingPoint& sp, Vec3 wi) const;
+
+  // The lights that are environments (seen by rays that escape).
+  std::span<const int> environment_lights() const { return m_environment_lights; }
+  // The bounding sphere of all surfaces.
+  Vec3 bounds_center() const { return m_bounds_center; }
+  float bounds_radius() const { return m_bounds_radius; }
+  const EmbreeScene& accel() const { return *m_accel; }
+
+ private:
+  SurfaceHit make_hit(const Ray& ray, const RayHit& hit) const;
+
+  std::unique_ptr<EmbreeScene> m_accel;
+  std::vector<int> m_environment_lights;
+  Vec3 m_bounds_center{0.0f};
+  float m_bounds_radius = 1.0f;
+};
+
+}  // namespace radiant

@@ -1,0 +1,141 @@
+// The only file that includes Embree (STYLE.md).
+#include <radiant/embree_scene.h>
+#include <radiant/error.h>
+
+#include <embree3/rtcore.h>
+
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace radiant {
+
+struct EmbreeScene::Impl {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  // Errors are stored by the callback (never thrown through Embree) and
+  // turned into exceptions at the next API boundary.
+  std::mutex error_mutex;
+  std::string first_error;
+
+  void throw_if_error(const char* what) {
+    std::lock_guard lock(error_mutex);
+    if (!first_error.empty()) throw RenderError(std::string("Embree: ") + what + ": " + first_error);
+  }
+};
+
+EmbreeScene::EmbreeScene() : m_impl(std::make_unique<Impl>()) {
+  m_impl->device = rtcNewDevice(nullptr);
+  if (!m_impl->device) {
+    throw RenderError("Embree: cannot create a device (error " + std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+  }
+  const auto on_error = [](void* user, RTCError code, const char* message) {
+    auto* impl = static_cast<Impl*>(user);
+    std::lock_guard lock(impl->error_mutex);
+    if (impl->first_error.empty()) {
+      impl->first_error = message ? message : ("error code " + std::to_string(int(code)));
+    }
+  };
+  rtcSetDeviceErrorFunction(m_impl->device, on_error, m_impl.get());
+  m_impl->scene = rtcNewScene(m_impl->device);
+  rtcSetSceneBuildQuality(m_impl->scene, RTC_BUILD_QUALITY_HIGH);
+  rtcSetSceneFlags(m_impl->scene, RTC_SCENE_FLAG_ROBUST);
+  m_impl->throw_if_error("creating the scene");
+}
+
+EmbreeScene::~EmbreeScene() {
+  if (m_impl->scene) rtcReleaseScene(m_impl->scene);
+  if (m_impl->device) rtcReleaseDevice(m_impl->device);
+}
+
+unsigned EmbreeScene::add_triangles(std::span<const Vec3> positions, std::span<const uint32_t> indices,
+                                    unsigned mask) {
+  static_assert(sizeof(Vec3) == 3 * sizeof(float));
+  RTCGeometry geom = rtcNewGeometry(m_impl->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  // Embree may read 16 bytes at the last vertex; callers pad positions by one
+  // element (TriangleMesh does), which is why the count passed is size().
+  rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, positions.data(), 0,
+                             sizeof(Vec3), positions.size());
+  rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, indices.data(), 0,
+                             3 * sizeof(uint32_t), indices.size() / 3);
+  rtcSetGeometryMask(geom, mask);
+  rtcCommitGeometry(geom);
+  const unsigned id = rtcAttachGeometry(m_impl->scene, geom);
+  rtcReleaseGeometry(geom);
+  m_impl->throw_if_error("adding a triangle mesh");
+  return id;
+}
+
+unsigned EmbreeScene::add_sphere(Vec3 center, float radius, unsigned mask) {
+  RTCGeometry geom = rtcNewGeometry(m_impl->device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+  auto* v = static_cast<float*>(
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
+  if (v) {
+    v[0] = center.x;
+    v[1] = center.y;
+    v[2] = center.z;
+    v[3] = radius;
+  }
+  rtcSetGeometryMask(geom, mask);
+  rtcCommitGeometry(geom);
+  const unsigned id = rtcAttachGeometry(m_impl->scene, geom);
+  rtcReleaseGeometry(geom);
+  m_impl->throw_if_error("adding a sphere");
+  return id;
+}
+
+void EmbreeScene::commit() {
+  rtcCommitScene(m_impl->scene);
+  m_impl->throw_if_error("building the scene");
+}
+
+static RTCRayHit to_embree(const Ray& ray) {
+  RTCRayHit rh;
+  rh.ray.org_x = ray.o.x;
+  rh.ray.org_y = ray.o.y;
+  rh.ray.org_z = ray.o.z;
+  rh.ray.dir_x = ray.d.x;
+  rh.ray.dir_y = ray.d.y;
+  rh.ray.dir_z = ray.d.z;
+  rh.ray.tnear = ray.tnear;
+  rh.ray.tfar = ray.tfar;
+  rh.ray.time = 0.0f;
+  rh.ray.mask = ray.mask;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rh;
+}
+
+RayHit EmbreeScene::intersect(const Ray& ray) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh = to_embree(ray);
+  rtcIntersect1(m_impl->scene, &context, &rh);
+  RayHit hit;
+  if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
+    hit.t = rh.ray.tfar;
+    hit.geom_id = rh.hit.geomID;
+    hit.prim_id = rh.hit.primID;
+    hit.uv = {rh.hit.u, rh.hit.v};
+    hit.ng = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
+  }
+  return hit;
+}
+
+void EmbreeScene::intersect(std::span<const Ray> rays, std::span<RayHit> hits) const {
+  // One ray at a time for now; the batch interface is where packets go.
+  for (size_t i = 0; i < rays.size(); ++i) hits[i] = intersect(rays[i]);
+}
+
+bool EmbreeScene::occluded(const Ray& ray) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh = to_embree(ray);
+  rtcOccluded1(m_impl->scene, &context, &rh.ray);
+  return rh.ray.tfar == -kInfinity;
+}
+
+}  // namespace radiant

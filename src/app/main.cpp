@@ -1,0 +1,239 @@
+// radiant's command line (SPEC.md): argument parsing, the top-level catch and
+// the exit codes (0 success, 1 render failure, 2 bad input or usage).
+#include <radiant/error.h>
+#include <radiant/image_io.h>
+#include <radiant/render.h>
+#include <radiant/scene_file.h>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "tools/commands.h"
+
+namespace radiant {
+namespace {
+
+const char* kUsage =
+    "usage: radiant render SCENE.json [-o OUT] [--preview PNG] [--spp N] [--estimator E]\n"
+    "                      [--sampler S] [--seed N] [--threads N] [--no-shadows] [--shading M]\n"
+    "                      [--light-selection all|uniform|power] [--light-samples N] [--bsdf-samples N]\n"
+    "                      [--resolution W H] [--aov LIST] [--exposure STOPS] [--quiet]\n"
+    "       radiant --version\n";
+
+// Reads the value after a flag.
+class Args {
+ public:
+  Args(int argc, char** argv) : m_args(argv + 1, argv + argc) {}
+  bool done() const { return m_pos >= m_args.size(); }
+  std::string next() { return m_args[m_pos++]; }
+  std::string value(const std::string& flag) {
+    if (done()) throw InputError(flag + ": missing value");
+    return next();
+  }
+  int integer(const std::string& flag, int lo, int hi) {
+    const std::string v = value(flag);
+    try {
+      size_t used = 0;
+      const long long n = std::stoll(v, &used);
+      if (used != v.size() || n < lo || n > hi) throw std::out_of_range(v);
+      return static_cast<int>(n);
+    } catch (const std::exception&) {
+      throw InputError(flag + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                       "], got '" + v + "'");
+    }
+  }
+  float number(const std::string& flag) {
+    const std::string v = value(flag);
+    try {
+      size_t used = 0;
+      const float x = std::stof(v, &used);
+      if (used != v.size() || !std::isfinite(x)) throw std::out_of_range(v);
+      return x;
+    } catch (const std::exception&) {
+      throw InputError(flag + ": expected a number, got '" + v + "'");
+    }
+  }
+
+ private:
+  std::vector<std::string> m_args;
+  size_t m_pos = 0;
+};
+
+// A one-line progress bar with samples/s and time left, on a terminal only.
+class ProgressBar {
+ public:
+  ProgressBar(bool enabled, uint64_t total_samples)
+      : m_enabled(enabled && ::isatty(STDERR_FILENO)), m_total(total_samples), m_start(clock::now()) {}
+  void update(double fraction) {
+    if (!m_enabled) return;
+    const double elapsed = std::chrono::duration<double>(clock::now() - m_start).count();
+    if (elapsed < 0.5 && fraction < 1.0) return;
+    const int width = 30, filled = static_cast<int>(fraction * width);
+    const double rate = elapsed > 0 ? fraction * double(m_total) / elapsed : 0.0;
+    const double left = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
+    std::fprintf(stderr, "\r[%s%s] %5.1f%%  %.3g samples/s  %.0fs left ", std::string(filled, '#').c_str(),
+                 std::string(width - filled, '.').c_str(), 100.0 * fraction, rate, left);
+    m_drawn = true;
+  }
+  ~ProgressBar() {
+    if (m_drawn) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  bool m_enabled;
+  uint64_t m_total;
+  clock::time_point m_start;
+  bool m_drawn = false;
+};
+
+std::string replace_extension(const std::string& path, const std::string& ext) {
+  return std::filesystem::path(path).replace_extension(ext).string();
+}
+
+int run_render(Args& args) {
+  std::string scene_path, out_path, preview_path;
+  RenderOptions flags;
+  // Flags override the scene's render block, so remember which were given.
+  struct Given {
+    bool spp = false, estimator = false, sampler = false, seed = false, shadows = false, shading = false,
+         selection = false, light_samples = false, bsdf_samples = false, exposure = false;
+  } given;
+  std::vector<std::string> aovs;
+  while (!args.done()) {
+    const std::string a = args.next();
+    if (a == "-o" || a == "--output") {
+      out_path = args.value(a);
+    } else if (a == "--preview") {
+      preview_path = args.value(a);
+    } else if (a == "--spp") {
+      flags.spp = args.integer(a, 1, 1 << 24);
+      given.spp = true;
+    } else if (a == "--estimator") {
+      flags.estimator = parse_estimator(args.value(a));
+      given.estimator = true;
+    } else if (a == "--sampler") {
+      flags.sampler = parse_sampler_type(args.value(a));
+      given.sampler = true;
+    } else if (a == "--seed") {
+      flags.seed = static_cast<uint64_t>(args.integer(a, 0, 2147483647));
+      given.seed = true;
+    } else if (a == "--threads") {
+      flags.threads = args.integer(a, 0, 4096);
+    } else if (a == "--no-shadows") {
+      flags.shadows = false;
+      given.shadows = true;
+    } else if (a == "--shading") {
+      flags.shading = parse_shading_mode(args.value(a));
+      given.shading = true;
+    } else if (a == "--light-selection") {
+      flags.light_selection = parse_light_selection(args.value(a));
+      given.selection = true;
+    } else if (a == "--light-samples") {
+      flags.light_samples = args.integer(a, 0, 4096);
+      given.light_samples = true;
+    } else if (a == "--bsdf-samples") {
+      flags.bsdf_samples = args.integer(a, 0, 4096);
+      given.bsdf_samples = true;
+    } else if (a == "--resolution") {
+      const int w = args.integer(a, 1, 32768), h = args.integer(a, 1, 32768);
+      flags.resolution = std::make_pair(w, h);
+    } else if (a == "--aov") {
+      aovs = parse_aov_list(args.value(a));
+    } else if (a == "--exposure") {
+      flags.exposure = args.number(a);
+      given.exposure = true;
+    } else if (a == "--quiet" || a == "-q") {
+      flags.quiet = true;
+    } else if (!a.empty() && a[0] == '-') {
+      throw InputError("unknown option '" + a + "'\n" + kUsage);
+    } else if (scene_path.empty()) {
+      scene_path = a;
+    } else {
+      throw InputError("unexpected argument '" + a + "'");
+    }
+  }
+  if (scene_path.empty()) throw InputError(std::string("render: missing SCENE.json\n") + kUsage);
+  if (out_path.empty()) out_path = replace_extension(scene_path, ".exr");
+
+  // Load the scene and merge its render block with the flags.
+  SceneDescription desc = parse_scene_file(scene_path);
+  RenderOptions options;
+  apply_render_block(desc.render, options);
+  if (given.spp) options.spp = flags.spp;
+  if (given.estimator) options.estimator = flags.estimator;
+  if (given.sampler) options.sampler = flags.sampler;
+  if (given.seed) options.seed = flags.seed;
+  if (given.shadows) options.shadows = flags.shadows;
+  if (given.shading) options.shading = flags.shading;
+  if (given.selection) options.light_selection = flags.light_selection;
+  if (given.light_samples) options.light_samples = flags.light_samples;
+  if (given.bsdf_samples) options.bsdf_samples = flags.bsdf_samples;
+  if (given.exposure) options.exposure = flags.exposure;
+  options.threads = flags.threads;
+  options.quiet = flags.quiet;
+  options.resolution = flags.resolution;
+  Scene scene = build_scene(desc);
+  if (options.resolution) {
+    CameraDesc c = scene.camera.desc();
+    c.width_px = options.resolution->first;
+    c.height_px = options.resolution->second;
+    scene.camera = Camera(c);
+  }
+
+  ProgressBar bar(!options.quiet, uint64_t(scene.camera.width()) * scene.camera.height() * options.spp);
+  RenderStats stats;
+  Image image = render(scene, options, aovs, &stats, [&bar](double f) { bar.update(f); });
+  write_image(image, out_path, options.exposure);
+  if (!preview_path.empty()) write_image(image, preview_path, options.exposure);
+  std::printf("wrote %s%s%s (%dx%d, %d spp, %.3f s, mean relative stderr %.4g)\n", out_path.c_str(),
+              preview_path.empty() ? "" : " and ", preview_path.c_str(), scene.camera.width(),
+              scene.camera.height(), options.spp, stats.seconds, stats.mean_relative_stderr);
+  return 0;
+}
+
+int run(int argc, char** argv) {
+  Args args(argc, argv);
+  if (args.done()) throw InputError(std::string("missing command\n") + kUsage);
+  const std::string command = args.next();
+  if (command == "render") return run_render(args);
+  if (command == "--version") {
+    std::printf("radiant %s\n", RADIANT_VERSION);
+    return 0;
+  }
+  if (command == "--help" || command == "-h") {
+    std::printf("%s", kUsage);
+    return 0;
+  }
+  const CommandFn extra = find_command(command);
+  if (extra) {
+    std::vector<std::string> rest;
+    while (!args.done()) rest.push_back(args.next());
+    return extra(rest);
+  }
+  throw InputError("unknown command '" + command + "'\n" + kUsage);
+}
+
+}  // namespace
+}  // namespace radiant
+
+int main(int argc, char** argv) {
+  try {
+    return radiant::run(argc, argv);
+  } catch (const radiant::InputError& e) {
+    std::fprintf(stderr, "radiant: error: %s\n", e.what());
+    return 2;
+  } catch (const radiant::RenderError& e) {
+    std::fprintf(stderr, "radiant: render failed: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "radiant: render failed: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,143 @@
+#include <radiant/scene.h>
+
+namespace radiant {
+
+Vec3 TriangleMesh::face_normal(size_t tri) const {
+  const Vec3 a = vertex(tri, 0), b = vertex(tri, 1), c = vertex(tri, 2);
+  const Vec3 n = glm::cross(b - a, c - a);
+  const float len = glm::length(n);
+  return len > 0.0f ? n / len : Vec3(0.0f, 0.0f, 1.0f);
+}
+
+float TriangleMesh::area(size_t tri) const {
+  const Vec3 a = vertex(tri, 0), b = vertex(tri, 1), c = vertex(tri, 2);
+  return 0.5f * glm::length(glm::cross(b - a, c - a));
+}
+
+void TriangleMesh::compute_vertex_normals() {
+  // The unnormalised cross product weights each face by twice its area.
+  std::vector<Vec3> sum(vertex_count(), Vec3(0.0f));
+  for (size_t tri = 0; tri < triangle_count(); ++tri) {
+    const Vec3 a = vertex(tri, 0), b = vertex(tri, 1), c = vertex(tri, 2);
+    const Vec3 n = glm::cross(b - a, c - a);
+    for (int k = 0; k < 3; ++k) sum[indices[3 * tri + k]] += n;
+  }
+  normals.resize(vertex_count());
+  for (size_t i = 0; i < sum.size(); ++i) {
+    const float len = glm::length(sum[i]);
+    normals[i] = len > 0.0f ? sum[i] / len : Vec3(0.0f, 1.0f, 0.0f);
+  }
+}
+
+void TriangleMesh::finish() { positions.push_back(Vec3(0.0f)); }
+
+Scene::Scene() = default;
+Scene::~Scene() = default;
+Scene::Scene(Scene&&) noexcept = default;
+Scene& Scene::operator=(Scene&&) noexcept = default;
+
+void Scene::commit() {
+  m_accel = std::make_unique<EmbreeScene>();
+  Vec3 lo(kInfinity), hi(-kInfinity);
+  for (Surface& s : surfaces) {
+    const unsigned mask = s.light >= 0 ? (kMaskSurface | kMaskEmitter) : kMaskSurface;
+    if (s.kind == Surface::Kind::Triangles) {
+      m_accel->add_triangles(s.mesh->positions, s.mesh->indices, mask);
+      for (size_t i = 0; i < s.mesh->vertex_count(); ++i) {
+        lo = glm::min(lo, s.mesh->positions[i]);
+        hi = glm::max(hi, s.mesh->positions[i]);
+      }
+    } else {
+      m_accel->add_sphere(s.center, s.radius, mask);
+      lo = glm::min(lo, s.center - Vec3(s.radius));
+      hi = glm::max(hi, s.center + Vec3(s.radius));
+    }
+  }
+  m_accel->commit();
+  if (lo.x <= hi.x) {
+    m_bounds_center = 0.5f * (lo + hi);
+    m_bounds_radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
+  }
+  m_environment_lights.clear();
+  for (size_t i = 0; i < lights.size(); ++i) {
+    lights[i]->set_scene_bounds(m_bounds_center, m_bounds_radius);
+    if (lights[i]->is_environment()) m_environment_lights.push_back(static_cast<int>(i));
+  }
+}
+
+SurfaceHit Scene::make_hit(const Ray& ray, const RayHit& rh) const {
+  const Surface& s = surfaces[rh.geom_id];
+  SurfaceHit h;
+  h.t = rh.t;
+  h.surface = rh.geom_id;
+  h.prim = rh.prim_id;
+  h.bary = rh.uv;
+  h.light = s.light;
+  const int b = s.bsdf_of(rh.prim_id);
+  h.bsdf = b >= 0 ? bsdfs[b].get() : nullptr;
+  if (s.kind == Surface::Kind::Sphere) {
+    // Exact sphere normal; the point is projected back onto the sphere.
+    const Vec3 p = ray.o + rh.t * ray.d;
+    const Vec3 n = glm::normalize(p - s.center);
+    h.p = s.center + s.radius * n;
+    h.ng = h.ns = h.ng_light = n;
+    // Tangent along increasing longitude about the y axis.
+    h.dpdu = glm::cross(Vec3(0, 1, 0), n);
+  } else {
+    const TriangleMesh& m = *s.mesh;
+    const uint32_t* idx = &m.indices[3 * rh.prim_id];
+    const float b1 = rh.uv.x, b2 = rh.uv.y, b0 = 1.0f - b1 - b2;
+    const Vec3 v0 = m.positions[idx[0]], v1 = m.positions[idx[1]], v2 = m.positions[idx[2]];
+    h.p = b0 * v0 + b1 * v1 + b2 * v2;
+    h.ng = h.ng_light = glm::normalize(glm::cross(v1 - v0, v2 - v0));
+    h.ns = h.ng;
+    if (!m.normals.empty()) {
+      const Vec3 n = b0 * m.normals[idx[0]] + b1 * m.normals[idx[1]] + b2 * m.normals[idx[2]];
+      const float len = glm::length(n);
+      if (len > 0.0f) h.ns = n / len;
+    }
+    h.dpdu = glm::length(s.tangent) > 0.0f ? s.tangent : v1 - v0;
+    if (!m.uvs.empty()) {
+      // dp/du from the triangle's uv parameterisation where it is not degenerate.
+      const Vec2 duv1 = m.uvs[idx[1]] - m.uvs[idx[0]], duv2 = m.uvs[idx[2]] - m.uvs[idx[0]];
+      const float det = duv1.x * duv2.y - duv1.y * duv2.x;
+      if (std::abs(det) > 1e-12f) h.dpdu = (duv2.y * (v1 - v0) - duv1.y * (v2 - v0)) / det;
+    }
+  }
+  // Face the side the ray arrived from.
+  if (glm::dot(h.ng, ray.d) > 0.0f) h.ng = -h.ng;
+  if (glm::dot(h.ns, h.ng) < 0.0f) h.ns = -h.ns;
+  return h;
+}
+
+std::optional<SurfaceHit> Scene::intersect(const Ray& ray) const {
+  const RayHit rh = m_accel->intersect(ray);
+  if (!rh.hit()) return std::nullopt;
+  return make_hit(ray, rh);
+}
+
+void Scene::intersect(std::span<const Ray> rays, std::span<std::optional<SurfaceHit>> hits) const {
+  std::vector<RayHit> raw(rays.size());
+  m_accel->intersect(rays, raw);
+  for (size_t i = 0; i < rays.size(); ++i) {
+    hits[i] = raw[i].hit() ? std::optional<SurfaceHit>(make_hit(rays[i], raw[i])) : std::nullopt;
+  }
+}
+
+Ray Scene::spawn_ray(const ShadingPoint& sp, Vec3 wi) const {
+  Ray r;
+  r.o = offset_ray_origin(sp.p, sp.ng, glm::dot(wi, sp.ng) >= 0.0f ? 1.0f : -1.0f);
+  r.d = wi;
+  return r;
+}
+
+bool Scene::occluded(const ShadingPoint& sp, Vec3 wi, float dist) const {
+  Ray r = spawn_ray(sp, wi);
+  // Stop short of the sampled point so the light's own surface does not
+  // shadow it.
+  r.tfar = std::isinf(dist) ? kInfinity : dist * (1.0f - 1e-4f) - 1e-5f;
+  if (!(r.tfar > r.tnear)) return false;
+  return m_accel->occluded(r);
+}
+
+}  // namespace radiant

@@ -1,0 +1,156 @@
+#include "integrators/direct.h"
+
+namespace radiant {
+
+DirectIntegrator::DirectIntegrator(const Scene& scene, const RenderOptions& options)
+    : m_scene(scene),
+      m_options(options),
+      m_strategy(options.estimator == Estimator::LightArea ? LightStrategy::Area : LightStrategy::Best) {
+  m_slot_of_light.assign(scene.lights.size(), -1);
+  std::vector<float> weights;
+  for (size_t i = 0; i < scene.lights.size(); ++i) {
+    if (scene.lights[i]->is_delta()) continue;
+    m_slot_of_light[i] = static_cast<int>(m_extended.size());
+    m_extended.push_back(static_cast<int>(i));
+    weights.push_back(options.light_selection == LightSelection::Power ? scene.lights[i]->power() : 1.0f);
+  }
+  if (!weights.empty()) m_selection = Distribution1D(weights);
+}
+
+float DirectIntegrator::selection_probability(int k) const {
+  if (m_options.light_selection == LightSelection::All) return 1.0f;
+  return m_selection.probability(m_slot_of_light[k]);
+}
+
+Rgb DirectIntegrator::li(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler& sampler) const {
+  if (!hit || !hit->bsdf) return emitted_radiance(m_scene, ray, hit);
+  return reflected(*hit, -ray.d, sampler);
+}
+
+Rgb DirectIntegrator::reflected(const SurfaceHit& hit, Vec3 wo_world, Sampler& sampler) const {
+  const Frame frame = Frame::from_normal_tangent(hit.ns, hit.dpdu);
+  const Vec3 wo = frame.to_local(wo_world);
+  Rgb sum = delta_lights_radiance(m_scene, hit.shading_point(), frame, wo_world, *hit.bsdf, m_options.shadows);
+  if (m_extended.empty() || wo.z <= 0.0f) return sum;
+  switch (m_options.estimator) {
+    case Estimator::Uniform:
+    case Estimator::Cosine:
+    case Estimator::Bsdf: sum += sample_directions(hit, frame, wo, sampler, false); break;
+    case Estimator::Light:
+    case Estimator::LightArea: sum += sample_lights(hit, frame, wo, sampler, false); break;
+    case Estimator::Mis:
+      sum += sample_lights(hit, frame, wo, sampler, true);
+      sum += sample_directions(hit, frame, wo, sampler, true);
+      break;
+    case Estimator::Analytic: break;  // handled by its own integrator
+  }
+  return sum;
+}
+
+Rgb DirectIntegrator::sample_lights(const SurfaceHit& hit, const Frame& frame, Vec3 wo, Sampler& sampler,
+                                    bool weighted) const {
+  const int n = m_options.light_samples;
+  if (n <= 0) return Rgb(0.0f);
+  const ShadingPoint sp = hit.shading_point();
+  const bool all = m_options.light_selection == LightSelection::All;
+  const int rounds = all ? static_cast<int>(m_extended.size()) : 1;
+  Rgb sum(0.0f);
+  for (int r = 0; r < rounds; ++r) {
+    for (int j = 0; j < n; ++j) {
+      // Choose the light.
+      int k;
+      float p_select = 1.0f;
+      if (all) {
+        k = m_extended[r];
+      } else {
+        k = m_extended[m_selection.sample_discrete(sampler.get_1d(), &p_select)];
+      }
+      const Vec2 u = sampler.get_2d();
+      // Sample it and weigh the sample.
+      const auto ls = m_scene.lights[k]->sample_li(sp, u, m_strategy);
+      if (!ls || !(ls->pdf > 0.0f) || is_black(ls->li)) continue;
+      if (glm::dot(ls->wi, sp.ng) <= 0.0f) continue;
+      const Vec3 wi = frame.to_local(ls->wi);
+      const Rgb f = hit.bsdf->eval(wo, wi) * wi.z;
+      if (is_black(f)) continue;
+      if (m_options.shadows && m_scene.occluded(sp, ls->wi, ls->dist)) continue;
+      const float light_pdf = p_select * ls->pdf;
+      float w = 1.0f;
+      if (weighted && m_options.bsdf_samples > 0) {
+        w = power_heuristic(float(n), light_pdf, float(m_options.bsdf_samples), hit.bsdf->pdf(wo, wi));
+      }
+      sum += f * ls->li * (w / (light_pdf * float(n)));
+    }
+  }
+  return sum;
+}
+
+float DirectIntegrator::direction_weight(float dir_pdf, float light_pdf) const {
+  if (m_options.light_samples <= 0) return 1.0f;
+  return power_heuristic(float(m_options.bsdf_samples), dir_pdf, float(m_options.light_samples), light_pdf);
+}
+
+Rgb DirectIntegrator::sample_directions(const SurfaceHit& hit, const Frame& frame, Vec3 wo, Sampler& sampler,
+                                        bool weighted) const {
+  const int n = m_options.bsdf_samples;
+  if (n <= 0) return Rgb(0.0f);
+  const ShadingPoint sp = hit.shading_point();
+  Rgb sum(0.0f);
+  for (int j = 0; j < n; ++j) {
+    // Draw a direction from the technique the estimator names.
+    const float u_lobe = sampler.get_1d();
+    const Vec2 u = sampler.get_2d();
+    Vec3 wi;
+    Rgb f;
+    float pdf;
+    if (m_options.estimator == Estimator::Uniform) {
+      wi = square_to_uniform_hemisphere(u);
+      pdf = uniform_hemisphere_pdf(wi);
+      f = hit.bsdf->eval(wo, wi);
+    } else if (m_options.estimator == Estimator::Cosine) {
+      wi = square_to_cosine_hemisphere(u);
+      pdf = cosine_hemisphere_pdf(wi);
+      f = hit.bsdf->eval(wo, wi);
+    } else {
+      const auto bs = hit.bsdf->sample(wo, u_lobe, u);
+      if (!bs) continue;
+      wi = bs->wi;
+      pdf = bs->pdf;
+      f = bs->f;
+    }
+    if (!(pdf > 0.0f) || wi.z <= 0.0f || is_black(f)) continue;
+    const Vec3 wi_world = frame.to_world(wi);
+    if (glm::dot(wi_world, sp.ng) <= 0.0f) continue;
+    const Rgb fcos = f * (wi.z / (pdf * float(n)));
+
+    // What the direction sees: an emitter's surface or the environments.
+    // Without shadows only emitters can stop the ray, as light sampling
+    // ignores occluders too.
+    Ray ray = m_scene.spawn_ray(sp, wi_world);
+    if (!m_options.shadows) ray.mask = kMaskEmitter;
+    const auto next = m_scene.intersect(ray);
+    if (next) {
+      if (next->light < 0 || m_slot_of_light[next->light] < 0) continue;
+      const Light& light = *m_scene.lights[next->light];
+      LightHit lh = next->light_hit();
+      lh.dist = glm::distance(sp.p, next->p);
+      const Rgb le = light.le(wi_world, lh);
+      if (is_black(le)) continue;
+      float w = 1.0f;
+      if (weighted) w = direction_weight(pdf, selection_probability(next->light) * light.pdf_li(sp, wi_world, lh, m_strategy));
+      sum += fcos * le * w;
+    } else {
+      for (int k : m_scene.environment_lights()) {
+        const Light& light = *m_scene.lights[k];
+        const Rgb le = light.le(wi_world, LightHit{});
+        if (is_black(le)) continue;
+        float w = 1.0f;
+        if (weighted) w = direction_weight(pdf, selection_probability(k) * light.pdf_li(sp, wi_world, LightHit{}, m_strategy));
+        sum += fcos * le * w;
+      }
+    }
+  }
+  return sum;
+}
+
+}  // namespace radiant

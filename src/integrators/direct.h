@@ -1,0 +1,40 @@
+// The Monte Carlo estimators of the reflectance equation at a primary hit,
+//   L_o(wo) = sum_delta f L cos + int f(wo, wi) L_i(wi) cos(theta_i) dwi,
+// with the integral over the extended lights estimated by
+//   uniform / cosine / bsdf: directions from the hemisphere or the material,
+//   light / light-area:      points on the lights (solid angle or area),
+//   mis:                     both, weighted by the power heuristic (Veach 1995).
+#pragma once
+
+#include <radiant/integrator.h>
+#include <radiant/sampling.h>
+
+namespace radiant {
+
+class DirectIntegrator final : public Integrator {
+ public:
+  DirectIntegrator(const Scene& scene, const RenderOptions& options);
+  Rgb li(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler& sampler) const override;
+
+  // The reflected radiance at a hit (no emission), exposed for tests.
+  Rgb reflected(const SurfaceHit& hit, Vec3 wo_world, Sampler& sampler) const;
+
+ private:
+  // Probability of choosing extended light k in one light sample (1 with
+  // LightSelection::All).
+  float selection_probability(int k) const;
+  Rgb sample_lights(const SurfaceHit& hit, const Frame& frame, Vec3 wo, Sampler& sampler, bool weighted) const;
+  Rgb sample_directions(const SurfaceHit& hit, const Frame& frame, Vec3 wo, Sampler& sampler, bool weighted) const;
+  // MIS weight of a direction found by the direction technique, which light
+  // sampling would have produced with density light_pdf.
+  float direction_weight(float dir_pdf, float light_pdf) const;
+
+  const Scene& m_scene;
+  RenderOptions m_options;
+  LightStrategy m_strategy;
+  std::vector<int> m_extended;       // indices of the non-delta lights
+  std::vector<int> m_slot_of_light;  // light index -> position in m_extended, or -1
+  Distribution1D m_selection;        // over m_extended, for Uniform / Power
+};
+
+}  // namespace radiant

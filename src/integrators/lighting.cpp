@@ -1,0 +1,36 @@
+// Pieces every shading mode shares: exact delta lights and directly seen
+// emission.
+#include <radiant/integrator.h>
+
+namespace radiant {
+
+Rgb delta_lights_radiance(const Scene& scene, const ShadingPoint& sp, const Frame& frame, Vec3 wo_world,
+                          const Bsdf& bsdf, bool shadows) {
+  Rgb sum(0.0f);
+  const Vec3 wo = frame.to_local(wo_world);
+  for (const auto& light : scene.lights) {
+    if (!light->is_delta()) continue;
+    const auto ls = light->sample_li(sp, Vec2(0.5f), LightStrategy::Best);
+    if (!ls || is_black(ls->li)) continue;
+    // Below the geometric horizon nothing arrives (SPEC.md).
+    if (glm::dot(ls->wi, sp.ng) <= 0.0f) continue;
+    const Vec3 wi = frame.to_local(ls->wi);
+    const Rgb f = bsdf.eval(wo, wi);
+    if (is_black(f)) continue;
+    if (shadows && scene.occluded(sp, ls->wi, ls->dist)) continue;
+    sum += f * ls->li * wi.z;
+  }
+  return sum;
+}
+
+Rgb emitted_radiance(const Scene& scene, const Ray& ray, const std::optional<SurfaceHit>& hit) {
+  if (hit) {
+    if (hit->light < 0) return Rgb(0.0f);
+    return scene.lights[hit->light]->le(ray.d, hit->light_hit());
+  }
+  Rgb sum(0.0f);
+  for (int k : scene.environment_lights()) sum += scene.lights[k]->le(ray.d, LightHit{});
+  return sum;
+}
+
+}  // namespace radiant

@@ -1,0 +1,115 @@
+#include "io/obj_mesh.h"
+
+#include <radiant/error.h>
+
+#include <tiny_obj_loader.h>
+
+#include <map>
+
+namespace radiant {
+
+ObjData load_obj(const std::filesystem::path& path, const std::string& where) {
+  tinyobj::ObjReaderConfig config;
+  config.triangulate = true;
+  config.vertex_color = false;
+  config.mtl_search_path = path.parent_path().string();
+  tinyobj::ObjReader reader;
+  if (!reader.ParseFromFile(path.string(), config)) {
+    std::string msg = reader.Error();
+    while (!msg.empty() && (msg.back() == '\n' || msg.back() == '\r')) msg.pop_back();
+    for (char& c : msg) if (c == '\n') c = ' ';
+    throw InputError(where + ": cannot read OBJ " + path.string() + (msg.empty() ? "" : ": " + msg));
+  }
+  const auto& attrib = reader.GetAttrib();
+  const auto& shapes = reader.GetShapes();
+  const auto& mtls = reader.GetMaterials();
+
+  ObjData out;
+  for (const auto& m : mtls) {
+    ObjMaterial om;
+    om.name = m.name;
+    om.kd = {m.diffuse[0], m.diffuse[1], m.diffuse[2]};
+    om.ks = {m.specular[0], m.specular[1], m.specular[2]};
+    om.ke = {m.emission[0], m.emission[1], m.emission[2]};
+    om.ns = m.shininess;
+    out.materials.push_back(om);
+  }
+
+  // One output vertex per distinct (position, normal, texcoord) triple.
+  std::map<std::tuple<int, int, int>, uint32_t> remap;
+  TriangleMesh& mesh = out.mesh;
+  bool all_normals = true;
+  for (const auto& shape : shapes) {
+    for (const auto& idx : shape.mesh.indices) all_normals = all_normals && idx.normal_index >= 0;
+  }
+  for (const auto& shape : shapes) {
+    const auto& ids = shape.mesh.indices;
+    for (size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f) {
+      if (shape.mesh.num_face_vertices[f] != 3) throw InputError(where + ": " + path.string() + ": face is not a triangle");
+      for (int k = 0; k < 3; ++k) {
+        const tinyobj::index_t& id = ids[3 * f + k];
+        if (id.vertex_index < 0 || size_t(3 * id.vertex_index + 2) >= attrib.vertices.size()) {
+          throw InputError(where + ": " + path.string() + ": face refers to a missing vertex");
+        }
+        const int ni = all_normals ? id.normal_index : -1;
+        const int ti = id.texcoord_index;
+        const auto key = std::make_tuple(id.vertex_index, ni, ti);
+        auto [it, inserted] = remap.try_emplace(key, static_cast<uint32_t>(mesh.positions.size()));
+        if (inserted) {
+          const float* v = &attrib.vertices[3 * id.vertex_index];
+          mesh.positions.emplace_back(v[0], v[1], v[2]);
+          if (!is_finite(mesh.positions.back())) throw InputError(where + ": " + path.string() + ": vertex is not finite");
+          if (all_normals) {
+            const float* n = &attrib.normals[3 * ni];
+            Vec3 nn(n[0], n[1], n[2]);
+            const float len = glm::length(nn);
+            mesh.normals.push_back(len > 0.0f && std::isfinite(len) ? nn / len : Vec3(0.0f));
+          }
+          if (ti >= 0 && size_t(2 * ti + 1) < attrib.texcoords.size()) {
+            mesh.uvs.emplace_back(attrib.texcoords[2 * ti], attrib.texcoords[2 * ti + 1]);
+          } else {
+            mesh.uvs.emplace_back(0.0f, 0.0f);
+          }
+        }
+        mesh.indices.push_back(it->second);
+      }
+      out.face_material.push_back(shape.mesh.material_ids.empty() ? -1 : shape.mesh.material_ids[f]);
+    }
+  }
+  if (mesh.indices.empty()) throw InputError(where + ": " + path.string() + ": the OBJ has no faces");
+  bool any_uv = false;
+  for (const Vec2& uv : mesh.uvs) any_uv = any_uv || uv != Vec2(0.0f);
+  if (!any_uv) mesh.uvs.clear();
+  out.had_normals = all_normals && !mesh.normals.empty();
+  // Zero-length file normals fall back to the computed ones.
+  bool bad_normal = false;
+  for (const Vec3& n : mesh.normals) bad_normal = bad_normal || n == Vec3(0.0f);
+  mesh.finish();
+  if (!out.had_normals || bad_normal) {
+    mesh.compute_vertex_normals();
+    out.had_normals = false;
+  }
+  return out;
+}
+
+TriangleMesh submesh(const TriangleMesh& mesh, const std::vector<bool>& keep) {
+  TriangleMesh out;
+  std::vector<int64_t> remap(mesh.vertex_count(), -1);
+  for (size_t tri = 0; tri < mesh.triangle_count(); ++tri) {
+    if (!keep[tri]) continue;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = mesh.indices[3 * tri + k];
+      if (remap[v] < 0) {
+        remap[v] = static_cast<int64_t>(out.positions.size());
+        out.positions.push_back(mesh.positions[v]);
+        if (!mesh.normals.empty()) out.normals.push_back(mesh.normals[v]);
+        if (!mesh.uvs.empty()) out.uvs.push_back(mesh.uvs[v]);
+      }
+      out.indices.push_back(static_cast<uint32_t>(remap[v]));
+    }
+  }
+  out.finish();
+  return out;
+}
+
+}  // namespace radiant

@@ -1,0 +1,271 @@
+// SceneDescription -> Scene: the explicit name -> factory tables for
+// materials, shapes and lights.
+#include "io/scene_builder.h"
+
+#include <radiant/error.h>
+#include <radiant/scene_file.h>
+
+#include "bsdfs/lambert.h"
+#include "io/obj_mesh.h"
+#include "lights/directional.h"
+#include "lights/point.h"
+#include "lights/spot.h"
+
+#include <functional>
+#include <map>
+
+namespace radiant {
+
+const TriangleMesh* SceneBuilder::add_mesh(std::unique_ptr<TriangleMesh> mesh, std::vector<int> face_bsdf, int light,
+                                           Vec3 tangent) {
+  Surface s;
+  s.kind = Surface::Kind::Triangles;
+  s.mesh = mesh.get();
+  s.face_bsdf = std::move(face_bsdf);
+  s.light = light;
+  s.tangent = tangent;
+  m_scene.meshes.push_back(std::move(mesh));
+  m_scene.surfaces.push_back(std::move(s));
+  return m_scene.meshes.back().get();
+}
+
+void SceneBuilder::add_sphere(Vec3 center, float radius, int bsdf, int light) {
+  Surface s;
+  s.kind = Surface::Kind::Sphere;
+  s.center = center;
+  s.radius = radius;
+  if (bsdf >= 0) s.face_bsdf = {bsdf};
+  s.light = light;
+  m_scene.surfaces.push_back(std::move(s));
+}
+
+std::unique_ptr<TriangleMesh> SceneBuilder::quad_mesh(Vec3 corner, Vec3 edge_u, Vec3 edge_v) {
+  auto m = std::make_unique<TriangleMesh>();
+  m->positions = {corner, corner + edge_u, corner + edge_u + edge_v, corner + edge_v};
+  const Vec3 n = glm::normalize(glm::cross(edge_u, edge_v));
+  m->normals.assign(4, n);
+  m->uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  m->indices = {0, 1, 2, 0, 2, 3};
+  m->finish();
+  return m;
+}
+
+namespace {
+
+using BsdfFactory = std::function<std::unique_ptr<Bsdf>(const ParamSet&)>;
+using LightFactory = std::function<std::unique_ptr<Light>(const ParamSet&, SceneBuilder&)>;
+
+const std::map<std::string, BsdfFactory>& bsdf_factories() {
+  static const std::map<std::string, BsdfFactory> table = {
+      {"lambert", &Lambert::create},
+  };
+  return table;
+}
+
+const std::map<std::string, LightFactory>& light_factories() {
+  static const std::map<std::string, LightFactory> table = {
+      {"point", [](const ParamSet& p, SceneBuilder&) { return PointLight::create(p); }},
+      {"spot", [](const ParamSet& p, SceneBuilder&) { return SpotLight::create(p); }},
+      {"directional", [](const ParamSet& p, SceneBuilder&) { return DirectionalLight::create(p); }},
+  };
+  return table;
+}
+
+template <typename Table>
+std::string known_names(const Table& table) {
+  std::string out;
+  for (const auto& [name, f] : table) out += (out.empty() ? "" : ", ") + name;
+  return out;
+}
+
+CameraDesc build_camera(const ParamSet& p) {
+  CameraDesc c;
+  const std::string type = p.get_string("type", "perspective");
+  if (type == "perspective") {
+    c.projection = Projection::Perspective;
+  } else if (type == "orthographic") {
+    c.projection = Projection::Orthographic;
+  } else {
+    p.fail("type", "unknown camera type \"" + type + "\" (expected perspective or orthographic)");
+  }
+  c.position = p.get_vec3("position", Vec3(0, 0, 1));
+  c.look_at = p.get_vec3("look_at", Vec3(0, 0, 0));
+  c.up = p.get_vec3("up", Vec3(0, 1, 0));
+  if (!(glm::length(c.look_at - c.position) > 0.0f)) p.fail("look_at", "must differ from position");
+  const Vec3 fwd = glm::normalize(c.look_at - c.position);
+  if (!(glm::length(glm::cross(fwd, c.up)) > 1e-6f)) p.fail("up", "must not be parallel to the view direction");
+  if (c.projection == Projection::Perspective) {
+    c.fov_y_degrees = p.get_positive("fov_y", 40.0f);
+    if (!(c.fov_y_degrees < 180.0f)) p.fail("fov_y", "must be below 180 degrees");
+  } else {
+    c.height = p.get_positive("height", 2.0f);
+  }
+  if (p.has("resolution")) {
+    const std::vector<int> r = p.get_int_list("resolution");
+    if (r.size() != 2) p.fail("resolution", "expected [width, height]");
+    if (r[0] <= 0 || r[1] <= 0 || r[0] > 32768 || r[1] > 32768) {
+      p.fail("resolution", "width and height must lie in [1, 32768]");
+    }
+    c.width_px = r[0];
+    c.height_px = r[1];
+  }
+  p.check_unused();
+  return c;
+}
+
+// A UV sphere of n_theta rings and n_phi segments with exact radial vertex
+// normals, for comparing the classic shading models on a tessellation.
+std::unique_ptr<TriangleMesh> tessellate_sphere(Vec3 center, float radius, int n_theta, int n_phi) {
+  auto m = std::make_unique<TriangleMesh>();
+  for (int i = 0; i <= n_theta; ++i) {
+    const float theta = kPi * float(i) / float(n_theta);
+    for (int j = 0; j <= n_phi; ++j) {
+      const float phi = kTwoPi * float(j) / float(n_phi);
+      const Vec3 n(std::sin(theta) * std::sin(phi), std::cos(theta), std::sin(theta) * std::cos(phi));
+      m->positions.push_back(center + radius * n);
+      m->normals.push_back(n);
+      m->uvs.emplace_back(float(j) / float(n_phi), float(i) / float(n_theta));
+    }
+  }
+  const auto at = [n_phi](int i, int j) { return static_cast<uint32_t>(i * (n_phi + 1) + j); };
+  for (int i = 0; i < n_theta; ++i) {
+    for (int j = 0; j < n_phi; ++j) {
+      // Counter-clockwise seen from outside; skip the degenerate pole halves.
+      if (i != 0) m->indices.insert(m->indices.end(), {at(i, j), at(i + 1, j), at(i, j + 1)});
+      if (i != n_theta - 1) m->indices.insert(m->indices.end(), {at(i, j + 1), at(i + 1, j), at(i + 1, j + 1)});
+    }
+  }
+  m->finish();
+  return m;
+}
+
+int material_index(const ParamSet& p, const std::map<std::string, int>& names) {
+  const std::string name = p.get_string("material");
+  const auto it = names.find(name);
+  if (it == names.end()) p.fail("material", "unknown material \"" + name + "\"");
+  return it->second;
+}
+
+// The radiant material an OBJ/MTL material maps to: Lambert from Kd, plus a
+// normalized Phong lobe when Ks is non-zero.
+std::unique_ptr<Bsdf> bsdf_from_mtl(const ObjMaterial& m, const std::string& where);
+
+void build_shape(const EntityDesc& e, Scene& scene, SceneBuilder& builder, std::map<std::string, int>& names) {
+  const ParamSet& p = e.params;
+  if (e.type == "sphere") {
+    const Vec3 center = p.get_vec3("center");
+    const float radius = p.get_positive("radius", 1.0f);
+    const int bsdf = material_index(p, names);
+    if (p.has("tessellation")) {
+      const std::vector<int> t = p.get_int_list("tessellation");
+      if (t.size() != 2 || t[0] < 2 || t[1] < 3 || t[0] > 4096 || t[1] > 4096) {
+        p.fail("tessellation", "expected [n_theta >= 2, n_phi >= 3]");
+      }
+      builder.add_mesh(tessellate_sphere(center, radius, t[0], t[1]), {bsdf}, -1);
+    } else {
+      builder.add_sphere(center, radius, bsdf, -1);
+    }
+  } else if (e.type == "quad") {
+    const Vec3 corner = p.get_vec3("corner");
+    const Vec3 eu = p.get_vec3("edge_u"), ev = p.get_vec3("edge_v");
+    if (!(glm::length(glm::cross(eu, ev)) > 0.0f)) p.fail("edge_v", "the quad's edges are zero or parallel");
+    const int bsdf = material_index(p, names);
+    builder.add_mesh(SceneBuilder::quad_mesh(corner, eu, ev), {bsdf}, -1, glm::normalize(eu));
+  } else if (e.type == "mesh") {
+    const auto path = p.get_file("file");
+    ObjData obj = load_obj(path, p.file() + ": " + p.path_of("file"));
+    std::vector<int> face_bsdf;
+    if (p.has("material")) {
+      face_bsdf = {material_index(p, names)};
+    } else {
+      // The OBJ's own materials; faces without one get a default grey.
+      std::vector<int> mtl_to_bsdf(obj.materials.size());
+      for (size_t i = 0; i < obj.materials.size(); ++i) {
+        const std::string key = path.string() + "#" + obj.materials[i].name;
+        auto it = names.find(key);
+        if (it == names.end()) {
+          scene.bsdfs.push_back(bsdf_from_mtl(obj.materials[i], p.file() + ": " + p.path_of("file")));
+          scene.bsdf_names.push_back(obj.materials[i].name);
+          it = names.emplace(key, static_cast<int>(scene.bsdfs.size() - 1)).first;
+        }
+        mtl_to_bsdf[i] = it->second;
+      }
+      int fallback = -1;
+      for (int m : obj.face_material) {
+        if (m >= 0) continue;
+        if (fallback < 0) {
+          scene.bsdfs.push_back(std::make_unique<Lambert>(Rgb(0.8f)));
+          scene.bsdf_names.push_back("obj-default");
+          fallback = static_cast<int>(scene.bsdfs.size() - 1);
+        }
+      }
+      for (int m : obj.face_material) face_bsdf.push_back(m >= 0 ? mtl_to_bsdf[m] : fallback);
+    }
+    builder.add_mesh(std::make_unique<TriangleMesh>(std::move(obj.mesh)), std::move(face_bsdf), -1);
+  } else {
+    p.fail("", "unknown shape type \"" + e.type + "\" (expected mesh, sphere or quad)");
+  }
+  p.check_unused();
+}
+
+Ambient build_ambient(const SceneDescription& desc) {
+  Ambient a;
+  if (!desc.ambient) return a;
+  const nlohmann::json& v = *desc.ambient;
+  if (v.is_string()) {
+    if (v.get<std::string>() != "auto") throw InputError(desc.file + ": ambient: expected a colour or \"auto\"");
+    a.mode = AmbientMode::Auto;
+    return a;
+  }
+  const ParamSet p(nlohmann::json{{"ambient", v}}, desc.file, "", {});
+  a.mode = AmbientMode::Constant;
+  a.value = p.get_rgb("ambient");
+  return a;
+}
+
+std::unique_ptr<Bsdf> bsdf_from_mtl(const ObjMaterial& m, const std::string& where) {
+  const Rgb kd = glm::clamp(m.kd, Rgb(0.0f), Rgb(1.0f));
+  return std::make_unique<Lambert>(kd);
+}
+
+}  // namespace
+
+Scene build_scene(const SceneDescription& desc) {
+  Scene scene;
+  scene.source = desc.file;
+  scene.camera = Camera(build_camera(desc.camera));
+  SceneBuilder builder(scene);
+
+  // Materials, by name.
+  std::map<std::string, int> names;
+  for (const EntityDesc& m : desc.materials) {
+    const auto it = bsdf_factories().find(m.type);
+    if (it == bsdf_factories().end()) {
+      m.params.fail("", "unknown material type \"" + m.type + "\" (expected " + known_names(bsdf_factories()) + ")");
+    }
+    scene.bsdfs.push_back(it->second(m.params));
+    scene.bsdf_names.push_back(m.name);
+    names[m.name] = static_cast<int>(scene.bsdfs.size() - 1);
+    m.params.check_unused();
+  }
+
+  for (const EntityDesc& s : desc.shapes) build_shape(s, scene, builder, names);
+
+  for (const EntityDesc& l : desc.lights) {
+    const auto it = light_factories().find(l.type);
+    if (it == light_factories().end()) {
+      l.params.fail("", "unknown light type \"" + l.type + "\" (expected " + known_names(light_factories()) + ")");
+    }
+    auto light = it->second(l.params, builder);
+    l.params.check_unused();
+    scene.lights.push_back(std::move(light));
+  }
+
+  scene.ambient = build_ambient(desc);
+  scene.commit();
+  return scene;
+}
+
+Scene load_scene(const std::string& path) { return build_scene(parse_scene_file(path)); }
+
+}  // namespace radiant

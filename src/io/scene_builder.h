@@ -1,0 +1,29 @@
+// What a light or shape factory may add to the scene under construction: the
+// visible surfaces of emitters and meshes, and shared geometry.
+#pragma once
+
+#include <radiant/scene.h>
+
+#include <memory>
+
+namespace radiant {
+
+class SceneBuilder {
+ public:
+  explicit SceneBuilder(Scene& scene) : m_scene(scene) {}
+
+  // The index the light being created will have in Scene::lights.
+  int next_light_index() const { return static_cast<int>(m_scene.lights.size()); }
+  // Adds a triangle surface (owned by the scene) and returns the stable mesh.
+  const TriangleMesh* add_mesh(std::unique_ptr<TriangleMesh> mesh, std::vector<int> face_bsdf, int light,
+                               Vec3 tangent = Vec3(0.0f));
+  void add_sphere(Vec3 center, float radius, int bsdf, int light);
+  // The two triangles of the parallelogram corner + s edge_u + t edge_v,
+  // counter-clockwise about edge_u x edge_v.
+  static std::unique_ptr<TriangleMesh> quad_mesh(Vec3 corner, Vec3 edge_u, Vec3 edge_v);
+
+ private:
+  Scene& m_scene;
+};
+
+}  // namespace radiant

@@ -1,0 +1,239 @@
+// JSON -> SceneDescription, and the ParamSet getters every factory uses.
+#include <radiant/error.h>
+#include <radiant/scene_file.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace radiant {
+
+using nlohmann::json;
+
+ParamSet::ParamSet(json object, std::string file, std::string path, std::filesystem::path dir)
+    : m_object(std::move(object)), m_file(std::move(file)), m_path(std::move(path)), m_dir(std::move(dir)) {}
+
+std::string ParamSet::path_of(const std::string& key) const { return m_path.empty() ? key : m_path + "." + key; }
+
+void ParamSet::fail(const std::string& key, const std::string& message) const {
+  throw InputError(m_file + ": " + (key.empty() ? m_path : path_of(key)) + ": " + message);
+}
+
+bool ParamSet::has(const std::string& key) const { return m_object.contains(key); }
+
+const json& ParamSet::value(const std::string& key) const {
+  const auto it = m_object.find(key);
+  if (it == m_object.end()) fail(key, "missing required field");
+  m_used.insert(key);
+  return *it;
+}
+
+static const char* type_name(const json& v) { return v.type_name(); }
+
+float ParamSet::number(const std::string& key, const json& v) const {
+  if (!v.is_number()) fail(key, std::string("expected a number, got ") + type_name(v));
+  const double d = v.get<double>();
+  if (!std::isfinite(d) || std::abs(d) > 3.0e38) fail(key, "number is not finite");
+  return static_cast<float>(d);
+}
+
+float ParamSet::get_float(const std::string& key) const { return number(key, value(key)); }
+float ParamSet::get_float(const std::string& key, float fallback) const {
+  return has(key) ? get_float(key) : fallback;
+}
+float ParamSet::get_positive(const std::string& key, float fallback) const {
+  const float v = get_float(key, fallback);
+  if (!(v > 0.0f)) fail(key, "must be positive, got " + std::to_string(v));
+  return v;
+}
+float ParamSet::get_non_negative(const std::string& key, float fallback) const {
+  const float v = get_float(key, fallback);
+  if (!(v >= 0.0f)) fail(key, "must not be negative, got " + std::to_string(v));
+  return v;
+}
+
+int ParamSet::get_int(const std::string& key, int fallback) const {
+  if (!has(key)) return fallback;
+  const json& v = value(key);
+  if (!v.is_number_integer()) fail(key, std::string("expected an integer, got ") + type_name(v));
+  const auto i = v.get<int64_t>();
+  if (i < -2147483647 || i > 2147483647) fail(key, "integer out of range");
+  return static_cast<int>(i);
+}
+
+bool ParamSet::get_bool(const std::string& key, bool fallback) const {
+  if (!has(key)) return fallback;
+  const json& v = value(key);
+  if (!v.is_boolean()) fail(key, std::string("expected true or false, got ") + type_name(v));
+  return v.get<bool>();
+}
+
+std::string ParamSet::get_string(const std::string& key) const {
+  const json& v = value(key);
+  if (!v.is_string()) fail(key, std::string("expected a string, got ") + type_name(v));
+  return v.get<std::string>();
+}
+std::string ParamSet::get_string(const std::string& key, const std::string& fallback) const {
+  return has(key) ? get_string(key) : fallback;
+}
+
+Vec3 ParamSet::get_vec3(const std::string& key) const {
+  const json& v = value(key);
+  if (!v.is_array() || v.size() != 3) fail(key, "expected an array of 3 numbers");
+  return {number(key, v[0]), number(key, v[1]), number(key, v[2])};
+}
+Vec3 ParamSet::get_vec3(const std::string& key, Vec3 fallback) const {
+  return has(key) ? get_vec3(key) : fallback;
+}
+
+Vec3 ParamSet::get_direction(const std::string& key) const {
+  const Vec3 d = get_vec3(key);
+  const float len = glm::length(d);
+  if (!(len > 1e-12f) || !std::isfinite(len)) fail(key, "direction has zero length");
+  return d / len;
+}
+
+Rgb ParamSet::get_rgb(const std::string& key) const {
+  const json& v = value(key);
+  Rgb c;
+  if (v.is_number()) {
+    c = Rgb(number(key, v));
+  } else if (v.is_array() && v.size() == 3) {
+    c = {number(key, v[0]), number(key, v[1]), number(key, v[2])};
+  } else {
+    fail(key, "expected a number or an array [r, g, b]");
+  }
+  if (c.x < 0.0f || c.y < 0.0f || c.z < 0.0f) fail(key, "colour components must not be negative");
+  return c;
+}
+Rgb ParamSet::get_rgb(const std::string& key, Rgb fallback) const { return has(key) ? get_rgb(key) : fallback; }
+
+Rgb ParamSet::get_albedo(const std::string& key, Rgb fallback) const {
+  const Rgb c = get_rgb(key, fallback);
+  if (c.x > 1.0f || c.y > 1.0f || c.z > 1.0f) fail(key, "reflectance components must lie in [0, 1]");
+  return c;
+}
+
+std::filesystem::path ParamSet::get_file(const std::string& key) const {
+  const std::string name = get_string(key);
+  if (name.empty()) fail(key, "empty file name");
+  std::filesystem::path p(name);
+  if (p.is_relative()) p = m_dir / p;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(p, ec)) fail(key, "file not found: " + p.string());
+  return p;
+}
+
+std::vector<int> ParamSet::get_int_list(const std::string& key) const {
+  const json& v = value(key);
+  if (!v.is_array()) fail(key, "expected an array of integers");
+  std::vector<int> out;
+  for (const json& e : v) {
+    if (!e.is_number_integer()) fail(key, "expected an array of integers");
+    out.push_back(static_cast<int>(e.get<int64_t>()));
+  }
+  return out;
+}
+
+void ParamSet::check_unused() const {
+  for (const auto& [key, v] : m_object.items()) {
+    if (!m_used.count(key)) fail(key, "unknown field");
+  }
+}
+
+// ---------------------------------------------------------------------------
+
+// "line L, column C" of a byte offset, for syntax errors.
+static std::string line_column(const std::string& text, size_t byte) {
+  size_t line = 1, col = 1;
+  for (size_t i = 0; i < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(col);
+}
+
+static std::vector<EntityDesc> entity_list(const json& root, const std::string& section, const std::string& file,
+                                           const std::filesystem::path& dir) {
+  std::vector<EntityDesc> out;
+  if (!root.contains(section)) return out;
+  const json& list = root.at(section);
+  if (!list.is_array()) throw InputError(file + ": " + section + ": expected an array");
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string path = section + "[" + std::to_string(i) + "]";
+    const json& e = list[i];
+    if (!e.is_object()) throw InputError(file + ": " + path + ": expected an object");
+    if (!e.contains("type") || !e.at("type").is_string()) {
+      throw InputError(file + ": " + path + ".type: missing or not a string");
+    }
+    json params = e;
+    params.erase("type");
+    out.push_back({e.at("type").get<std::string>(), "", ParamSet(params, file, path, dir)});
+  }
+  return out;
+}
+
+SceneDescription parse_scene_text(const std::string& text, const std::string& file,
+                                  const std::filesystem::path& dir) {
+  json root;
+  try {
+    root = json::parse(text, nullptr, true, /*ignore_comments=*/true);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    // Keep nlohmann's explanation after its "[json.exception...] " prefix.
+    const auto colon = what.find("error: ");
+    const std::string reason = colon != std::string::npos ? what.substr(colon + 7) : what;
+    throw InputError(file + ": " + line_column(text, e.byte > 0 ? e.byte - 1 : 0) + ": malformed JSON: " + reason);
+  }
+  if (!root.is_object()) throw InputError(file + ": the scene must be a JSON object");
+
+  static const std::set<std::string> kSections = {"camera", "materials", "shapes", "lights", "render", "ambient"};
+  for (const auto& [key, v] : root.items()) {
+    if (!kSections.count(key)) throw InputError(file + ": " + key + ": unknown field");
+  }
+
+  SceneDescription desc;
+  desc.file = file;
+  if (!root.contains("camera")) throw InputError(file + ": camera: missing required field");
+  if (!root.at("camera").is_object()) throw InputError(file + ": camera: expected an object");
+  desc.camera = ParamSet(root.at("camera"), file, "camera", dir);
+
+  if (root.contains("materials")) {
+    const json& mats = root.at("materials");
+    if (!mats.is_object()) throw InputError(file + ": materials: expected an object of named materials");
+    for (const auto& [name, m] : mats.items()) {
+      const std::string path = "materials." + name;
+      if (!m.is_object()) throw InputError(file + ": " + path + ": expected an object");
+      if (!m.contains("type") || !m.at("type").is_string()) {
+        throw InputError(file + ": " + path + ".type: missing or not a string");
+      }
+      json params = m;
+      params.erase("type");
+      desc.materials.push_back({m.at("type").get<std::string>(), name, ParamSet(params, file, path, dir)});
+    }
+  }
+  desc.shapes = entity_list(root, "shapes", file, dir);
+  desc.lights = entity_list(root, "lights", file, dir);
+  if (root.contains("render")) {
+    if (!root.at("render").is_object()) throw InputError(file + ": render: expected an object");
+    desc.render = ParamSet(root.at("render"), file, "render", dir);
+  } else {
+    desc.render = ParamSet(json::object(), file, "render", dir);
+  }
+  if (root.contains("ambient")) desc.ambient = root.at("ambient");
+  return desc;
+}
+
+SceneDescription parse_scene_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the scene file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  return parse_scene_text(ss.str(), path, dir);
+}
+
+}  // namespace radiant

@@ -1,0 +1,33 @@
+#include <radiant/error.h>
+#include <radiant/sampler.h>
+
+#include "samplers/independent.h"
+
+namespace radiant {
+
+std::unique_ptr<Sampler> make_sampler(SamplerType type, int spp, uint64_t seed) {
+  switch (type) {
+    case SamplerType::Independent: return std::make_unique<IndependentSampler>(spp, seed);
+    case SamplerType::Stratified:  // TODO(samplers): stratified and sobol
+    case SamplerType::Sobol: return std::make_unique<IndependentSampler>(spp, seed);
+  }
+  return nullptr;
+}
+
+SamplerType parse_sampler_type(const std::string& name) {
+  if (name == "independent") return SamplerType::Independent;
+  if (name == "stratified") return SamplerType::Stratified;
+  if (name == "sobol") return SamplerType::Sobol;
+  throw InputError("unknown sampler '" + name + "' (expected independent, stratified or sobol)");
+}
+
+std::string to_string(SamplerType type) {
+  switch (type) {
+    case SamplerType::Independent: return "independent";
+    case SamplerType::Stratified: return "stratified";
+    case SamplerType::Sobol: return "sobol";
+  }
+  return "?";
+}
+
+}  // namespace radiant

@@ -1,0 +1,17 @@
+// Sub-commands beyond `render` (compare, converge, lobe, report), each in its
+// own file under src/tools/, looked up by name.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace radiant {
+
+// Runs a sub-command with the arguments after its name; returns the exit
+// status. Throws InputError for bad usage.
+using CommandFn = int (*)(const std::vector<std::string>& args);
+
+// The sub-command called `name`, or nullptr.
+CommandFn find_command(const std::string& name);
+
+}  // namespace radiant
