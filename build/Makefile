@@ -731,6 +731,78 @@ tests/core/sampling_test.cpp.s:
 	$(MAKE) $(MAKESILENT) -f CMakeFiles/radiant_tests.dir/build.make CMakeFiles/radiant_tests.dir/tests/core/sampling_test.cpp.s
 .PHONY : tests/core/sampling_test.cpp.s
 
+tests/support/scene_support.o: tests/support/scene_support.cpp.o
+.PHONY : tests/support/scene_support.o
+
+# target to build an object file
+tests/support/scene_support.cpp.o:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/radiant_tests.dir/build.make CMakeFiles/radiant_tests.dir/tests/support/scene_support.cpp.o
+.PHONY : tests/support/scene_support.cpp.o
+
+tests/support/scene_support.i: tests/support/scene_support.cpp.i
+.PHONY : tests/support/scene_support.i
+
+# target to preprocess a source file
+tests/support/scene_support.cpp.i:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/radiant_tests.dir/build.make CMakeFiles/radiant_tests.dir/tests/support/scene_support.cpp.i
+.PHONY : tests/support/scene_support.cpp.i
+
+tests/support/scene_support.s: tests/support/scene_support.cpp.s
+.PHONY : tests/support/scene_support.s
+
+# target to generate assembly for a file
+tests/support/scene_support.cpp.s:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/radiant_tests.dir/build.make CMakeFiles/radiant_tests.dir/tests/support/scene_support.cpp.s
+.PHONY : tests/support/scene_support.cpp.s
+
+tests/support/stats.o: tests/support/stats.cpp.o
+.PHONY : tests/support/stats.o
+
+# target to build an object file
+tests/support/stats.cpp.o:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/radiant_tests.dir/build.make CMakeFiles/radiant_tests.dir/tests/support/stats.cpp.o
+.PHONY : tests/support/stats.cpp.o
+
+tests/support/stats.i: tests/support/stats.cpp.i
+.PHONY : tests/support/stats.i
+
+# target to preprocess a source file
+tests/support/stats.cpp.i:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/radiant_tests.dir/build.make CMakeFiles/radiant_tests.dir/tests/support/stats.cpp.i
+.PHONY : tests/support/stats.cpp.i
+
+tests/support/stats.s: tests/support/stats.cpp.s
+.PHONY : tests/support/stats.s
+
+# target to generate assembly for a file
+tests/support/stats.cpp.s:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/radiant_tests.dir/build.make CMakeFiles/radiant_tests.dir/tests/support/stats.cpp.s
+.PHONY : tests/support/stats.cpp.s
+
+tests/support/stats_test.o: tests/support/stats_test.cpp.o
+.PHONY : tests/support/stats_test.o
+
+# target to build an object file
+tests/support/stats_test.cpp.o:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/radiant_tests.dir/build.make CMakeFiles/radiant_tests.dir/tests/support/stats_test.cpp.o
+.PHONY : tests/support/stats_test.cpp.o
+
+tests/support/stats_test.i: tests/support/stats_test.cpp.i
+.PHONY : tests/support/stats_test.i
+
+# target to preprocess a source file
+tests/support/stats_test.cpp.i:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/radiant_tests.dir/build.make CMakeFiles/radiant_tests.dir/tests/support/stats_test.cpp.i
+.PHONY : tests/support/stats_test.cpp.i
+
+tests/support/stats_test.s: tests/support/stats_test.cpp.s
+.PHONY : tests/support/stats_test.s
+
+# target to generate assembly for a file
+tests/support/stats_test.cpp.s:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/radiant_tests.dir/build.make CMakeFiles/radiant_tests.dir/tests/support/stats_test.cpp.s
+.PHONY : tests/support/stats_test.cpp.s
+
 # Help Target
 help:
 	@echo "The following are some of the valid targets for this Makefile:"
@@ -813,6 +885,15 @@ help:
 	@echo "... tests/core/sampling_test.o"
 	@echo "... tests/core/sampling_test.i"
 	@echo "... tests/core/sampling_test.s"
+	@echo "... tests/support/scene_support.o"
+	@echo "... tests/support/scene_support.i"
+	@echo "... tests/support/scene_support.s"
+	@echo "... tests/support/stats.o"
+	@echo "... tests/support/stats.i"
+	@echo "... tests/support/stats.s"
+	@echo "... tests/support/stats_test.o"
+	@echo "... tests/support/stats_test.i"
+	@echo "... tests/support/stats_test.s"
 .PHONY : help
 
 
