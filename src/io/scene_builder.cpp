@@ -5,13 +5,21 @@
 #include <radiant/error.h>
 #include <radiant/scene_file.h>
 
+#include "bsdfs/blinn_phong.h"
+#include "bsdfs/energy.h"
 #include "bsdfs/lambert.h"
+#include "bsdfs/phong.h"
 #include "io/obj_mesh.h"
 #include "lights/directional.h"
+#include "lights/environment.h"
+#include "lights/mesh.h"
 #include "lights/point.h"
+#include "lights/quad.h"
+#include "lights/sphere.h"
 #include "lights/spot.h"
 
 #include <functional>
+#include <iostream>
 #include <map>
 
 namespace radiant {
@@ -57,7 +65,9 @@ using LightFactory = std::function<std::unique_ptr<Light>(const ParamSet&, Scene
 
 const std::map<std::string, BsdfFactory>& bsdf_factories() {
   static const std::map<std::string, BsdfFactory> table = {
+      {"blinn_phong", &BlinnPhong::create},
       {"lambert", &Lambert::create},
+      {"phong", &Phong::create},
   };
   return table;
 }
@@ -67,6 +77,10 @@ const std::map<std::string, LightFactory>& light_factories() {
       {"point", [](const ParamSet& p, SceneBuilder&) { return PointLight::create(p); }},
       {"spot", [](const ParamSet& p, SceneBuilder&) { return SpotLight::create(p); }},
       {"directional", [](const ParamSet& p, SceneBuilder&) { return DirectionalLight::create(p); }},
+      {"sphere", &SphereLight::create},
+      {"quad", &QuadLight::create},
+      {"mesh", &MeshLight::create},
+      {"environment", [](const ParamSet& p, SceneBuilder&) { return EnvironmentLight::create(p); }},
   };
   return table;
 }
@@ -201,7 +215,8 @@ void build_shape(const EntityDesc& e, Scene& scene, SceneBuilder& builder, std::
       }
       for (int m : obj.face_material) face_bsdf.push_back(m >= 0 ? mtl_to_bsdf[m] : fallback);
     }
-    builder.add_mesh(std::make_unique<TriangleMesh>(std::move(obj.mesh)), std::move(face_bsdf), -1);
+    // Faces whose MTL material has a non-zero Ke become a mesh light.
+    add_obj_surfaces(std::move(obj), std::move(face_bsdf), scene, builder);
   } else {
     p.fail("", "unknown shape type \"" + e.type + "\" (expected mesh, sphere or quad)");
   }
@@ -225,7 +240,16 @@ Ambient build_ambient(const SceneDescription& desc) {
 
 std::unique_ptr<Bsdf> bsdf_from_mtl(const ObjMaterial& m, const std::string& where) {
   const Rgb kd = glm::clamp(m.kd, Rgb(0.0f), Rgb(1.0f));
-  return std::make_unique<Lambert>(kd);
+  Rgb ks = glm::clamp(m.ks, Rgb(0.0f), Rgb(1.0f));
+  if (is_black(ks)) return std::make_unique<Lambert>(kd);
+  // Normalized Phong; an MTL that reflects more than it receives has its Ks
+  // scaled down with a warning (docs/materials.md).
+  const float ns = std::isfinite(m.ns) ? std::max(m.ns, 0.0f) : 1.0f;
+  std::string message;
+  if (clamp_energy(kd, ks, Phong::max_lobe_albedo(ns, PhongVariant::Normalized), message)) {
+    std::cerr << "warning: " << where << ": material \"" << m.name << "\": " << message << "\n";
+  }
+  return std::make_unique<Phong>(kd, ks, ns, PhongVariant::Normalized);
 }
 
 }  // namespace
