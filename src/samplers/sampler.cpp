@@ -2,14 +2,16 @@
 #include <radiant/sampler.h>
 
 #include "samplers/independent.h"
+#include "samplers/sobol.h"
+#include "samplers/stratified.h"
 
 namespace radiant {
 
 std::unique_ptr<Sampler> make_sampler(SamplerType type, int spp, uint64_t seed) {
   switch (type) {
     case SamplerType::Independent: return std::make_unique<IndependentSampler>(spp, seed);
-    case SamplerType::Stratified:  // TODO(samplers): stratified and sobol
-    case SamplerType::Sobol: return std::make_unique<IndependentSampler>(spp, seed);
+    case SamplerType::Stratified: return std::make_unique<StratifiedSampler>(spp, seed);
+    case SamplerType::Sobol: return std::make_unique<SobolSampler>(spp, seed);
   }
   return nullptr;
 }

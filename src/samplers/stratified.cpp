@@ -1,0 +1,100 @@
+#include "samplers/stratified.h"
+
+#include <radiant/hash.h>
+
+#include <cmath>
+
+namespace radiant {
+
+uint32_t permute_index(uint32_t i, uint32_t n, uint64_t key) {
+  if (n <= 1) return 0;
+  // The smallest all-ones mask covering n - 1.
+  uint32_t mask = n - 1;
+  mask |= mask >> 1;
+  mask |= mask >> 2;
+  mask |= mask >> 4;
+  mask |= mask >> 8;
+  mask |= mask >> 16;
+  const uint32_t k0 = static_cast<uint32_t>(key) & mask, k1 = static_cast<uint32_t>(key >> 32) & mask;
+  const uint32_t k2 = static_cast<uint32_t>(key >> 17) & mask;
+  // Rounds of invertible steps on words of the mask's width (xor with a key,
+  // multiplication by an odd number and addition modulo 2^bits, xor with a
+  // right shift of itself). Cycle walking: the orbit of i under this
+  // bijection of [0, mask] re-enters [0, n) after fewer than two steps on
+  // average (n > mask / 2), and restricted to [0, n) it is a bijection.
+  do {
+    i ^= k0;
+    i = (i * 0xe170893du) & mask;
+    i ^= i >> 4;
+    i ^= k1;
+    i ^= i >> 1;
+    i = (i * 0x0929eb3fu) & mask;
+    i = (i + k2) & mask;
+    i ^= i >> 3;
+    i = (i * 0x6935fa69u) & mask;
+    i ^= i >> 11;
+    i = (i * 0x74dcb303u) & mask;
+    i ^= i >> 2;
+    i ^= k2 >> 1;
+    i = (i * 0x9e485565u) & mask;
+    i ^= i >> 5;
+  } while (i >= n);
+  return i;
+}
+
+void stratified_grid(int n, int* nx, int* ny) {
+  int best = 1;
+  for (int d = 1; d * d <= n; ++d)
+    if (n % d == 0) best = d;
+  *nx = best;
+  *ny = n / best;
+}
+
+StratifiedSampler::StratifiedSampler(int spp, uint64_t seed) : m_spp(std::max(spp, 1)), m_seed(seed) {
+  stratified_grid(m_spp, &m_nx, &m_ny);
+}
+
+void StratifiedSampler::start_pixel_sample(Pixel pixel, uint32_t index, uint32_t dimension) {
+  m_pixel = pixel;
+  m_index = index;
+  m_dimension = dimension;
+}
+
+uint64_t StratifiedSampler::permutation_key() const {
+  return hash_values(static_cast<uint32_t>(m_pixel.x), static_cast<uint32_t>(m_pixel.y), m_dimension, m_seed,
+                     0x5a17u);
+}
+
+float StratifiedSampler::jitter(uint32_t salt) const {
+  const uint64_t h = hash_values(static_cast<uint32_t>(m_pixel.x), static_cast<uint32_t>(m_pixel.y), m_index,
+                                 m_dimension + salt, m_seed);
+  return bits_to_unit_float(static_cast<uint32_t>(h >> 16));
+}
+
+float StratifiedSampler::get_1d() {
+  float v;
+  if (m_index >= static_cast<uint32_t>(m_spp)) {
+    v = jitter(0);
+  } else {
+    const uint32_t s = permute_index(m_index, m_spp, permutation_key());
+    v = std::min((float(s) + jitter(0)) / float(m_spp), kOneMinusEpsilon);
+  }
+  m_dimension += 1;
+  return v;
+}
+
+Vec2 StratifiedSampler::get_2d() {
+  Vec2 v;
+  if (m_index >= static_cast<uint32_t>(m_spp)) {
+    v = {jitter(0), jitter(1)};
+  } else {
+    const uint32_t s = permute_index(m_index, m_spp, permutation_key());
+    const uint32_t sx = s % m_nx, sy = s / m_nx;
+    v = {std::min((float(sx) + jitter(0)) / float(m_nx), kOneMinusEpsilon),
+         std::min((float(sy) + jitter(1)) / float(m_ny), kOneMinusEpsilon)};
+  }
+  m_dimension += 2;
+  return v;
+}
+
+}  // namespace radiant

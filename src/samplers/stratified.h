@@ -1,0 +1,50 @@
+// Jittered (stratified) sampling. Every 1D request splits [0, 1) into spp
+// strata and every 2D request splits the unit square into an nx x ny grid
+// with nx * ny = spp exactly (nx the largest divisor of spp not above
+// sqrt(spp), so 16 -> 4x4, 12 -> 3x4, a prime p -> 1 x p strips). Sample
+// `index` of a pixel falls in stratum permute(index), a pseudo-random
+// permutation of [0, spp) keyed by (pixel, dimension, seed) in the style of
+// Kensler 2013 ("Correlated Multi-Jittered Sampling", hash-based permutations
+// by cycle walking), and is jittered uniformly inside it. Over the spp samples
+// of a pixel each stratum receives exactly one point; the strata order of
+// different dimensions is decorrelated by the per-dimension key. An index >=
+// spp (not used by the renderer) falls back to independent values.
+#pragma once
+
+#include <radiant/sampler.h>
+
+namespace radiant {
+
+// A bijection of [0, n) chosen by `key`: i -> permute_index(i, n, key).
+// Built from invertible operations on ceil(log2 n)-bit words and cycle
+// walking (values >= n are mapped again until they land in [0, n)).
+uint32_t permute_index(uint32_t i, uint32_t n, uint64_t key);
+
+// The grid a 2D request uses for n samples: nx * ny == n, nx <= ny.
+void stratified_grid(int n, int* nx, int* ny);
+
+class StratifiedSampler final : public Sampler {
+ public:
+  StratifiedSampler(int spp, uint64_t seed);
+
+  void start_pixel_sample(Pixel pixel, uint32_t index, uint32_t dimension) override;
+  float get_1d() override;
+  Vec2 get_2d() override;
+  int samples_per_pixel() const override { return m_spp; }
+  std::unique_ptr<Sampler> clone() const override { return std::make_unique<StratifiedSampler>(*this); }
+
+ private:
+  // Keys of the current request: the strata permutation (per pixel and
+  // dimension) and the jitter (per pixel, sample and dimension).
+  uint64_t permutation_key() const;
+  float jitter(uint32_t salt) const;
+
+  int m_spp;
+  int m_nx = 1, m_ny = 1;
+  uint64_t m_seed;
+  Pixel m_pixel{0, 0};
+  uint32_t m_index = 0;
+  uint32_t m_dimension = 0;
+};
+
+}  // namespace radiant
