@@ -1,0 +1,239 @@
+// AnalyticIntegrator: dispatches each light and material to its closed form
+// (analytic_polygon.cpp). Lights and BSDFs are recognised by their concrete
+// types; the extended lights' headers are optional at build time so that the
+// integrator builds whichever of them exist.
+#include "integrators/analytic.h"
+
+#include <radiant/error.h>
+
+#include "bsdfs/lambert.h"
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#if __has_include("lights/sphere.h")
+#include "lights/sphere.h"
+#define RADIANT_HAS_SPHERE_LIGHT 1
+#endif
+#if __has_include("lights/quad.h")
+#include "lights/quad.h"
+#define RADIANT_HAS_QUAD_LIGHT 1
+#endif
+#if __has_include("lights/mesh.h")
+#include "lights/mesh.h"
+#define RADIANT_HAS_MESH_LIGHT 1
+#endif
+#if __has_include("lights/environment.h")
+#include "lights/environment.h"
+#define RADIANT_HAS_ENVIRONMENT_LIGHT 1
+#endif
+#if __has_include("bsdfs/phong.h")
+#include "bsdfs/phong.h"
+#define RADIANT_HAS_PHONG 1
+#endif
+
+namespace radiant {
+
+namespace {
+
+using analytic::Vec3d;
+
+// A mesh accessor may hand out a reference or a pointer.
+template <typename T>
+const T& deref(const T& t) { return t; }
+template <typename T>
+const T& deref(const T* t) { return *t; }
+template <typename T>
+const T& deref(const std::unique_ptr<T>& t) { return *t; }
+template <typename T>
+const T& deref(const std::shared_ptr<T>& t) { return *t; }
+
+enum class LightKind { Delta, Sphere, Polygon, ConstantEnvironment, Unsupported };
+enum class MaterialKind { Lambert, Phong, Unsupported };
+
+LightKind light_kind(const Light& light) {
+  if (light.is_delta()) return LightKind::Delta;
+#ifdef RADIANT_HAS_SPHERE_LIGHT
+  if (dynamic_cast<const SphereLight*>(&light)) return LightKind::Sphere;
+#endif
+#ifdef RADIANT_HAS_QUAD_LIGHT
+  if (dynamic_cast<const QuadLight*>(&light)) return LightKind::Polygon;
+#endif
+#ifdef RADIANT_HAS_MESH_LIGHT
+  if (dynamic_cast<const MeshLight*>(&light)) return LightKind::Polygon;
+#endif
+#ifdef RADIANT_HAS_ENVIRONMENT_LIGHT
+  if (const auto* env = dynamic_cast<const EnvironmentLight*>(&light)) {
+    return env->is_constant() ? LightKind::ConstantEnvironment : LightKind::Unsupported;
+  }
+#endif
+  return LightKind::Unsupported;
+}
+
+MaterialKind material_kind(const Bsdf& bsdf) {
+  if (dynamic_cast<const Lambert*>(&bsdf)) return MaterialKind::Lambert;
+#ifdef RADIANT_HAS_PHONG
+  if (const auto* p = dynamic_cast<const Phong*>(&bsdf)) {
+    const float e = p->exponent();
+    return (e >= 0.0f && e == std::floor(e)) ? MaterialKind::Phong : MaterialKind::Unsupported;
+  }
+#endif
+  return MaterialKind::Unsupported;
+}
+
+Vec3d to_d(Vec3 v) { return Vec3d(v); }
+
+// The reflected radiance from one uniform polygon of radiance L (vertices
+// relative to the receiver) for the material at the receiver: n the shading
+// normal, ng the geometric one, wo the view direction (world, unit).
+Rgb polygon_reflection(std::vector<Vec3d> poly, Rgb L, const Bsdf& bsdf, Vec3d n, Vec3d ng, Vec3d wo) {
+  poly = analytic::clip_polygon(poly, n);
+  if (glm::dot(n, ng) < 1.0 - 1e-9) poly = analytic::clip_polygon(poly, ng);
+  if (poly.size() < 3) return Rgb(0.0f);
+  const double irradiance = analytic::polygon_irradiance(poly, n);  // per unit radiance
+  if (material_kind(bsdf) == MaterialKind::Lambert) {
+    return float(irradiance * std::numbers::inv_pi) * bsdf.diffuse_albedo() * L;
+  }
+#ifdef RADIANT_HAS_PHONG
+  const auto& phong = dynamic_cast<const Phong&>(bsdf);
+  const int p = int(phong.exponent());
+  Rgb out = float(irradiance * std::numbers::inv_pi) * phong.diffuse() * L;
+  // The lobe is about the mirror direction of the view; clip to its half-space.
+  const Vec3d r = 2.0 * glm::dot(n, wo) * n - wo;
+  const std::vector<Vec3d> lobe = analytic::clip_polygon(poly, r);
+  if (lobe.size() < 3) return out;
+  double spec = 0.0;
+  switch (phong.variant()) {
+    case PhongVariant::Classic: spec = analytic::axial_moment(lobe, r, p); break;
+    case PhongVariant::Modified: spec = analytic::double_axis_moment(lobe, r, n, p); break;
+    case PhongVariant::Normalized:
+      spec = (p + 2.0) / (2.0 * std::numbers::pi) * analytic::double_axis_moment(lobe, r, n, p);
+      break;
+  }
+  out += float(spec) * phong.specular() * L;
+  return out;
+#else
+  return Rgb(0.0f);
+#endif
+}
+
+// The reflected radiance under a constant environment of radiance L.
+Rgb environment_reflection(Rgb L, const Bsdf& bsdf, double cos_view) {
+  if (material_kind(bsdf) == MaterialKind::Lambert) return bsdf.diffuse_albedo() * L;
+#ifdef RADIANT_HAS_PHONG
+  const auto& phong = dynamic_cast<const Phong&>(bsdf);
+  const int p = int(phong.exponent());
+  double spec = 0.0;
+  const double a = analytic::normalized_phong_albedo(cos_view, p);
+  switch (phong.variant()) {
+    case PhongVariant::Classic: spec = analytic::lune_moment(cos_view, p); break;
+    case PhongVariant::Modified: spec = 2.0 * std::numbers::pi / (p + 2.0) * a; break;
+    case PhongVariant::Normalized: spec = a; break;
+  }
+  return (phong.diffuse() + float(spec) * phong.specular()) * L;
+#else
+  return Rgb(0.0f);
+#endif
+}
+
+}  // namespace
+
+AnalyticIntegrator::AnalyticIntegrator(const Scene& scene, const RenderOptions& options) : m_scene(scene) {
+  // The materials the surfaces actually use.
+  std::set<int> used;
+  for (const Surface& s : scene.surfaces)
+    for (int b : s.face_bsdf)
+      if (b >= 0) used.insert(b);
+  const auto material_name = [&](int b) {
+    return (size_t(b) < scene.bsdf_names.size() ? "material \"" + scene.bsdf_names[b] + "\" (" : "material (") +
+           scene.bsdfs[b]->name() + ")";
+  };
+  for (size_t k = 0; k < scene.lights.size(); ++k) {
+    const Light& light = *scene.lights[k];
+    const LightKind kind = light_kind(light);
+    const std::string light_name = "lights[" + std::to_string(k) + "] (" + light.name() + ")";
+    if (kind == LightKind::Delta) continue;
+    if (kind == LightKind::Unsupported) {
+      throw InputError(scene.source + ": --estimator analytic: " + light_name + " has no closed form" +
+                       (light.is_environment() ? " (only constant environments do)" : ""));
+    }
+    for (int b : used) {
+      const MaterialKind m = material_kind(*scene.bsdfs[b]);
+      const bool ok = m == MaterialKind::Lambert || (m == MaterialKind::Phong && kind != LightKind::Sphere);
+      if (!ok) {
+        throw InputError(scene.source + ": --estimator analytic: " + material_name(b) + " under " + light_name +
+                         " has no closed form (supported: Lambert under sphere, quad, mesh and constant environment "
+                         "lights; Phong with an integer exponent under quad, mesh and constant environment lights)");
+      }
+    }
+  }
+}
+
+Rgb AnalyticIntegrator::li(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler&) const {
+  if (!hit || !hit->bsdf) return emitted_radiance(m_scene, ray, hit);
+  return reflected(*hit, -ray.d);
+}
+
+Rgb AnalyticIntegrator::reflected(const SurfaceHit& hit, Vec3 wo_world) const {
+  const Frame frame = Frame::from_normal_tangent(hit.ns, hit.dpdu);
+  const ShadingPoint sp = hit.shading_point();
+  Rgb sum = delta_lights_radiance(m_scene, sp, frame, wo_world, *hit.bsdf, /*shadows=*/false);
+  const double cos_view = glm::dot(hit.ns, wo_world);
+  if (!(cos_view > 0.0)) return sum;
+  const Vec3d x = to_d(hit.p), n = glm::normalize(to_d(hit.ns)), ng = glm::normalize(to_d(hit.ng)),
+              wo = glm::normalize(to_d(wo_world));
+  const Bsdf& bsdf = *hit.bsdf;
+
+  for (const auto& light_ptr : m_scene.lights) {
+    const Light& light = *light_ptr;
+    switch (light_kind(light)) {
+      case LightKind::Delta:
+      case LightKind::Unsupported: break;
+      case LightKind::Sphere: {
+#ifdef RADIANT_HAS_SPHERE_LIGHT
+        const auto& s = dynamic_cast<const SphereLight&>(light);
+        const Vec3d to_c = to_d(s.center()) - x;
+        const double d = glm::length(to_c), R = double(s.radius());
+        if (!(d > R)) break;
+        const double e = analytic::sphere_irradiance(R / d, glm::dot(n, to_c) / d);
+        sum += float(e * std::numbers::inv_pi) * bsdf.diffuse_albedo() * Rgb(s.radiance());
+#endif
+        break;
+      }
+      case LightKind::Polygon: {
+#ifdef RADIANT_HAS_QUAD_LIGHT
+        if (const auto* q = dynamic_cast<const QuadLight*>(&light)) {
+          const Vec3d c = to_d(q->corner()) - x, eu = to_d(q->edge_u()), ev = to_d(q->edge_v());
+          // One-sided: only the side its normal faces is lit.
+          if (!(glm::dot(-c, to_d(q->normal())) > 0.0)) break;
+          sum += polygon_reflection({c, c + eu, c + eu + ev, c + ev}, Rgb(q->radiance()), bsdf, n, ng, wo);
+          break;
+        }
+#endif
+#ifdef RADIANT_HAS_MESH_LIGHT
+        if (const auto* ml = dynamic_cast<const MeshLight*>(&light)) {
+          const TriangleMesh& mesh = deref(ml->mesh());
+          for (size_t i = 0; i < mesh.triangle_count(); ++i) {
+            const Vec3d a = to_d(mesh.vertex(i, 0)) - x, b = to_d(mesh.vertex(i, 1)) - x,
+                        c = to_d(mesh.vertex(i, 2)) - x;
+            if (!(glm::dot(-a, glm::cross(b - a, c - a)) > 0.0)) continue;
+            sum += polygon_reflection({a, b, c}, Rgb(ml->triangle_radiance(int(i))), bsdf, n, ng, wo);
+          }
+        }
+#endif
+        break;
+      }
+      case LightKind::ConstantEnvironment: {
+#ifdef RADIANT_HAS_ENVIRONMENT_LIGHT
+        const auto& env = dynamic_cast<const EnvironmentLight&>(light);
+        sum += environment_reflection(Rgb(env.constant_radiance()), bsdf, cos_view);
+#endif
+        break;
+      }
+    }
+  }
+  return sum;
+}
+
+}  // namespace radiant

@@ -1,0 +1,84 @@
+// The analytic estimator (`--estimator analytic`): the reflected radiance in
+// closed form wherever one exists, so that a reference image needs no
+// samples at all. UNSHADOWED BY DEFINITION: no visibility is evaluated (the
+// EXR header says so: "analytic": "unshadowed closed form"); compare it with
+// Monte Carlo renders made with --no-shadows, or on scenes without occluders.
+//
+// What it covers (anything else is an InputError naming the light or the
+// material):
+//   point, spot, directional   any material (delta_lights_radiance, no shadow rays)
+//   sphere light               Lambert (Snyder 1996: horizon-clipped)
+//   quad, triangle/mesh light  Lambert (Lambert 1760 / Arvo 1994, the polygon
+//                              clipped to the tangent plane);
+//                              Phong, integer exponent (Arvo 1995 axial and
+//                              double-axis moments, the polygon clipped to
+//                              both the tangent plane and the lobe's half-space)
+//   constant environment       Lambert (rho L); Phong, integer exponent
+//                              (directional albedo over the lune n.u > 0, r.u > 0)
+// The receiver's hemisphere is that of the shading normal.
+//
+// The closed forms themselves are plain functions of geometry (below), in
+// double precision, radiance-free: multiply by L.
+#pragma once
+
+#include <radiant/integrator.h>
+
+#include <glm/vec3.hpp>
+
+#include <vector>
+
+namespace radiant {
+
+namespace analytic {
+
+using Vec3d = glm::dvec3;
+
+// Irradiance per unit radiance, E / L (sr, cosine-weighted), at a receiver
+// with unit normal n from a uniform sphere of radius R whose centre is at
+// distance d (R < d) and at angle theta from n: sin(s) = R / d. Snyder 1996's
+// formula where the sphere straddles the horizon.
+double sphere_irradiance(double sin_s, double cos_theta);
+
+// Keeps the part of the polygon (vertices relative to the receiver, in
+// order) with dot(plane_normal, p) >= 0 (Sutherland-Hodgman against a plane
+// through the receiver).
+std::vector<Vec3d> clip_polygon(const std::vector<Vec3d>& polygon, Vec3d plane_normal);
+
+// Axial moment tau^m(w) = integral over the polygon's solid angle of
+// (w . u)^m du (sr), for a polygon (relative vertices) that lies where
+// w . u >= 0 (clip first). tau^0 is the solid angle; tau^1(n) = E / L
+// (Lambert's formula). Arvo 1995, with the edge integrals' recurrence.
+double axial_moment(const std::vector<Vec3d>& polygon, Vec3d w, int m);
+
+// Double-axis moment integral of (w . u)^m (v . u) du over the polygon (w, v
+// unit), for the cosine-weighted Phong lobe; the polygon must lie where both
+// w . u >= 0 and v . u >= 0. Arvo 1995.
+double double_axis_moment(const std::vector<Vec3d>& polygon, Vec3d w, Vec3d v, int m);
+
+// E / L of a polygonal emitter (Lambert's formula after clipping to the
+// tangent plane of n): the irradiance a unit-radiance polygon gives.
+double polygon_irradiance(const std::vector<Vec3d>& polygon, Vec3d n);
+
+// The integral of (r . u)^m over the lune {n . u > 0, r . u > 0} where r is
+// the mirror direction at view angle theta (M_m in CLOSED_FORMS.md), and the
+// normalized Phong directional albedo a_p built from it.
+double lune_moment(double cos_theta, int m);
+double normalized_phong_albedo(double cos_theta, int p);
+
+}  // namespace analytic
+
+class AnalyticIntegrator final : public Integrator {
+ public:
+  // Checks every light against every material the surfaces use and throws
+  // InputError naming the first pair without a closed form.
+  AnalyticIntegrator(const Scene& scene, const RenderOptions& options);
+  Rgb li(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler& sampler) const override;
+
+  // The reflected radiance at a hit towards wo_world (no emission).
+  Rgb reflected(const SurfaceHit& hit, Vec3 wo_world) const;
+
+ private:
+  const Scene& m_scene;
+};
+
+}  // namespace radiant

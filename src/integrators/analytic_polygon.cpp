@@ -1,0 +1,209 @@
+// The closed forms behind the analytic estimator: Snyder's horizon-clipped
+// sphere, polygon clipping, and Arvo's (1995) irradiance-tensor moments of
+// polygons (axial and double-axis), plus the Phong lobe's lune moments for
+// constant environments. See /work/shared/CLOSED_FORMS.md for the formulas
+// and the values the tests check.
+#include "integrators/analytic.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace radiant::analytic {
+
+namespace {
+
+constexpr double kPiD = std::numbers::pi;
+
+// One edge of a polygon projected onto the unit sphere: its arc from u to the
+// next vertex, of angle theta, with the unit tangent t at u and the unit
+// normal gamma of the arc's plane (oriented so that boundary sums are
+// positive for the polygon's interior).
+struct Arc {
+  Vec3d u, t, gamma;
+  double theta;
+};
+
+// The arcs of a polygon as seen from the origin, oriented consistently.
+// Degenerate edges (coincident directions) are dropped: they bound nothing.
+std::vector<Arc> polygon_arcs(const std::vector<Vec3d>& polygon) {
+  std::vector<Vec3d> dirs;
+  dirs.reserve(polygon.size());
+  for (const Vec3d& p : polygon) {
+    const double len = glm::length(p);
+    if (len > 0.0) dirs.push_back(p / len);
+  }
+  std::vector<Arc> arcs;
+  if (dirs.size() < 3) return arcs;
+  Vec3d centre(0.0);
+  for (const Vec3d& d : dirs) centre += d;
+  double orientation = 0.0;
+  for (size_t i = 0; i < dirs.size(); ++i) {
+    const Vec3d a = dirs[i], b = dirs[(i + 1) % dirs.size()];
+    const Vec3d c = glm::cross(a, b);
+    const double s = glm::length(c);
+    if (!(s > 1e-15)) continue;
+    Arc arc;
+    arc.u = a;
+    arc.theta = std::atan2(s, glm::dot(a, b));
+    arc.gamma = c / s;
+    const Vec3d tangent = b - glm::dot(a, b) * a;
+    arc.t = tangent / glm::length(tangent);
+    orientation += arc.theta * glm::dot(centre, arc.gamma);
+    arcs.push_back(arc);
+  }
+  // Lambert's formula for the direction of the polygon's centre must come out
+  // positive; flip the arcs' planes otherwise.
+  if (orientation < 0.0)
+    for (Arc& a : arcs) a.gamma = -a.gamma;
+  return arcs;
+}
+
+// Solid angle of a convex spherical polygon: a fan of triangles, each by
+// Van Oosterom and Strackee's (1983) formula.
+double solid_angle(const std::vector<Vec3d>& polygon) {
+  std::vector<Vec3d> d;
+  for (const Vec3d& p : polygon) {
+    const double len = glm::length(p);
+    if (len > 0.0) d.push_back(p / len);
+  }
+  if (d.size() < 3) return 0.0;
+  double total = 0.0;
+  for (size_t i = 1; i + 1 < d.size(); ++i) {
+    const double num = glm::dot(d[0], glm::cross(d[i], d[i + 1]));
+    const double den = 1.0 + glm::dot(d[0], d[i]) + glm::dot(d[i], d[i + 1]) + glm::dot(d[i + 1], d[0]);
+    total += 2.0 * std::atan2(num, den);
+  }
+  return std::abs(total);
+}
+
+// Edge integrals T^k = int_0^theta (a cos(phi) + b sin(phi))^k dphi for
+// k = 0..kmax, by the recurrence in CLOSED_FORMS.md.
+std::vector<double> edge_integrals(const Arc& arc, Vec3d w, int kmax) {
+  const double a = glm::dot(w, arc.u), b = glm::dot(w, arc.t);
+  const double st = std::sin(arc.theta), ct = std::cos(arc.theta);
+  const double f_end = a * ct + b * st, g_end = a * st - b * ct, ab2 = a * a + b * b;
+  std::vector<double> T(size_t(kmax) + 1, 0.0);
+  T[0] = arc.theta;
+  if (kmax >= 1) T[1] = a * st + b * (1.0 - ct);
+  double f_pow = f_end, a_pow = a;  // f_end^(k-1), a^(k-1) for k = 2
+  for (int k = 2; k <= kmax; ++k) {
+    T[k] = (g_end * f_pow + a_pow * b + double(k - 1) * ab2 * T[k - 2]) / double(k);
+    f_pow *= f_end;
+    a_pow *= a;
+  }
+  return T;
+}
+
+// The boundary sums S_k = sum_i (v . gamma_i) T_i^k(w), k = 0..kmax.
+std::vector<double> boundary_sums(const std::vector<Arc>& arcs, Vec3d w, Vec3d v, int kmax) {
+  std::vector<double> S(size_t(kmax) + 1, 0.0);
+  for (const Arc& arc : arcs) {
+    const double c = glm::dot(v, arc.gamma);
+    const std::vector<double> T = edge_integrals(arc, w, kmax);
+    for (int k = 0; k <= kmax; ++k) S[k] += c * T[k];
+  }
+  return S;
+}
+
+// tau^j(w) for j = 0..m, given the boundary sums with v = w.
+std::vector<double> axial_moments(const std::vector<Vec3d>& polygon, const std::vector<Arc>& arcs,
+                                  const std::vector<double>& S, int m) {
+  std::vector<double> tau(size_t(m) + 1, 0.0);
+  tau[0] = solid_angle(polygon);
+  if (m >= 1) tau[1] = 0.5 * S[0];
+  for (int j = 2; j <= m; ++j) tau[j] = (double(j - 1) * tau[j - 2] + S[j - 1]) / double(j + 1);
+  return tau;
+}
+
+}  // namespace
+
+double sphere_irradiance(double sin_s, double cos_theta) {
+  sin_s = std::clamp(sin_s, 0.0, 1.0);
+  cos_theta = std::clamp(cos_theta, -1.0, 1.0);
+  const double s = std::asin(sin_s), theta = std::acos(cos_theta);
+  if (theta <= kPiD / 2 - s) return kPiD * sin_s * sin_s * cos_theta;
+  if (theta >= kPiD / 2 + s) return 0.0;
+  // Straddling the horizon (Snyder 1996).
+  const double sin_theta = std::sin(theta);
+  const double x = std::sqrt(std::max(0.0, 1.0 - sin_s * sin_s)) / sin_s;  // cot(s)
+  const double y = std::clamp(-x * cos_theta / sin_theta, -1.0, 1.0);
+  const double t = sin_theta * std::sqrt(std::max(0.0, 1.0 - y * y));
+  return (cos_theta * std::acos(y) - x * t) * sin_s * sin_s + std::atan(t / x);
+}
+
+std::vector<Vec3d> clip_polygon(const std::vector<Vec3d>& polygon, Vec3d plane_normal) {
+  std::vector<Vec3d> out;
+  const size_t n = polygon.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3d a = polygon[i], b = polygon[(i + 1) % n];
+    const double da = glm::dot(plane_normal, a), db = glm::dot(plane_normal, b);
+    if (da >= 0.0) out.push_back(a);
+    if ((da >= 0.0) != (db >= 0.0)) {
+      const double t = da / (da - db);
+      out.push_back(a + t * (b - a));
+    }
+  }
+  return out;
+}
+
+double axial_moment(const std::vector<Vec3d>& polygon, Vec3d w, int m) {
+  if (polygon.size() < 3 || m < 0) return 0.0;
+  const std::vector<Arc> arcs = polygon_arcs(polygon);
+  if (arcs.size() < 3) return 0.0;
+  if (m == 0) return solid_angle(polygon);
+  const std::vector<double> S = boundary_sums(arcs, w, w, m - 1);
+  return std::max(0.0, axial_moments(polygon, arcs, S, m)[m]);
+}
+
+double double_axis_moment(const std::vector<Vec3d>& polygon, Vec3d w, Vec3d v, int m) {
+  if (polygon.size() < 3 || m < 0) return 0.0;
+  const std::vector<Arc> arcs = polygon_arcs(polygon);
+  if (arcs.size() < 3) return 0.0;
+  const std::vector<double> Sv = boundary_sums(arcs, w, v, m);
+  if (m == 0) return std::max(0.0, 0.5 * Sv[0]);
+  const std::vector<double> Sw = boundary_sums(arcs, w, w, m - 1);
+  const double tau = axial_moments(polygon, arcs, Sw, m - 1)[m - 1];
+  return std::max(0.0, (double(m) * glm::dot(w, v) * tau + Sv[m]) / double(m + 2));
+}
+
+double polygon_irradiance(const std::vector<Vec3d>& polygon, Vec3d n) {
+  const std::vector<Vec3d> clipped = clip_polygon(polygon, n);
+  if (clipped.size() < 3) return 0.0;
+  double sum = 0.0;
+  for (const Arc& arc : polygon_arcs(clipped)) sum += arc.theta * glm::dot(n, arc.gamma);
+  return std::max(0.0, 0.5 * sum);
+}
+
+double lune_moment(double cos_theta, int m) {
+  cos_theta = std::clamp(cos_theta, -1.0, 1.0);
+  const double theta = std::acos(cos_theta), sin_theta = std::sin(theta);
+  // W_j = int_0^pi sin^j; M_j by the recurrence, from M_0 and M_1.
+  std::vector<double> W(size_t(std::max(m, 1)) + 1), M(size_t(std::max(m, 1)) + 1);
+  W[0] = kPiD;
+  W[1] = 2.0;
+  for (int j = 2; j <= m; ++j) W[j] = double(j - 1) / double(j) * W[j - 2];
+  M[0] = 2.0 * (kPiD - theta);
+  M[1] = kPiD * (1.0 + cos_theta) / 2.0;
+  double sin_pow = sin_theta;  // sin^(j-1) for j = 2
+  for (int j = 2; j <= m; ++j) {
+    M[j] = (double(j - 1) * M[j - 2] + cos_theta * sin_pow * W[j - 1]) / double(j + 1);
+    sin_pow *= sin_theta;
+  }
+  return M[m];
+}
+
+double normalized_phong_albedo(double cos_theta, int p) {
+  if (p < 1) return 0.0;
+  cos_theta = std::clamp(cos_theta, -1.0, 1.0);
+  const double sin_theta = std::sqrt(std::max(0.0, 1.0 - cos_theta * cos_theta));
+  double W_prev = kPiD, W = 2.0;  // W_0, W_1
+  std::vector<double> Ws(size_t(p) + 1);
+  Ws[0] = kPiD;
+  if (p >= 1) Ws[1] = 2.0;
+  for (int j = 2; j <= p; ++j) Ws[j] = double(j - 1) / double(j) * Ws[j - 2];
+  (void)W_prev;
+  (void)W;
+  return (double(p) * cos_theta * lune_moment(cos_theta, p - 1) + std::pow(sin_theta, p) * Ws[p]) / (2.0 * kPiD);
+}
+
+}  // namespace radiant::analytic

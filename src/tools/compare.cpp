@@ -1,0 +1,97 @@
+// radiant compare A.exr B.exr [--json] [--heatmap OUT.png] [--heatmap-metric abs|rel]
+//                 [--heatmap-max V] [--z-test] [--z Z]
+// Error metrics of A (the image under test) against B (the reference).
+#include "tools/commands.h"
+#include "tools/image_metrics.h"
+#include "tools/tool_args.h"
+
+#include <radiant/image_io.h>
+
+#include <cstdio>
+#include <optional>
+#include <iostream>
+
+namespace radiant {
+
+namespace {
+
+const char* kCompareUsage =
+    "usage: radiant compare A.exr B.exr [--json] [--heatmap OUT.png] [--heatmap-metric abs|rel]\n"
+    "                       [--heatmap-max V] [--z-test] [--z Z]";
+
+void print_row(const char* name, const ErrorMetrics& m) {
+  std::printf("%-8s %12.6g %12.6g %12.6g %12.6g %12.6g\n", name, m.mse, m.rmse, m.rel_mse, m.mae, m.max_error);
+}
+
+}  // namespace
+
+int run_compare(const std::vector<std::string>& argv) {
+  ToolArgs args("compare", argv);
+  std::vector<std::string> files;
+  bool json = false, ztest = false;
+  double z = 3.0;
+  std::string heatmap;
+  HeatmapMetric metric = HeatmapMetric::Absolute;
+  float heatmap_max = 0.0f;
+  while (!args.done()) {
+    const std::string a = args.next();
+    if (a == "--json") {
+      json = true;
+    } else if (a == "--heatmap") {
+      heatmap = args.value(a);
+    } else if (a == "--heatmap-metric") {
+      const std::string m = args.value(a);
+      if (m == "abs") metric = HeatmapMetric::Absolute;
+      else if (m == "rel") metric = HeatmapMetric::Relative;
+      else args.fail(a + ": expected abs or rel, got '" + m + "'");
+    } else if (a == "--heatmap-max") {
+      heatmap_max = float(args.number(a));
+    } else if (a == "--z-test") {
+      ztest = true;
+    } else if (a == "--z") {
+      z = args.number(a);
+      if (!(z > 0.0)) args.fail("--z: must be positive");
+      ztest = true;
+    } else if (a == "--help" || a == "-h") {
+      std::printf("%s\n", kCompareUsage);
+      return 0;
+    } else if (!a.empty() && a[0] == '-') {
+      args.fail("unknown option '" + a + "'\n" + kCompareUsage);
+    } else {
+      files.push_back(a);
+    }
+  }
+  if (files.size() != 2) args.fail(std::string("expected two images A and B\n") + kCompareUsage);
+
+  const Image a = read_image(files[0]), b = read_image(files[1]);
+  const ImageErrors errors = compare_images(a, b, files[0], files[1]);
+  std::optional<ZTestResult> zr;
+  if (ztest) zr = z_test(a, b, z, files[1]);
+  if (!heatmap.empty()) write_image(error_heatmap(a, b, metric, heatmap_max), heatmap);
+
+  if (json) {
+    nlohmann::json out = {{"a", files[0]}, {"b", files[1]}, {"width", a.width}, {"height", a.height},
+                          {"errors", to_json(errors)}};
+    if (zr) out["z_test"] = to_json(*zr);
+    if (!heatmap.empty()) out["heatmap"] = heatmap;
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("%s against %s (%dx%d)\n", files[0].c_str(), files[1].c_str(), a.width, a.height);
+  std::printf("%-8s %12s %12s %12s %12s %12s\n", "channel", "MSE", "RMSE", "relMSE", "MAE", "max");
+  print_row("R", errors.channel[0]);
+  print_row("G", errors.channel[1]);
+  print_row("B", errors.channel[2]);
+  print_row("overall", errors.overall);
+  if (errors.overall.nonfinite) std::printf("non-finite values in %s: %zu\n", files[0].c_str(), errors.overall.nonfinite);
+  if (zr) {
+    std::printf("z-test (z = %g, sigma = %s): %.4g%% of %zu pixel channels beyond z sigma; expected by chance %.4g%%\n",
+                zr->z, sigma_description(*zr).c_str(), 100.0 * zr->fraction, zr->tested,
+                100.0 * zr->expected);
+    if (zr->zero_sigma_differ) std::printf("  %zu pixel channels differ where sigma = 0\n", zr->zero_sigma_differ);
+  }
+  if (!heatmap.empty()) std::printf("wrote %s\n", heatmap.c_str());
+  return 0;
+}
+
+}  // namespace radiant
