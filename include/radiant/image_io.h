@@ -4,6 +4,7 @@
 #include <radiant/film.h>
 
 #include <string>
+#include <vector>
 
 namespace radiant {
 
@@ -13,6 +14,15 @@ namespace radiant {
 // Written to a temporary file first and renamed, so no file is ever left
 // half-written. Throws RenderError.
 void write_image(const Image& image, const std::string& path, float exposure = 0.0f);
+
+// Writes the same image to several files (the EXR and its PNG preview): all
+// of them to temporary files first, then renamed together, so a failure
+// leaves none of them behind. Throws RenderError.
+void write_images(const Image& image, const std::vector<std::string>& paths, float exposure = 0.0f);
+
+// Checks, before rendering, that `path` can be written: OpenImageIO knows its
+// extension and its directory exists. Throws InputError "flag: path: why".
+void check_output_path(const std::string& path, const std::string& flag);
 
 // Reads any image OpenImageIO can read, all channels as float, with the
 // header's string attributes as metadata. Throws InputError naming the file.

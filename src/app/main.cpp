@@ -149,21 +149,28 @@ int run_render(Args& args) {
     } else if (a == "--exposure") {
       flags.exposure = args.number(a);
       given.exposure = true;
+    } else if (a == "--help" || a == "-h") {
+      std::printf("%s", kUsage);
+      return 0;
     } else if (a == "--quiet" || a == "-q") {
       flags.quiet = true;
     } else if (!a.empty() && a[0] == '-') {
-      throw InputError("unknown option '" + a + "'\n" + kUsage);
+      throw InputError("unknown option '" + a + "' (see radiant --help)");
     } else if (scene_path.empty()) {
       scene_path = a;
     } else {
       throw InputError("unexpected argument '" + a + "'");
     }
   }
-  if (scene_path.empty()) throw InputError(std::string("render: missing SCENE.json\n") + kUsage);
+  if (scene_path.empty()) throw InputError("render: missing SCENE.json (see radiant --help)");
   if (out_path.empty()) out_path = replace_extension(scene_path, ".exr");
+  if (!preview_path.empty() && preview_path == out_path) throw InputError("--preview: same file as -o");
 
   // Load the scene and merge its render block with the flags.
   SceneDescription desc = parse_scene_file(scene_path);
+  // Fail before rendering, not after, when an output cannot be written.
+  check_output_path(out_path, "-o");
+  if (!preview_path.empty()) check_output_path(preview_path, "--preview");
   RenderOptions options;
   apply_render_block(desc.render, options);
   if (given.spp) options.spp = flags.spp;
@@ -190,8 +197,9 @@ int run_render(Args& args) {
   ProgressBar bar(!options.quiet, uint64_t(scene.camera.width()) * scene.camera.height() * options.spp);
   RenderStats stats;
   Image image = render(scene, options, aovs, &stats, [&bar](double f) { bar.update(f); });
-  write_image(image, out_path, options.exposure);
-  if (!preview_path.empty()) write_image(image, preview_path, options.exposure);
+  std::vector<std::string> outputs = {out_path};
+  if (!preview_path.empty()) outputs.push_back(preview_path);
+  write_images(image, outputs, options.exposure);
   std::printf("wrote %s%s%s (%dx%d, %d spp, %.3f s, mean relative stderr %.4g)\n", out_path.c_str(),
               preview_path.empty() ? "" : " and ", preview_path.c_str(), scene.camera.width(),
               scene.camera.height(), options.spp, stats.seconds, stats.mean_relative_stderr);
@@ -200,7 +208,7 @@ int run_render(Args& args) {
 
 int run(int argc, char** argv) {
   Args args(argc, argv);
-  if (args.done()) throw InputError(std::string("missing command\n") + kUsage);
+  if (args.done()) throw InputError("missing command (see radiant --help)");
   const std::string command = args.next();
   if (command == "render") return run_render(args);
   if (command == "--version") {
@@ -217,23 +225,36 @@ int run(int argc, char** argv) {
     while (!args.done()) rest.push_back(args.next());
     return extra(rest);
   }
-  throw InputError("unknown command '" + command + "'\n" + kUsage);
+  throw InputError("unknown command '" + command + "' (see radiant --help)");
 }
 
 }  // namespace
 }  // namespace radiant
 
+// Every error is one line on stderr (SPEC.md), whatever the message holds.
+static void report(const char* what, const char* message) {
+  std::string line = message;
+  for (char& c : line)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!line.empty() && line.back() == ' ') line.pop_back();
+  std::fprintf(stderr, "radiant: %s: %s\n", what, line.c_str());
+}
+
 int main(int argc, char** argv) {
   try {
     return radiant::run(argc, argv);
   } catch (const radiant::InputError& e) {
-    std::fprintf(stderr, "radiant: error: %s\n", e.what());
+    report("error", e.what());
+    return 2;
+  } catch (const nlohmann::json::exception& e) {
+    // A JSON access no getter guarded: still bad input.
+    report("error", e.what());
     return 2;
   } catch (const radiant::RenderError& e) {
-    std::fprintf(stderr, "radiant: render failed: %s\n", e.what());
+    report("render failed", e.what());
     return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "radiant: render failed: %s\n", e.what());
+    report("render failed", e.what());
     return 1;
   }
 }

@@ -3,6 +3,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <cmath>
 #include <filesystem>
 #include <unistd.h>
 
@@ -20,35 +21,43 @@ static std::string lower_extension(const std::string& path) {
   return ext;
 }
 
-void write_image(const Image& image, const std::string& path, float exposure) {
+namespace {
+
+// The temporary name a file is written under before it is renamed into place:
+// the same directory, so the rename cannot cross file systems.
+std::filesystem::path temporary_path(const std::string& path) {
+  const std::filesystem::path final_path(path);
+  return final_path.parent_path() / (".radiant-" + std::to_string(::getpid()) + "-" + final_path.filename().string());
+}
+
+// Writes `image` in the format of `path` (its extension) into the file `tmp`.
+void write_to(const Image& image, const std::string& path, const std::filesystem::path& tmp, float exposure) {
   const std::string ext = lower_extension(path);
   const bool is_float = ext == ".exr" || ext == ".hdr" || ext == ".tif" || ext == ".tiff" || ext == ".pfm";
-  // Same directory, so the rename cannot cross file systems.
-  const std::filesystem::path final_path(path);
-  const std::filesystem::path tmp =
-      final_path.parent_path() / (".radiant-" + std::to_string(::getpid()) + "-" + final_path.filename().string());
 
   std::vector<float> interleaved;
   OIIO::ImageSpec spec;
+  const size_t pixels = size_t(image.width) * image.height;
   if (is_float) {
+    // Linear float, every channel, the metadata as "radiant:<key>" strings.
     spec = OIIO::ImageSpec(image.width, image.height, static_cast<int>(image.channels.size()), OIIO::TypeDesc::FLOAT);
     spec.channelnames = image.channels;
     spec.alpha_channel = -1;
     const size_t nc = image.channels.size();
-    interleaved.resize(size_t(image.width) * image.height * nc);
+    interleaved.resize(pixels * nc);
     for (size_t c = 0; c < nc; ++c)
-      for (size_t i = 0; i < size_t(image.width) * image.height; ++i) interleaved[i * nc + c] = image.planes[c][i];
+      for (size_t i = 0; i < pixels; ++i) interleaved[i * nc + c] = image.planes[c][i];
     for (const auto& [k, v] : image.metadata) spec.attribute("radiant:" + k, v);
     spec.attribute("compression", "zip");
   } else {
-    spec = OIIO::ImageSpec(image.width, image.height, 3, OIIO::TypeDesc::FLOAT);
+    // An 8-bit preview: RGB scaled by 2^exposure, sRGB-encoded.
+    spec = OIIO::ImageSpec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
     const float scale = std::exp2(exposure);
-    interleaved.resize(size_t(image.width) * image.height * 3);
+    interleaved.resize(pixels * 3);
     const int ch[3] = {image.channel("R"), image.channel("G"), image.channel("B")};
     for (int c = 0; c < 3; ++c)
-      for (size_t i = 0; i < size_t(image.width) * image.height; ++i)
+      for (size_t i = 0; i < pixels; ++i)
         interleaved[i * 3 + c] = ch[c] >= 0 ? linear_to_srgb(scale * image.planes[ch[c]][i]) : 0.0f;
-    spec.format = OIIO::TypeDesc::UINT8;
     spec.attribute("oiio:ColorSpace", "sRGB");
   }
 
@@ -57,16 +66,54 @@ void write_image(const Image& image, const std::string& path, float exposure) {
   if (!out->open(tmp.string(), spec)) throw RenderError(path + ": cannot open for writing: " + out->geterror());
   const bool ok = out->write_image(OIIO::TypeDesc::FLOAT, interleaved.data());
   const bool closed = out->close();
-  if (!ok || !closed) {
+  if (!ok || !closed) throw RenderError(path + ": writing failed: " + out->geterror());
+}
+
+}  // namespace
+
+void write_images(const Image& image, const std::vector<std::string>& paths, float exposure) {
+  std::vector<std::filesystem::path> temporaries;
+  const auto remove_temporaries = [&temporaries] {
     std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw RenderError(path + ": writing failed: " + out->geterror());
+    for (const auto& t : temporaries) std::filesystem::remove(t, ec);
+  };
+  try {
+    for (const std::string& path : paths) {
+      temporaries.push_back(temporary_path(path));
+      write_to(image, path, temporaries.back(), exposure);
+    }
+  } catch (...) {
+    remove_temporaries();
+    throw;
   }
+  // Move them into place only once every file is complete.
+  for (size_t i = 0; i < paths.size(); ++i) {
+    std::error_code ec;
+    std::filesystem::rename(temporaries[i], paths[i], ec);
+    if (ec) {
+      for (size_t j = 0; j < i; ++j) std::filesystem::remove(paths[j], ec);
+      remove_temporaries();
+      throw RenderError(paths[i] + ": cannot move the finished file into place: " + ec.message());
+    }
+  }
+}
+
+void write_image(const Image& image, const std::string& path, float exposure) {
+  write_images(image, {path}, exposure);
+}
+
+void check_output_path(const std::string& path, const std::string& flag) {
+  const std::string where = flag + ": " + path + ": ";
+  if (path.empty()) throw InputError(flag + ": empty file name");
+  const std::filesystem::path p(path);
+  if (lower_extension(path).empty()) throw InputError(where + "no extension to choose the format by (.exr, .png)");
   std::error_code ec;
-  std::filesystem::rename(tmp, final_path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw RenderError(path + ": cannot move the finished file into place: " + ec.message());
+  const std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
+  if (!std::filesystem::is_directory(dir, ec)) throw InputError(where + "directory " + dir.string() + " does not exist");
+  if (std::filesystem::is_directory(p, ec)) throw InputError(where + "is a directory");
+  if (!OIIO::ImageOutput::create(path)) {
+    OIIO::geterror();  // clear the message OIIO keeps
+    throw InputError(where + "unknown image format " + lower_extension(path));
   }
 }
 

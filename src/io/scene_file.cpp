@@ -2,6 +2,7 @@
 #include <radiant/error.h>
 #include <radiant/scene_file.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -156,6 +157,70 @@ static std::string line_column(const std::string& text, size_t byte) {
   return "line " + std::to_string(line) + ", column " + std::to_string(col);
 }
 
+namespace {
+
+// Follows the parser through the document so that a syntax error can name
+// the JSON path it occurred in ("lights[0].radius"), not only line:column.
+class PathTracker {
+ public:
+  bool on_event(int depth, json::parse_event_t event, const json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start: m_stack.push_back({false, 0, ""}); break;
+      case json::parse_event_t::array_start: m_stack.push_back({true, 0, ""}); break;
+      case json::parse_event_t::key:
+        if (!m_stack.empty() && parsed.is_string()) m_stack.back().key = parsed.get<std::string>();
+        break;
+      case json::parse_event_t::value: element_done(); break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        if (!m_stack.empty()) m_stack.pop_back();
+        element_done();
+        break;
+    }
+    return true;
+  }
+  // The path of the value being parsed, "" at the top level.
+  std::string path() const {
+    std::string out;
+    for (const Frame& f : m_stack) {
+      if (f.array) {
+        out += "[" + std::to_string(f.index) + "]";
+      } else if (!f.key.empty()) {
+        out += (out.empty() ? "" : ".") + f.key;
+      }
+    }
+    return out;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    size_t index;
+    std::string key;
+  };
+  void element_done() {
+    if (!m_stack.empty() && m_stack.back().array) ++m_stack.back().index;
+  }
+  std::vector<Frame> m_stack;
+};
+
+// nlohmann's explanation without its "[json.exception...] ... column N: " prefix.
+std::string parse_error_reason(const std::string& what) {
+  std::string reason = what;
+  const auto col = reason.find("column ");
+  if (col != std::string::npos) {
+    const auto colon = reason.find(": ", col);
+    if (colon != std::string::npos) reason = reason.substr(colon + 2);
+  } else if (const auto bracket = reason.find("] "); bracket != std::string::npos) {
+    reason = reason.substr(bracket + 2);
+  }
+  for (char& c : reason)
+    if (c == '\n' || c == '\r') c = ' ';
+  return reason;
+}
+
+}  // namespace
+
 static std::vector<EntityDesc> entity_list(const json& root, const std::string& section, const std::string& file,
                                            const std::filesystem::path& dir) {
   std::vector<EntityDesc> out;
@@ -179,14 +244,17 @@ static std::vector<EntityDesc> entity_list(const json& root, const std::string& 
 SceneDescription parse_scene_text(const std::string& text, const std::string& file,
                                   const std::filesystem::path& dir) {
   json root;
+  PathTracker tracker;
   try {
-    root = json::parse(text, nullptr, true, /*ignore_comments=*/true);
+    root = json::parse(
+        text, [&tracker](int depth, json::parse_event_t event, json& parsed) {
+          return tracker.on_event(depth, event, parsed);
+        },
+        /*allow_exceptions=*/true, /*ignore_comments=*/true);
   } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    // Keep nlohmann's explanation after its "[json.exception...] " prefix.
-    const auto colon = what.find("error: ");
-    const std::string reason = colon != std::string::npos ? what.substr(colon + 7) : what;
-    throw InputError(file + ": " + line_column(text, e.byte > 0 ? e.byte - 1 : 0) + ": malformed JSON: " + reason);
+    const std::string where = tracker.path();
+    throw InputError(file + ": " + (where.empty() ? "" : where + ": ") + "malformed JSON at " +
+                     line_column(text, e.byte > 0 ? e.byte - 1 : 0) + ": " + parse_error_reason(e.what()));
   }
   if (!root.is_object()) throw InputError(file + ": the scene must be a JSON object");
 
@@ -228,6 +296,9 @@ SceneDescription parse_scene_text(const std::string& text, const std::string& fi
 }
 
 SceneDescription parse_scene_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": scene file not found");
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a scene file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the scene file");
   std::stringstream ss;
