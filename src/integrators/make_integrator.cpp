@@ -2,16 +2,17 @@
 #include <radiant/integrator.h>
 
 #include "integrators/analytic.h"
+#include "integrators/classic.h"
 #include "integrators/direct.h"
 
 namespace radiant {
 
 std::unique_ptr<Integrator> make_integrator(const Scene& scene, const RenderOptions& options) {
+  // The classic local models (flat, gouraud, phong, toon) know only delta
+  // lights and the ambient term, so the estimator does not matter to them.
+  if (options.shading != ShadingMode::Reference) return std::make_unique<ClassicIntegrator>(scene, options);
   if (options.estimator == Estimator::Analytic) {
     return std::make_unique<AnalyticIntegrator>(scene, options);
-  }
-  if (options.shading != ShadingMode::Reference) {
-    throw InputError("shading mode '" + to_string(options.shading) + "' is not available yet");
   }
   return std::make_unique<DirectIntegrator>(scene, options);
 }
