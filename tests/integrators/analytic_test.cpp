@@ -1,0 +1,233 @@
+// The analytic estimator: its closed forms against CLOSED_FORMS.md's worked
+// values and against brute-force quadrature over the emitter's area, and the
+// whole integrator against Monte Carlo renders (t-test).
+#include "integrators/analytic.h"
+
+#include <radiant/error.h>
+#include <radiant/render.h>
+
+#include "support/scene_support.h"
+#include "support/stats.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+
+namespace radiant {
+namespace {
+
+using analytic::Vec3d;
+constexpr double kPiD = std::numbers::pi;
+
+double deg(double d) { return d * kPiD / 180.0; }
+
+// Midpoint quadrature over the parallelogram corner + s eu + t ev (relative
+// to the receiver at the origin) of g(u) cos' / r^2 dA, i.e. of g over the
+// solid angle the emitter subtends.
+double area_quadrature(Vec3d corner, Vec3d eu, Vec3d ev, const std::function<double(Vec3d)>& g, int n = 600) {
+  const Vec3d nl = glm::normalize(glm::cross(eu, ev));
+  const double area = glm::length(glm::cross(eu, ev));
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const Vec3d p = corner + (i + 0.5) / n * eu + (j + 0.5) / n * ev;
+      const double r2 = glm::dot(p, p);
+      const Vec3d u = p / std::sqrt(r2);
+      sum += g(u) * std::abs(glm::dot(nl, u)) / r2;
+    }
+  return sum * area / (double(n) * n);
+}
+
+std::vector<Vec3d> quad(Vec3d c, Vec3d eu, Vec3d ev) { return {c, c + eu, c + eu + ev, c + ev}; }
+
+TEST(AnalyticClosedForm, SphereMatchesWorkedValues) {
+  // R 1, d 2 (CLOSED_FORMS.md): E / L at theta = 0, 75, 90, 100, 110 degrees.
+  const double expected[][2] = {{0, kPiD / 4}, {75, 0.221201}, {90, 0.0905861}, {100, 0.0354490}, {110, 0.00675307}};
+  for (const auto& [theta, e] : expected) {
+    EXPECT_NEAR(analytic::sphere_irradiance(0.5, std::cos(deg(theta))), e, 2e-6 * std::max(1.0, e)) << theta;
+  }
+  EXPECT_EQ(analytic::sphere_irradiance(0.5, std::cos(deg(121))), 0.0);
+  // Continuity at both ends of the straddling range (s = 30 degrees).
+  EXPECT_NEAR(analytic::sphere_irradiance(0.5, std::cos(deg(60 - 1e-6))),
+              analytic::sphere_irradiance(0.5, std::cos(deg(60 + 1e-6))), 1e-6);
+  EXPECT_NEAR(analytic::sphere_irradiance(0.5, std::cos(deg(120 - 1e-6))), 0.0, 1e-9);
+}
+
+TEST(AnalyticClosedForm, UnitSquareAboveReceiver) {
+  const Vec3d n(0, 0, 1);
+  const double expected[][2] = {{1.0, 0.752275}, {0.5, 1.740840}, {2.0, 0.230837}};
+  for (const auto& [h, e] : expected) {
+    const auto poly = quad(Vec3d(-0.5, -0.5, h), Vec3d(1, 0, 0), Vec3d(0, 1, 0));
+    EXPECT_NEAR(analytic::polygon_irradiance(poly, n), e, 1e-6) << h;
+    // Either winding gives the same answer.
+    const std::vector<Vec3d> reversed(poly.rbegin(), poly.rend());
+    EXPECT_NEAR(analytic::polygon_irradiance(reversed, n), e, 1e-6) << h;
+    // tau^1(n) is the same quantity.
+    EXPECT_NEAR(analytic::axial_moment(poly, n, 1), e, 1e-6) << h;
+  }
+}
+
+TEST(AnalyticClosedForm, StraddlingQuadIsClippedToTheHorizon) {
+  // A vertical quad crossing the receiver's tangent plane, oblique receiver.
+  const Vec3d n = glm::normalize(Vec3d(0.3, 0.1, 1.0));
+  const Vec3d c(-0.7, 1.2, -0.8), eu(1.5, 0.2, 0.0), ev(0.0, 0.3, 1.9);
+  const double reference =
+      area_quadrature(c, eu, ev, [&](Vec3d u) { return std::max(0.0, glm::dot(n, u)); }, 1200);
+  const double clipped = analytic::polygon_irradiance(quad(c, eu, ev), n);
+  EXPECT_NEAR(clipped, reference, 2e-5 * reference);
+  // The unclipped (signed) Lambert formula is measurably wrong here: the
+  // comparison above would reject it.
+  const double unclipped = analytic::axial_moment(quad(c, eu, ev), n, 1);
+  EXPECT_GT(std::abs(unclipped - reference), 100 * 2e-5 * reference);
+}
+
+TEST(AnalyticClosedForm, AxialAndDoubleAxisMomentsMatchQuadrature) {
+  const Vec3d c(-0.4, -0.3, 1.0), eu(0.9, 0.1, 0.2), ev(-0.1, 0.8, 0.3);
+  const Vec3d w = glm::normalize(Vec3d(0.1, 0.2, 1.0)), v = glm::normalize(Vec3d(-0.3, 0.1, 1.0));
+  const auto poly = quad(c, eu, ev);
+  for (int m : {0, 1, 2, 5, 20, 101}) {
+    const double tau_ref = area_quadrature(c, eu, ev, [&](Vec3d u) { return std::pow(glm::dot(w, u), m); });
+    EXPECT_NEAR(analytic::axial_moment(poly, w, m), tau_ref, 1e-5 * tau_ref) << "tau^" << m;
+    const double dbl_ref =
+        area_quadrature(c, eu, ev, [&](Vec3d u) { return std::pow(glm::dot(w, u), m) * glm::dot(v, u); });
+    EXPECT_NEAR(analytic::double_axis_moment(poly, w, v, m), dbl_ref, 1e-5 * dbl_ref) << "double axis " << m;
+  }
+}
+
+TEST(AnalyticClosedForm, SharpLobeMomentStaysFinite) {
+  // Exponent 2000: the recurrences must neither overflow nor go negative.
+  const auto poly = quad(Vec3d(-0.05, -0.05, 1.0), Vec3d(0.1, 0, 0), Vec3d(0, 0.1, 0));
+  const Vec3d w(0, 0, 1);
+  const double tau = analytic::double_axis_moment(poly, w, w, 2000);
+  const double ref = area_quadrature(Vec3d(-0.05, -0.05, 1.0), Vec3d(0.1, 0, 0), Vec3d(0, 0.1, 0),
+                                     [&](Vec3d u) { return std::pow(glm::dot(w, u), 2001); }, 1000);
+  ASSERT_TRUE(std::isfinite(tau));
+  EXPECT_NEAR(tau, ref, 1e-4 * ref);
+}
+
+TEST(AnalyticClosedForm, NormalizedPhongAlbedoWorkedValues) {
+  EXPECT_NEAR(analytic::normalized_phong_albedo(std::cos(deg(30)), 1), 0.880843, 1e-6);
+  EXPECT_NEAR(analytic::normalized_phong_albedo(std::cos(deg(60)), 1), 0.608998, 1e-6);
+  EXPECT_NEAR(analytic::normalized_phong_albedo(std::cos(deg(30)), 10), 0.866029, 1e-6);
+  EXPECT_NEAR(analytic::normalized_phong_albedo(std::cos(deg(60)), 10), 0.504736, 1e-6);
+  EXPECT_NEAR(analytic::normalized_phong_albedo(std::cos(deg(85)), 10), 0.171275, 1e-6);
+  // M_0 is the lune's solid angle.
+  EXPECT_NEAR(analytic::lune_moment(std::cos(deg(40)), 0), 2 * (kPiD - deg(40)), 1e-12);
+}
+
+// A 1x1-pixel orthographic camera looking straight down at the floor point
+// (0, 0, 0), tiny footprint: the pixel is one receiver.
+std::string receiver_scene(const std::string& material, const std::string& lights, double view_deg = 30) {
+  const double v = deg(view_deg);
+  const std::string pos = "[" + std::to_string(2 * std::sin(v)) + ", " + std::to_string(2 * std::cos(v)) + ", 0]";
+  return R"({"camera": {"type": "orthographic", "position": )" + pos +
+         R"(, "look_at": [0, 0, 0], "height": 1e-6, "resolution": [1, 1]},
+    "materials": {"m": )" + material + R"(},
+    "shapes": [{"type": "quad", "corner": [-5, 0, -5], "edge_u": [0, 0, 10], "edge_v": [10, 0, 0], "material": "m"}],
+    "lights": [)" + lights + "]}";
+}
+
+// Renders the pixel with the analytic and a Monte Carlo estimator; nullopt
+// when the scene's light type does not exist in this build.
+struct PixelPair {
+  double analytic;
+  test::Estimate mc;
+};
+std::optional<PixelPair> render_both(const std::string& json, Estimator mc, int spp) {
+  std::optional<Scene> scene;
+  try {
+    scene.emplace(test::scene_from_json(json));
+  } catch (const InputError& e) {
+    if (std::string(e.what()).find("unknown light type") != std::string::npos) return std::nullopt;
+    throw;
+  }
+  RenderOptions o;
+  o.estimator = Estimator::Analytic;
+  o.spp = 1;
+  o.shadows = false;
+  o.threads = 1;
+  const Image a = render(*scene, o, {});
+  o.estimator = mc;
+  o.spp = spp;
+  o.sampler = SamplerType::Independent;
+  o.seed = 11;
+  return PixelPair{a.at(0, 0, 0), test::render_pixel(*scene, o)};
+}
+
+TEST(AnalyticIntegrator, PointLightOnLambertIsExact) {
+  // rho 0.8, I 10, r 2, 30 degrees from the normal -> 0.551329.
+  const std::string light = R"({"type": "point", "position": [1, 1.7320508076, 0], "intensity": 10})";
+  const auto r = render_both(receiver_scene(R"({"type": "lambert", "albedo": 0.8})", light), Estimator::Mis, 4);
+  ASSERT_TRUE(r);
+  EXPECT_NEAR(r->analytic, 0.551329, 1e-5 * 0.551329);
+}
+
+TEST(AnalyticIntegrator, MatchesMonteCarloForQuadAndSphereLights) {
+  struct Case {
+    const char* what;
+    std::string material, light;
+  };
+  const std::vector<Case> cases = {
+      {"quad on lambert", R"({"type": "lambert", "albedo": 0.7})",
+       R"({"type": "quad", "corner": [-0.6, 1.0, -0.4], "edge_u": [0, 0, 0.9], "edge_v": [1.1, 0.2, 0], "radiance": 3})"},
+      {"quad straddling the horizon", R"({"type": "lambert", "albedo": 0.7})",
+       R"({"type": "quad", "corner": [0.8, -0.5, -0.5], "edge_u": [0, 0, 1], "edge_v": [0, 1.2, 0], "radiance": 3})"},
+      {"quad on normalized phong", R"({"type": "phong", "diffuse": 0.2, "specular": 0.5, "exponent": 12})",
+       R"({"type": "quad", "corner": [-1.6, 0.6, -0.4], "edge_u": [0, 0, 0.8], "edge_v": [0.6, 0.9, 0], "radiance": 4})"},
+      {"quad on classic phong", R"({"type": "phong", "diffuse": 0.1, "specular": 0.3, "exponent": 5, "variant": "classic"})",
+       R"({"type": "quad", "corner": [-1.6, 0.6, -0.4], "edge_u": [0, 0, 0.8], "edge_v": [0.6, 0.9, 0], "radiance": 4})"},
+      {"sphere on lambert", R"({"type": "lambert", "albedo": 0.6})",
+       R"({"type": "sphere", "center": [0.5, 1.2, 0.3], "radius": 0.3, "radiance": 5})"},
+      {"sphere straddling the horizon", R"({"type": "lambert", "albedo": 0.6})",
+       R"({"type": "sphere", "center": [1.5, 0.1, 0.0], "radius": 0.4, "radiance": 5})"},
+      {"constant environment on phong", R"({"type": "phong", "diffuse": 0.3, "specular": 0.4, "exponent": 8, "variant": "modified"})",
+       R"({"type": "environment", "radiance": 0.7})"},
+  };
+  int ran = 0;
+  for (const Case& c : cases) {
+    const auto r = render_both(receiver_scene(c.material, c.light), Estimator::Mis, 20000);
+    if (!r) continue;
+    ++ran;
+    const test::TTestResult t = test::t_test(r->mc, r->analytic);
+    EXPECT_TRUE(t.passed) << c.what << ": " << t.report;
+    EXPECT_GT(r->analytic, 0.0) << c.what;
+    // A 2% error in the closed form would be rejected.
+    EXPECT_FALSE(test::t_test(r->mc, 1.02 * r->analytic).passed) << c.what;
+  }
+  if (ran == 0) GTEST_SKIP() << "no extended light types in this build yet";
+}
+
+TEST(AnalyticIntegrator, NamesWhatHasNoClosedForm) {
+  // Blinn-Phong under a quad light, Phong under a sphere light.
+  const std::pair<std::string, std::string> cases[] = {
+      {R"({"type": "blinn_phong", "diffuse": 0.2, "specular": 0.3, "exponent": 10})",
+       R"({"type": "quad", "corner": [-0.5, 1, -0.5], "edge_u": [0, 0, 1], "edge_v": [1, 0, 0], "radiance": 1})"},
+      {R"({"type": "phong", "diffuse": 0.2, "specular": 0.3, "exponent": 10})",
+       R"({"type": "sphere", "center": [0, 1, 0], "radius": 0.2, "radiance": 1})"},
+  };
+  int ran = 0;
+  for (const auto& [material, light] : cases) {
+    std::optional<Scene> scene;
+    try {
+      scene.emplace(test::scene_from_json(receiver_scene(material, light)));
+    } catch (const InputError&) {
+      continue;  // that light or material type is not in this build yet
+    }
+    ++ran;
+    RenderOptions o;
+    o.estimator = Estimator::Analytic;
+    try {
+      make_integrator(*scene, o);
+      ADD_FAILURE() << "no error for " << material << " under " << light;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("material \"m\""), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("lights[0]"), std::string::npos) << e.what();
+    }
+  }
+  if (ran == 0) GTEST_SKIP() << "no extended light types in this build yet";
+}
+
+}  // namespace
+}  // namespace radiant
