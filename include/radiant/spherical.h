@@ -1,0 +1,74 @@
+// Solid-angle warps onto planar emitters: the square [0,1)^2 mapped onto the
+// spherical rectangle and the spherical triangle a planar rectangle or
+// triangle subtends from a viewpoint. Both are uniform in solid angle, so
+// their density is 1 / solid_angle (sr^-1). Positions are in world space
+// (metres); the internal arithmetic is double precision so that small
+// solid angles keep their accuracy. Each warp has its inverse (point on the
+// emitter -> square), which the round-trip tests use.
+#pragma once
+
+#include <radiant/math.h>
+
+namespace radiant {
+
+// Solid angle below which the spherical warps are replaced by area sampling
+// (their solid angle, a difference of angle sums, loses its relative
+// accuracy), and above which the triangle warp is (a triangle close to a
+// hemisphere, seen from nearly its own plane, makes Arvo's formulas
+// ill-conditioned).
+inline constexpr double kMinSphericalSolidAngle = 1e-6;
+inline constexpr double kMaxSphericalTriangleSolidAngle = 6.2;
+
+// The spherical rectangle seen from `origin` of the planar rectangle
+// corner + s ex + t ey, s,t in [0,1], ex and ey orthogonal (Urena, Fajardo
+// and King 2013, "An Area-Preserving Parametrization for Spherical
+// Rectangles"). The rectangle may face either way; it must not contain the
+// origin in its plane (then solid_angle() is 0 and nothing can be sampled).
+class SphericalRectangle {
+ public:
+  SphericalRectangle(Vec3 origin, Vec3 corner, Vec3 ex, Vec3 ey);
+
+  double solid_angle() const { return m_solid_angle; }
+  bool valid() const { return m_solid_angle > 0.0; }
+  // The point of the rectangle (world space) that u maps to; its direction
+  // from the origin is uniformly distributed over the spherical rectangle.
+  Vec3 sample(Vec2 u) const;
+  // The inverse: the square point that maps to the rectangle point p.
+  Vec2 invert(Vec3 p) const;
+
+ private:
+  Vec3d m_origin, m_x, m_y, m_z;  // local frame: x along ex, y along ey, z0 < 0
+  double m_x0 = 0, m_x1 = 0, m_y0 = 0, m_y1 = 0, m_z0 = 0;
+  double m_b0 = 0, m_b1 = 0, m_k = 0, m_solid_angle = 0;
+};
+
+// The spherical triangle with vertices at the unit directions a, b, c (Arvo
+// 1995, "Stratified Sampling of Spherical Triangles"). Its solid angle comes
+// from Van Oosterom and Strackee's formula (1983), accurate for small
+// triangles.
+class SphericalTriangle {
+ public:
+  SphericalTriangle(Vec3 a, Vec3 b, Vec3 c);
+  // The spherical triangle the planar triangle p0 p1 p2 subtends from origin.
+  static SphericalTriangle from_points(Vec3 origin, Vec3 p0, Vec3 p1, Vec3 p2);
+
+  double solid_angle() const { return m_solid_angle; }
+  // A unit direction, uniform in solid angle over the triangle.
+  Vec3 sample(Vec2 u) const;
+  // The inverse: the square point that maps to the unit direction w inside
+  // the triangle.
+  Vec2 invert(Vec3 w) const;
+
+ private:
+  SphericalTriangle(const Vec3d& a, const Vec3d& b, const Vec3d& c);
+
+  Vec3d m_a, m_b, m_c;
+  double m_alpha = 0;        // interior angle at a
+  double m_solid_angle = 0;  // spherical excess
+};
+
+// The solid angle of the planar triangle p0 p1 p2 seen from origin (Van
+// Oosterom and Strackee 1983), in double precision.
+double triangle_solid_angle(Vec3 origin, Vec3 p0, Vec3 p1, Vec3 p2);
+
+}  // namespace radiant

@@ -1,0 +1,125 @@
+#include "lights/environment.h"
+
+#include <radiant/error.h>
+#include <radiant/image_io.h>
+#include <radiant/scene_file.h>
+
+namespace radiant {
+
+EnvironmentLight::EnvironmentLight(Rgb radiance) : m_constant(radiance), m_mean(radiance) {}
+
+EnvironmentLight::EnvironmentLight(int width, int height, std::vector<Rgb> texels)
+    : m_width(width), m_height(height), m_texels(std::move(texels)) {
+  // Weights: luminance times the row's solid angle per texel, which is
+  // proportional to the mean of sin(theta) over the row.
+  std::vector<float> weights(m_texels.size());
+  Vec3d mean(0.0);
+  for (int y = 0; y < m_height; ++y) {
+    const double cos0 = std::cos(kPi * double(y) / m_height), cos1 = std::cos(kPi * double(y + 1) / m_height);
+    const double row_solid_angle = kTwoPi * (cos0 - cos1) / m_width;  // per texel
+    const float w_row = static_cast<float>((cos0 - cos1) * m_height);  // ~ mean sin(theta) of the row
+    for (int x = 0; x < m_width; ++x) {
+      const Rgb& t = m_texels[size_t(y) * m_width + x];
+      weights[size_t(y) * m_width + x] = luminance(t) * w_row;
+      mean += Vec3d(t) * row_solid_angle;
+    }
+  }
+  m_mean = Rgb(mean / (4.0 * kPi));
+  m_distribution = Distribution2D(weights, m_width, m_height);
+}
+
+std::unique_ptr<Light> EnvironmentLight::create(const ParamSet& params) {
+  if (!params.has("file")) {
+    if (params.has("scale")) params.fail("scale", "only applies to a \"file\" environment");
+    return std::make_unique<EnvironmentLight>(params.get_rgb("radiance", Rgb(1.0f)));
+  }
+  if (params.has("radiance")) params.fail("radiance", "give either radiance or file, not both");
+  const auto path = params.get_file("file");
+  const float scale = params.get_non_negative("scale", 1.0f);
+  Image image;
+  try {
+    image = read_image(path.string());
+  } catch (const InputError& e) {
+    params.fail("file", e.what());
+  }
+  if (image.channel("R") < 0 && image.channel("G") < 0 && image.channel("B") < 0) {
+    params.fail("file", path.string() + ": the image has no R, G, B or Y channel");
+  }
+  std::vector<Rgb> texels(size_t(image.width) * image.height);
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const Rgb c = image.rgb(x, y);
+      if (!is_finite(c) || c.x < 0.0f || c.y < 0.0f || c.z < 0.0f) {
+        params.fail("file", path.string() + ": pixel (" + std::to_string(x) + ", " + std::to_string(y) +
+                                ") is negative or not finite");
+      }
+      texels[size_t(y) * image.width + x] = c * scale;
+    }
+  }
+  return std::make_unique<EnvironmentLight>(image.width, image.height, std::move(texels));
+}
+
+Vec2 EnvironmentLight::direction_to_uv(Vec3 w) {
+  float u = std::atan2(w.x, -w.z) * kInvTwoPi;
+  if (u < 0.0f) u += 1.0f;
+  const float v = safe_acos(w.y) * kInvPi;
+  return {std::min(u, kOneMinusEpsilon), std::min(v, kOneMinusEpsilon)};
+}
+
+Vec3 EnvironmentLight::uv_to_direction(Vec2 uv) {
+  const float theta = kPi * uv.y, phi = kTwoPi * uv.x;
+  const float sin_theta = std::sin(theta);
+  return {sin_theta * std::sin(phi), std::cos(theta), -sin_theta * std::cos(phi)};
+}
+
+Rgb EnvironmentLight::texel(Vec2 uv) const {
+  const int x = std::clamp(static_cast<int>(uv.x * m_width), 0, m_width - 1);
+  const int y = std::clamp(static_cast<int>(uv.y * m_height), 0, m_height - 1);
+  return m_texels[size_t(y) * m_width + x];
+}
+
+Rgb EnvironmentLight::radiance(Vec3 w) const {
+  if (is_constant()) return m_constant;
+  return texel(direction_to_uv(w));
+}
+
+float EnvironmentLight::power() const { return kPi * m_scene_radius * m_scene_radius * luminance(m_mean); }
+
+std::optional<LightSample> EnvironmentLight::sample_li(const ShadingPoint& sp, Vec2 u, LightStrategy strategy) const {
+  LightSample s;
+  s.dist = kInfinity;
+  if (strategy == LightStrategy::Area) {
+    // Uniform over the sphere.
+    s.wi = square_to_uniform_sphere(u);
+    s.pdf = uniform_sphere_pdf();
+    s.li = radiance(s.wi);
+  } else if (is_constant()) {
+    // Cosine-weighted about the shading normal.
+    const Vec3 local = square_to_cosine_hemisphere(u);
+    if (!(local.z > 0.0f)) return std::nullopt;
+    s.wi = glm::normalize(Frame::from_normal(sp.n).to_world(local));
+    s.pdf = local.z * kInvPi;
+    s.li = m_constant;
+  } else {
+    // The texel distribution, then the lat-long Jacobian 2 pi^2 sin(theta).
+    float pdf_uv;
+    const Vec2 uv = m_distribution.sample(u, &pdf_uv);
+    const float sin_theta = std::sin(kPi * uv.y);
+    if (!(pdf_uv > 0.0f) || !(sin_theta > 0.0f)) return std::nullopt;
+    s.wi = uv_to_direction(uv);
+    s.pdf = pdf_uv / (2.0f * kPi * kPi * sin_theta);
+    s.li = texel(uv);
+  }
+  if (!(s.pdf > 0.0f) || !std::isfinite(s.pdf)) return std::nullopt;
+  return s;
+}
+
+float EnvironmentLight::pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit&, LightStrategy strategy) const {
+  if (strategy == LightStrategy::Area) return uniform_sphere_pdf();
+  if (is_constant()) return std::max(0.0f, glm::dot(wi, sp.n)) * kInvPi;
+  const float sin_theta = std::sqrt(wi.x * wi.x + wi.z * wi.z);
+  if (!(sin_theta > 0.0f)) return 0.0f;
+  return m_distribution.pdf(direction_to_uv(wi)) / (2.0f * kPi * kPi * sin_theta);
+}
+
+}  // namespace radiant

@@ -1,0 +1,141 @@
+#include "lights/mesh.h"
+
+#include <radiant/scene.h>
+#include <radiant/scene_file.h>
+#include <radiant/spherical.h>
+
+#include "io/obj_mesh.h"
+#include "io/scene_builder.h"
+
+namespace radiant {
+
+MeshLight::MeshLight(const TriangleMesh* mesh, std::vector<Rgb> face_radiance)
+    : m_mesh(mesh), m_radiance(std::move(face_radiance)) {
+  const size_t n = m_mesh->triangle_count();
+  m_area.resize(n);
+  m_normal.resize(n);
+  std::vector<float> weights(n);
+  double power = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    m_area[i] = m_mesh->area(i);
+    m_normal[i] = m_mesh->face_normal(i);
+    weights[i] = m_area[i] * luminance(triangle_radiance(i));
+    power += double(weights[i]);
+  }
+  // A mesh that emits nothing visible still gets a valid (area) distribution.
+  if (!(power > 0.0)) {
+    for (size_t i = 0; i < n; ++i) weights[i] = m_area[i];
+  }
+  m_select = Distribution1D(weights);
+  m_power = static_cast<float>(kPi * power);
+}
+
+std::unique_ptr<Light> MeshLight::create(const ParamSet& params, SceneBuilder& builder) {
+  const auto path = params.get_file("file");
+  const Rgb radiance = params.get_rgb("radiance", Rgb(1.0f));
+  ObjData obj = load_obj(path, params.file() + ": " + params.path_of("file"));
+  double area = 0.0;
+  for (size_t i = 0; i < obj.mesh.triangle_count(); ++i) area += obj.mesh.area(i);
+  if (!(area > 0.0)) params.fail("file", "the mesh light has no area");
+  const TriangleMesh* mesh =
+      builder.add_mesh(std::make_unique<TriangleMesh>(std::move(obj.mesh)), {}, builder.next_light_index());
+  return std::make_unique<MeshLight>(mesh, std::vector<Rgb>{radiance});
+}
+
+void add_obj_surfaces(ObjData obj, std::vector<int> face_bsdf, Scene& scene, SceneBuilder& builder) {
+  const size_t n = obj.mesh.triangle_count();
+  std::vector<bool> emits(n, false), reflects(n, true);
+  std::vector<Rgb> radiance;
+  for (size_t i = 0; i < n; ++i) {
+    const int m = i < obj.face_material.size() ? obj.face_material[i] : -1;
+    if (m < 0 || is_black(obj.materials[m].ke)) continue;
+    emits[i] = true;
+    reflects[i] = false;
+    radiance.push_back(obj.materials[m].ke);
+  }
+  if (radiance.empty()) {
+    builder.add_mesh(std::make_unique<TriangleMesh>(std::move(obj.mesh)), std::move(face_bsdf), -1);
+    return;
+  }
+  // The reflecting faces, with their materials.
+  if (radiance.size() < n) {
+    std::vector<int> kept_bsdf;
+    if (face_bsdf.size() == 1) {
+      kept_bsdf = face_bsdf;
+    } else {
+      for (size_t i = 0; i < n; ++i)
+        if (reflects[i]) kept_bsdf.push_back(face_bsdf[i]);
+    }
+    builder.add_mesh(std::make_unique<TriangleMesh>(submesh(obj.mesh, reflects)), std::move(kept_bsdf), -1);
+  }
+  // The emitting faces: a light of their own.
+  const int index = builder.next_light_index();
+  const TriangleMesh* mesh = builder.add_mesh(std::make_unique<TriangleMesh>(submesh(obj.mesh, emits)), {}, index);
+  scene.lights.push_back(std::make_unique<MeshLight>(mesh, std::move(radiance)));
+}
+
+bool MeshLight::faces(size_t tri, Vec3 p) const {
+  return glm::dot(p - m_mesh->vertex(tri, 0), m_normal[tri]) > 0.0f;
+}
+
+double MeshLight::warp_solid_angle(size_t tri, Vec3 p) const {
+  const double omega = triangle_solid_angle(p, m_mesh->vertex(tri, 0), m_mesh->vertex(tri, 1), m_mesh->vertex(tri, 2));
+  return omega >= kMinSphericalSolidAngle && omega <= kMaxSphericalTriangleSolidAngle ? omega : 0.0;
+}
+
+std::optional<LightSample> MeshLight::sample_li(const ShadingPoint& sp, Vec2 u, LightStrategy strategy) const {
+  // Choose a triangle; u.x is reused within it.
+  float p_tri, ux;
+  const size_t tri = static_cast<size_t>(m_select.sample_discrete(u.x, &p_tri, &ux));
+  if (!(p_tri > 0.0f) || !faces(tri, sp.p)) return std::nullopt;
+  const Vec3 v0 = m_mesh->vertex(tri, 0), v1 = m_mesh->vertex(tri, 1), v2 = m_mesh->vertex(tri, 2);
+  const Vec3 n = m_normal[tri];
+  const double omega = strategy == LightStrategy::Best ? warp_solid_angle(tri, sp.p) : 0.0;
+
+  // A point on the triangle: by solid angle, or by area.
+  Vec3 point;
+  if (omega > 0.0) {
+    const Vec3 w = SphericalTriangle::from_points(sp.p, v0, v1, v2).sample({ux, u.y});
+    const float denom = glm::dot(w, n);
+    if (!(denom < 0.0f)) return std::nullopt;
+    point = sp.p + (glm::dot(v0 - sp.p, n) / denom) * w;
+  } else {
+    const Vec2 b = square_to_uniform_triangle({ux, u.y});
+    point = (1.0f - b.x - b.y) * v0 + b.x * v1 + b.y * v2;
+  }
+  const Vec3 d = point - sp.p;
+  const float dist = glm::length(d);
+  if (!(dist > 0.0f)) return std::nullopt;
+  LightSample s;
+  s.wi = d / dist;
+  s.dist = dist;
+  s.li = triangle_radiance(tri);
+  if (omega > 0.0) {
+    s.pdf = static_cast<float>(double(p_tri) / omega);
+  } else {
+    const float cos_light = -glm::dot(n, s.wi);
+    if (!(cos_light > 0.0f)) return std::nullopt;
+    s.pdf = p_tri * dist * dist / (m_area[tri] * cos_light);
+  }
+  if (!std::isfinite(s.pdf) || !(s.pdf > 0.0f)) return std::nullopt;
+  return s;
+}
+
+float MeshLight::pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit& hit, LightStrategy strategy) const {
+  if (hit.prim < 0 || size_t(hit.prim) >= m_area.size()) return 0.0f;
+  const size_t tri = static_cast<size_t>(hit.prim);
+  if (!faces(tri, sp.p)) return 0.0f;
+  const float p_tri = m_select.probability(hit.prim);
+  const double omega = strategy == LightStrategy::Best ? warp_solid_angle(tri, sp.p) : 0.0;
+  if (omega > 0.0) return static_cast<float>(double(p_tri) / omega);
+  const float cos_light = -glm::dot(m_normal[tri], wi);
+  if (!(cos_light > 0.0f)) return 0.0f;
+  return p_tri * hit.dist * hit.dist / (m_area[tri] * cos_light);
+}
+
+Rgb MeshLight::le(Vec3 wi, const LightHit& hit) const {
+  if (hit.prim < 0 || size_t(hit.prim) >= m_area.size()) return Rgb(0.0f);
+  return glm::dot(m_normal[hit.prim], wi) < 0.0f ? triangle_radiance(hit.prim) : Rgb(0.0f);
+}
+
+}  // namespace radiant

@@ -1,0 +1,130 @@
+#include "lights/quad.h"
+
+#include <radiant/scene_file.h>
+#include <radiant/spherical.h>
+
+#include "io/scene_builder.h"
+
+namespace radiant {
+
+QuadLight::QuadLight(Vec3 corner, Vec3 edge_u, Vec3 edge_v, Rgb radiance)
+    : m_corner(corner), m_edge_u(edge_u), m_edge_v(edge_v), m_radiance(radiance) {
+  const Vec3 c = glm::cross(edge_u, edge_v);
+  m_area = glm::length(c);
+  m_normal = c / m_area;
+  const float cos_edges = glm::dot(edge_u, edge_v) / (glm::length(edge_u) * glm::length(edge_v));
+  m_rectangle = std::abs(cos_edges) < 1e-5f;
+}
+
+std::unique_ptr<Light> QuadLight::create(const ParamSet& params, SceneBuilder& builder) {
+  const Vec3 corner = params.get_vec3("corner");
+  const Vec3 eu = params.get_vec3("edge_u"), ev = params.get_vec3("edge_v");
+  if (!(glm::length(glm::cross(eu, ev)) > 0.0f)) params.fail("edge_v", "the quad's edges are zero or parallel");
+  const Rgb radiance = params.get_rgb("radiance", Rgb(1.0f));
+  builder.add_mesh(SceneBuilder::quad_mesh(corner, eu, ev), {}, builder.next_light_index(), glm::normalize(eu));
+  return std::make_unique<QuadLight>(corner, eu, ev, radiance);
+}
+
+bool QuadLight::faces(Vec3 p) const { return glm::dot(p - m_corner, m_normal) > 0.0f; }
+
+double QuadLight::solid_angle(Vec3 p) const {
+  if (!faces(p)) return 0.0;
+  if (m_rectangle) return SphericalRectangle(p, m_corner, m_edge_u, m_edge_v).solid_angle();
+  const Vec3 far = m_corner + m_edge_u + m_edge_v;
+  return triangle_solid_angle(p, m_corner, m_corner + m_edge_u, far) +
+         triangle_solid_angle(p, m_corner, far, m_corner + m_edge_v);
+}
+
+bool QuadLight::use_solid_angle(Vec3 p, double* omega, double* omega_first) const {
+  const Vec3 far = m_corner + m_edge_u + m_edge_v;
+  if (m_rectangle) {
+    *omega = SphericalRectangle(p, m_corner, m_edge_u, m_edge_v).solid_angle();
+    *omega_first = *omega;
+    return *omega >= kMinSphericalSolidAngle;
+  }
+  // Two triangles: each must be within the triangle warp's accurate range.
+  *omega_first = triangle_solid_angle(p, m_corner, m_corner + m_edge_u, far);
+  const double second = triangle_solid_angle(p, m_corner, far, m_corner + m_edge_v);
+  *omega = *omega_first + second;
+  const auto ok = [](double w) { return w >= kMinSphericalSolidAngle && w <= kMaxSphericalTriangleSolidAngle; };
+  return ok(*omega_first) && ok(second);
+}
+
+std::optional<LightSample> QuadLight::sample_li(const ShadingPoint& sp, Vec2 u, LightStrategy strategy) const {
+  if (!faces(sp.p)) return std::nullopt;
+  if (strategy == LightStrategy::Best) {
+    double omega, omega_first;
+    if (use_solid_angle(sp.p, &omega, &omega_first)) return sample_solid_angle(sp, u, omega, omega_first);
+  }
+  return sample_area(sp, u);
+}
+
+std::optional<LightSample> QuadLight::sample_solid_angle(const ShadingPoint& sp, Vec2 u, double omega,
+                                                         double omega_first) const {
+  Vec3 point;
+  if (m_rectangle) {
+    point = SphericalRectangle(sp.p, m_corner, m_edge_u, m_edge_v).sample(u);
+  } else {
+    // Pick a triangle by its share of the solid angle, reuse u.x within it,
+    // and intersect the sampled direction with the quad's plane.
+    const Vec3 far = m_corner + m_edge_u + m_edge_v;
+    const double split = omega_first / omega;
+    Vec3 w;
+    if (u.x < split) {
+      const float ux = std::min(float(u.x / split), kOneMinusEpsilon);
+      w = SphericalTriangle::from_points(sp.p, m_corner, m_corner + m_edge_u, far).sample({ux, u.y});
+    } else {
+      const float ux = std::min(float((u.x - split) / (1.0 - split)), kOneMinusEpsilon);
+      w = SphericalTriangle::from_points(sp.p, m_corner, far, m_corner + m_edge_v).sample({ux, u.y});
+    }
+    const float denom = glm::dot(w, m_normal);
+    if (!(denom < 0.0f)) return std::nullopt;
+    point = sp.p + (glm::dot(m_corner - sp.p, m_normal) / denom) * w;
+  }
+  const Vec3 d = point - sp.p;
+  const float dist = glm::length(d);
+  if (!(dist > 0.0f)) return std::nullopt;
+  LightSample s;
+  s.wi = d / dist;
+  s.dist = dist;
+  s.li = m_radiance;
+  s.pdf = static_cast<float>(1.0 / omega);
+  return s;
+}
+
+std::optional<LightSample> QuadLight::sample_area(const ShadingPoint& sp, Vec2 u) const {
+  const Vec3 point = m_corner + u.x * m_edge_u + u.y * m_edge_v;
+  const Vec3 d = point - sp.p;
+  const float dist = glm::length(d);
+  if (!(dist > 0.0f)) return std::nullopt;
+  LightSample s;
+  s.wi = d / dist;
+  const float cos_light = -glm::dot(m_normal, s.wi);
+  if (!(cos_light > 0.0f)) return std::nullopt;
+  s.dist = dist;
+  s.li = m_radiance;
+  s.pdf = dist * dist / (m_area * cos_light);
+  if (!std::isfinite(s.pdf)) return std::nullopt;
+  return s;
+}
+
+float QuadLight::area_pdf(Vec3 wi, const LightHit& hit) const {
+  const float cos_light = -glm::dot(m_normal, wi);
+  if (!(cos_light > 0.0f)) return 0.0f;
+  return hit.dist * hit.dist / (m_area * cos_light);
+}
+
+float QuadLight::pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit& hit, LightStrategy strategy) const {
+  if (!faces(sp.p)) return 0.0f;
+  if (strategy == LightStrategy::Best) {
+    double omega, omega_first;
+    if (use_solid_angle(sp.p, &omega, &omega_first)) return static_cast<float>(1.0 / omega);
+  }
+  return area_pdf(wi, hit);
+}
+
+Rgb QuadLight::le(Vec3 wi, const LightHit& hit) const {
+  return glm::dot(hit.n, wi) < 0.0f ? m_radiance : Rgb(0.0f);
+}
+
+}  // namespace radiant

@@ -1,0 +1,62 @@
+// Parallelogram area light corner + s edge_u + t edge_v (s, t in [0, 1])
+// emitting uniform radiance L (W/(m^2 sr)) on the side of its geometric
+// normal normalize(edge_u x edge_v) only.
+// Strategies (densities per unit solid angle at the receiver):
+//  - Best: uniform over the solid angle the quad subtends, pdf 1 / Omega.
+//    A rectangle uses the spherical-rectangle warp (Urena, Fajardo and King
+//    2013); a parallelogram that is not a rectangle is split into two
+//    spherical triangles (Arvo 1995) chosen in proportion to their solid
+//    angles. Where Omega < kMinSphericalSolidAngle (spherical.h) the warps
+//    lose their accuracy and Best falls back to area sampling.
+//  - Area: uniform over the quad's area, pdf_area 1 / A converted to solid
+//    angle by dist^2 / cos(theta_light).
+#pragma once
+
+#include <radiant/light.h>
+
+namespace radiant {
+
+class ParamSet;
+class SceneBuilder;
+
+class QuadLight final : public Light {
+ public:
+  QuadLight(Vec3 corner, Vec3 edge_u, Vec3 edge_v, Rgb radiance);
+  // Reads corner, edge_u, edge_v and radiance; adds the quad's visible
+  // surface through the builder.
+  static std::unique_ptr<Light> create(const ParamSet& params, SceneBuilder& builder);
+
+  std::optional<LightSample> sample_li(const ShadingPoint& sp, Vec2 u, LightStrategy strategy) const override;
+  float pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit& hit, LightStrategy strategy) const override;
+  // L seen from the side of normal(), 0 from behind.
+  Rgb le(Vec3 wi, const LightHit& hit) const override;
+  bool is_delta() const override { return false; }
+  float power() const override { return kPi * m_area * luminance(m_radiance); }
+  std::string name() const override { return "quad"; }
+
+  Vec3 corner() const { return m_corner; }
+  Vec3 edge_u() const { return m_edge_u; }
+  Vec3 edge_v() const { return m_edge_v; }
+  Vec3 normal() const { return m_normal; }
+  Rgb radiance() const { return m_radiance; }
+  float area() const { return m_area; }
+  // Solid angle of the quad seen from p (0 from behind or in its plane).
+  double solid_angle(Vec3 p) const;
+
+ private:
+  bool faces(Vec3 p) const;
+  // Which technique Best uses from p: the solid-angle warp (true, with the
+  // solid angle in *omega) or area sampling (false).
+  bool use_solid_angle(Vec3 p, double* omega, double* omega_first) const;
+  std::optional<LightSample> sample_area(const ShadingPoint& sp, Vec2 u) const;
+  std::optional<LightSample> sample_solid_angle(const ShadingPoint& sp, Vec2 u, double omega,
+                                                double omega_first) const;
+  float area_pdf(Vec3 wi, const LightHit& hit) const;
+
+  Vec3 m_corner, m_edge_u, m_edge_v, m_normal;
+  Rgb m_radiance;
+  float m_area;
+  bool m_rectangle;  // edges orthogonal: the spherical-rectangle warp applies
+};
+
+}  // namespace radiant
