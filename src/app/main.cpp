@@ -48,6 +48,17 @@ class Args {
                        "], got '" + v + "'");
     }
   }
+  // The value after `flag` parsed by `parse` (parse_estimator, ...), with
+  // the flag named in the error.
+  template <typename Parse>
+  auto named(const std::string& flag, Parse parse) {
+    const std::string v = value(flag);
+    try {
+      return parse(v);
+    } catch (const InputError& e) {
+      throw InputError(flag + ": " + e.what());
+    }
+  }
   float number(const std::string& flag) {
     const std::string v = value(flag);
     try {
@@ -116,10 +127,10 @@ int run_render(Args& args) {
       flags.spp = args.integer(a, 1, 1 << 24);
       given.spp = true;
     } else if (a == "--estimator") {
-      flags.estimator = parse_estimator(args.value(a));
+      flags.estimator = args.named(a, parse_estimator);
       given.estimator = true;
     } else if (a == "--sampler") {
-      flags.sampler = parse_sampler_type(args.value(a));
+      flags.sampler = args.named(a, parse_sampler_type);
       given.sampler = true;
     } else if (a == "--seed") {
       flags.seed = static_cast<uint64_t>(args.integer(a, 0, 2147483647));
@@ -130,10 +141,10 @@ int run_render(Args& args) {
       flags.shadows = false;
       given.shadows = true;
     } else if (a == "--shading") {
-      flags.shading = parse_shading_mode(args.value(a));
+      flags.shading = args.named(a, parse_shading_mode);
       given.shading = true;
     } else if (a == "--light-selection") {
-      flags.light_selection = parse_light_selection(args.value(a));
+      flags.light_selection = args.named(a, parse_light_selection);
       given.selection = true;
     } else if (a == "--light-samples") {
       flags.light_samples = args.integer(a, 0, 4096);

@@ -30,6 +30,13 @@ const json& ParamSet::value(const std::string& key) const {
 
 static const char* type_name(const json& v) { return v.type_name(); }
 
+// A number as a user would write it (0.5, not 0.500000).
+static std::string shortest(float v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
 float ParamSet::number(const std::string& key, const json& v) const {
   if (!v.is_number()) fail(key, std::string("expected a number, got ") + type_name(v));
   const double d = v.get<double>();
@@ -43,12 +50,12 @@ float ParamSet::get_float(const std::string& key, float fallback) const {
 }
 float ParamSet::get_positive(const std::string& key, float fallback) const {
   const float v = get_float(key, fallback);
-  if (!(v > 0.0f)) fail(key, "must be positive, got " + std::to_string(v));
+  if (!(v > 0.0f)) fail(key, "must be positive, got " + shortest(v));
   return v;
 }
 float ParamSet::get_non_negative(const std::string& key, float fallback) const {
   const float v = get_float(key, fallback);
-  if (!(v >= 0.0f)) fail(key, "must not be negative, got " + std::to_string(v));
+  if (!(v >= 0.0f)) fail(key, "must not be negative, got " + shortest(v));
   return v;
 }
 
@@ -255,6 +262,11 @@ SceneDescription parse_scene_text(const std::string& text, const std::string& fi
     const std::string where = tracker.path();
     throw InputError(file + ": " + (where.empty() ? "" : where + ": ") + "malformed JSON at " +
                      line_column(text, e.byte > 0 ? e.byte - 1 : 0) + ": " + parse_error_reason(e.what()));
+  } catch (const json::exception& e) {
+    // Numbers beyond double range (1e999) are out_of_range errors without a position.
+    const std::string where = tracker.path();
+    throw InputError(file + ": " + (where.empty() ? "" : where + ": ") + "malformed JSON: " +
+                     parse_error_reason(e.what()));
   }
   if (!root.is_object()) throw InputError(file + ": the scene must be a JSON object");
 
