@@ -3,12 +3,14 @@
 // delta lights and the ambient term:
 //   L = [silhouette: |n.v| < edge_cos] ? 0
 //       : sum_k ( f_d(wo, wi_k) li_k band(cos theta_k)
-//                 + [f_s(wo, wi_k) >= ratio peak_k] peak_k li_k cos theta_k )
+//                 + [f_s(wo, wi_k) >= ratio peak_k] peak_k li_k band(cos theta_k) )
 //         + albedo c_a,
 // with f_d = eval - eval_specular the diffuse part, f_s = eval_specular the
 // specular part and peak_k = f_s at the mirror direction of wi_k (the lobe's
 // largest value for Phong and Blinn-Phong). n is the shading normal (the
-// interpolated one on meshes), v the direction towards the camera.
+// interpolated one on meshes), v the direction towards the camera. With a
+// directional light and a reciprocal lobe (modified or normalized Phong,
+// Blinn-Phong) the image takes only a few distinct values.
 #include "integrators/classic.h"
 
 namespace radiant {
@@ -45,7 +47,7 @@ Rgb ClassicIntegrator::shade_toon(const Ray& ray, const SurfaceHit& hit) const {
     // Specular: all or nothing, against the lobe's peak for this light.
     const Rgb peak = bsdf.eval_specular(Vec3(-wi.x, -wi.y, wi.z), wi);
     const float peak_lum = luminance(peak);
-    if (peak_lum > 0.0f && luminance(f_s) >= m_toon.highlight_ratio * peak_lum) sum += peak * ls->li * wi.z;
+    if (peak_lum > 0.0f && luminance(f_s) >= m_toon.highlight_ratio * peak_lum) sum += peak * ls->li * toon_band(wi.z, m_toon.bands);
   }
   return sum;
 }
