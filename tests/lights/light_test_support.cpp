@@ -87,6 +87,15 @@ void to_z_phi(Vec3 w, double* z, double* phi) {
   if (*phi < 0.0) *phi += 2.0 * M_PI;
 }
 
+// The eased coordinate of the surface maps: xi in [0, 1] (linear in z')
+// becomes s = (1 - cos(pi xi)) / 2, whose derivative vanishes at both ends.
+// The mapped density then falls to zero at the poles (where the chi-square
+// test's integration cannot tell azimuths apart) and at the seams between
+// triangles, so it is continuous everywhere.
+double eased(double xi) { return 0.5 * (1.0 - std::cos(M_PI * xi)); }
+double uneased(double s) { return std::acos(std::clamp(1.0 - 2.0 * s, -1.0, 1.0)) / M_PI; }
+double eased_slope(double xi) { return 0.5 * M_PI * std::sin(M_PI * xi); }  // ds / dxi
+
 }  // namespace
 
 DirectionMap sphere_cap_map(Vec3 center, float radius, Vec3 p) {
@@ -121,49 +130,83 @@ DirectionMap sphere_cap_map(Vec3 center, float radius, Vec3 p) {
 }
 
 DirectionMap triangles_map(const std::vector<Vec3>& tris, Vec3 p) {
+  // Triangle i is parameterised by (s, t) -> b1 = s (1 - t), b2 = s t
+  // (Jacobian 2 A s: smooth, unlike the square-root warp, so that Simpson's
+  // rule integrates the mapped density accurately).
   const int n = static_cast<int>(tris.size() / 3);
   const auto forward = [=](Vec3 wi) -> std::optional<Vec3> {
     const auto h = hit_triangles(tris, p, wi);
     if (!h) return std::nullopt;
-    // Barycentrics of the hit, then the square of the uniform-area warp.
     const Vec3d a(tris[3 * h->prim]), e1 = Vec3d(tris[3 * h->prim + 1]) - a, e2 = Vec3d(tris[3 * h->prim + 2]) - a;
     const Vec3d q = Vec3d(h->p) - a;
     const double d11 = glm::dot(e1, e1), d12 = glm::dot(e1, e2), d22 = glm::dot(e2, e2);
     const double q1 = glm::dot(q, e1), q2 = glm::dot(q, e2), det = d11 * d22 - d12 * d12;
-    const Vec2 b(float((d22 * q1 - d12 * q2) / det), float((d11 * q2 - d12 * q1) / det));
-    const Vec2 s = uniform_triangle_to_square(b);
-    return sphere_direction(1.0 - 2.0 * (h->prim + double(s.x)) / n, 2.0 * M_PI * s.y);
+    const double b1 = (d22 * q1 - d12 * q2) / det, b2 = (d11 * q2 - d12 * q1) / det;
+    const double s = std::clamp(b1 + b2, 0.0, 1.0), t = s > 0.0 ? std::clamp(b2 / s, 0.0, 1.0) : 0.0;
+    return sphere_direction(1.0 - 2.0 * (h->prim + uneased(s)) / n, 2.0 * M_PI * std::min(t, 1.0 - 1e-12));
   };
   const auto inverse = [=](Vec3 w2) -> std::optional<MappedDirection> {
     double z, phi;
     to_z_phi(w2, &z, &phi);
     const double ut = 0.5 * (1.0 - z) * n;
     const int i = std::clamp(static_cast<int>(ut), 0, n - 1);
-    const Vec2 s(float(std::clamp(ut - i, 0.0, 1.0)), float(phi / (2.0 * M_PI)));
-    const Vec2 b = square_to_uniform_triangle(s);
+    const double xi = std::clamp(ut - i, 0.0, 1.0);
+    const double s = eased(xi), t = phi / (2.0 * M_PI);
     const Vec3d a(tris[3 * i]), v1(tris[3 * i + 1]), v2(tris[3 * i + 2]);
-    const Vec3d point = (1.0 - b.x - b.y) * a + double(b.x) * v1 + double(b.y) * v2;
+    const Vec3d point = a + s * (1.0 - t) * (v1 - a) + s * t * (v2 - a);
     const Vec3d ng = glm::cross(v1 - a, v2 - a);
     const double area = 0.5 * glm::length(ng);
     const Vec3d dir = point - Vec3d(p);
-    const double t = glm::length(dir);
-    const double cos_light = -glm::dot(glm::normalize(ng), dir) / t;
+    const double dist = glm::length(dir);
+    const double cos_light = -glm::dot(glm::normalize(ng), dir) / dist;
     if (!(cos_light > 0.0)) return std::nullopt;  // seen from behind
-    // d(omega_wi) = cos_light dA / t^2, dA = n area d(omega') / (4 pi).
-    const double jacobian = cos_light * n * area / (4.0 * M_PI * t * t);
-    return MappedDirection{Vec3(dir / t), jacobian, LightHit{Vec3(point), Vec3(glm::normalize(ng)), float(t), i}};
+    // d(omega_wi) = cos_light dA / dist^2, dA = 2 A s ds dt, ds = slope dxi,
+    // d(omega') = (4 pi / n) dxi dt.
+    const double jacobian = cos_light * 2.0 * area * s * eased_slope(xi) * n / (4.0 * M_PI * dist * dist);
+    return MappedDirection{Vec3(dir / dist), jacobian, LightHit{Vec3(point), Vec3(glm::normalize(ng)), float(dist), i}};
+  };
+  return {forward, inverse};
+}
+
+DirectionMap parallelogram_map(Vec3 corner, Vec3 eu, Vec3 ev, Vec3 p) {
+  const std::vector<Vec3> tris = quad_triangles(corner, eu, ev);
+  const Vec3d c(corner), u(eu), v(ev);
+  const Vec3d ng = glm::cross(u, v);
+  const double area = glm::length(ng);
+  const Vec3d n = ng / area;
+  const auto forward = [=](Vec3 wi) -> std::optional<Vec3> {
+    const auto h = hit_triangles(tris, p, wi);
+    if (!h) return std::nullopt;
+    // (s, t) of the hit from the dual basis.
+    const Vec3d q = Vec3d(h->p) - c;
+    const double s = glm::dot(glm::cross(q, v), n) / area, t = glm::dot(glm::cross(u, q), n) / area;
+    return sphere_direction(1.0 - 2.0 * uneased(std::clamp(s, 0.0, 1.0)), 2.0 * M_PI * std::clamp(t, 0.0, 1.0 - 1e-12));
+  };
+  const auto inverse = [=](Vec3 w2) -> std::optional<MappedDirection> {
+    double z, phi;
+    to_z_phi(w2, &z, &phi);
+    const double xi = 0.5 * (1.0 - z), s = eased(xi), t = phi / (2.0 * M_PI);
+    const Vec3d point = c + s * u + t * v;
+    const Vec3d dir = point - Vec3d(p);
+    const double dist = glm::length(dir);
+    const double cos_light = -glm::dot(n, dir) / dist;
+    if (!(cos_light > 0.0)) return std::nullopt;
+    // d(omega_wi) = cos_light A ds dt / dist^2, ds = slope dxi, d(omega') = 4 pi dxi dt.
+    const double jacobian = cos_light * area * eased_slope(xi) / (4.0 * M_PI * dist * dist);
+    const int prim = s <= t ? 1 : 0;  // quad_mesh: triangle 0 below the diagonal s = t
+    return MappedDirection{Vec3(dir / dist), jacobian, LightHit{Vec3(point), Vec3(n), float(dist), prim}};
   };
   return {forward, inverse};
 }
 
 DirectionMap latlong_map() {
-  const auto forward = [](Vec3 wi) -> std::optional<Vec3> {
+  const auto forward = [=](Vec3 wi) -> std::optional<Vec3> {
     double u = std::atan2(double(wi.x), -double(wi.z)) / (2.0 * M_PI);
     if (u < 0.0) u += 1.0;
     const double v = std::acos(std::clamp(double(wi.y), -1.0, 1.0)) / M_PI;
     return sphere_direction(1.0 - 2.0 * v, 2.0 * M_PI * u);
   };
-  const auto inverse = [](Vec3 w2) -> std::optional<MappedDirection> {
+  const auto inverse = [=](Vec3 w2) -> std::optional<MappedDirection> {
     double z, phi;
     to_z_phi(w2, &z, &phi);
     const double theta = M_PI * 0.5 * (1.0 - z);

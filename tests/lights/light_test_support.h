@@ -48,14 +48,16 @@ DirectionMap identity_map();
 // The cap of the sphere visible from p, uniform in area, spread over the
 // sphere: z' = 1 - 2 (1 - cos(gamma)) / (1 - r/d), phi' = phi.
 DirectionMap sphere_cap_map(Vec3 center, float radius, Vec3 p);
-// Triangle i of n (3 positions each) covers the band z' in
-// [1 - 2 (i+1)/n, 1 - 2 i/n], uniform in its area (use theta_bins a multiple
-// of n so that the bands are unions of cells). Seen from p; the triangles
-// must not hide each other.
+// The surface maps below spread a surface over the whole sphere with an
+// eased coordinate, so that the mapped density vanishes at the poles and at
+// the seams between triangles and is continuous everywhere.
+// Triangle i of n (3 positions each) covers the i-th of n equal bands in z'.
+// Seen from p; the triangles must not hide each other.
 DirectionMap triangles_map(const std::vector<Vec3>& tris, Vec3 p);
-// A latitude-longitude environment's (u, v) spread over the sphere:
-// z' = 1 - 2 v, phi' = 2 pi u (use theta_bins = height, phi_bins = width
-// so that texels are cells).
+// corner + s eu + t ev: z' from s, phi' = 2 pi t.
+DirectionMap parallelogram_map(Vec3 corner, Vec3 eu, Vec3 ev, Vec3 p);
+// A latitude-longitude environment's (u, v), linearly: z' = 1 - 2 v,
+// phi' = 2 pi u.
 DirectionMap latlong_map();
 
 // Chi-square test of light.sample_li(sp, ., strategy) against its pdf_li
