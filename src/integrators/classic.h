@@ -26,8 +26,8 @@ struct ToonStyle {
   int bands = 4;                // n.l in [0, 1] falls into `bands` equal bands, each
                                 // shown at its midpoint (k + 1/2) / bands
   float edge_cos = 0.25f;       // |n.v| below this is a silhouette: black
-  float highlight_ratio = 0.5f; // specular above this fraction of its peak: the
-                                // full peak, else nothing
+  float highlight_ratio = 0.5f; // specular at or above this fraction of its peak:
+                                // the peak (times the band), else nothing
 };
 
 class ClassicIntegrator final : public Integrator {
