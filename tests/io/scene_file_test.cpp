@@ -28,7 +28,7 @@ TEST(SceneFile, SyntaxErrorsNameLineColumnAndPath) {
       "}\n";
   const std::string e = error_of(text);
   EXPECT_EQ(e.rfind("s.json: lights[1].intensity: malformed JSON at line 3, column ", 0), 0u) << e;
-  // The column points at the bad number (1-based, 47 = the second '.').
+  // The column (1-based) is that of the second decimal point.
   EXPECT_NE(e.find("line 3, column 52"), std::string::npos) << e;
 }
 
