@@ -141,6 +141,10 @@ int run_converge(const std::vector<std::string>& argv) {
     o.estimator = Estimator::Analytic;
     o.spp = reference_spp;
     o.sampler = SamplerType::Sobol;
+    // A seed of its own: with the estimates' seed, a Sobol estimate at the
+    // reference's spp would share its camera samples and its pixel-footprint
+    // error, and look spuriously exact.
+    o.seed = base.seed + 7919;
     reference = render(scene, o, {});
     reference_name = "analytic (" + std::to_string(reference_spp) + " spp footprint)";
   } else {
