@@ -115,10 +115,10 @@ TEST(AmbientTerm, AutoMatchesTheSolidAngleOfASquareUnderAPointLight) {
   const double omega = 4.0 * std::atan(a * a / (2.0 * h * std::sqrt(4.0 * h * h + 2.0 * a * a)));
   const double expected = rho * intensity * omega / (kPiD * a * a);
   const double got = auto_ambient(scene).x;
-  // Stratified points: far closer than the spread of cos / r^2 over the square.
-  EXPECT_LT(rel(got, expected), 2e-3) << got << " vs " << expected;
-  // A coarse budget still lands near, and differs: the points are not a fixed table.
-  EXPECT_NE(auto_ambient(scene, 64), auto_ambient(scene));
+  // Stratified points: far closer than the spread of cos / r^2 over the
+  // square (a factor 5 between centre and corners); even 64 points land near.
+  EXPECT_LT(rel(got, expected), 1e-4) << got << " vs " << expected;
+  EXPECT_LT(rel(auto_ambient(scene, 64).x, expected), 2e-2);
 }
 
 TEST(AmbientTerm, AutoOnATrueSphereIsAQuarterOfTheLitSideAndSkipsItsInside) {
@@ -132,7 +132,7 @@ TEST(AmbientTerm, AutoOnATrueSphereIsAQuarterOfTheLitSideAndSkipsItsInside) {
     "lights": [{"type": "directional", "direction": [0.3, -1, 0.2], "irradiance": 1.5}]
   })");
   const double expected = 0.8 * 1.5 / kPiD / 4.0;
-  EXPECT_LT(rel(auto_ambient(scene).x, expected), 2e-3) << auto_ambient(scene).x;
+  EXPECT_LT(rel(auto_ambient(scene).x, expected), 1e-4) << auto_ambient(scene).x;
 }
 
 TEST(AmbientTerm, AutoIsZeroWithoutDeltaLights) {
