@@ -24,7 +24,8 @@ const char* kUsage =
     "                      [--sampler S] [--seed N] [--threads N] [--no-shadows] [--shading M]\n"
     "                      [--light-selection all|uniform|power] [--light-samples N] [--bsdf-samples N]\n"
     "                      [--resolution W H] [--aov LIST] [--exposure STOPS] [--quiet]\n"
-    "       radiant --version\n";
+    "       radiant compare|converge|lobe ...   (see docs/)\n"
+    "       radiant --help | --version\n";
 
 // Reads the value after a flag.
 class Args {
