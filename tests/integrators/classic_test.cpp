@@ -226,6 +226,58 @@ TEST(ClassicShading, ExtendedLightsAreSeenButDoNotLight) {
   }
 }
 
+TEST(ClassicShading, FlatUnderAnOrthographicCameraViewsAlongItsAxis) {
+  const Scene scene = test::scene_from_json(sphere_scene("[8, 16]", 64, "orthographic"));
+  const ClassicIntegrator flat(scene, classic_options(ShadingMode::Flat));
+  auto sampler = make_sampler(SamplerType::Independent, 1, 0);
+  const Probe pr = probe_film(scene, Vec2(44.2f, 20.9f));
+  const Triangle tri = triangle_of(scene, pr.hit);
+  const Vec3 c = tri.centroid(), wo = -scene.camera.forward();
+  const Rgb expected = delta_lights_radiance(scene, ShadingPoint{c, tri.face, tri.face},
+                                             Frame::from_normal_tangent(tri.face, pr.hit.dpdu), wo, *pr.hit.bsdf, true);
+  ASSERT_GT(luminance(expected), 0.01f);
+  EXPECT_LT(rel_diff(flat.li(pr.ray, pr.hit, *sampler), expected), 1e-5f);
+  // The perspective rule (towards a camera position) would differ here.
+  const Rgb towards_position = evaluate(scene, c, tri.face, pr.hit.dpdu, scene.camera.position(), *pr.hit.bsdf);
+  EXPECT_GT(rel_diff(towards_position, expected), 1e-3f);
+}
+
+TEST(ClassicShading, ShadowsAreTestedWhereTheModelIsEvaluated) {
+  // A floor quad (triangles v0 v1 v2 and v0 v2 v3) under a point light, and a
+  // small blocker whose shadow covers the first triangle's centroid only.
+  const std::string scene_text = R"({
+    "camera": {"type": "orthographic", "position": [0, 3, 0], "look_at": [0, 0, 0], "up": [0, 0, -1],
+               "height": 2.5, "resolution": [4, 4]},
+    "materials": {"m": {"type": "lambert", "albedo": 0.8}},
+    "shapes": [{"type": "quad", "corner": [-1, 0, -1], "edge_u": [0, 0, 2], "edge_v": [2, 0, 0], "material": "m"},
+               {"type": "quad", "corner": [-0.2166667, 1, 0.1166667], "edge_u": [0, 0, 0.1],
+                "edge_v": [0.1, 0, 0], "material": "m"}],
+    "lights": [{"type": "point", "position": [0, 2, 0], "intensity": 4}]
+  })";
+  const Scene scene = test::scene_from_json(scene_text);
+  auto sampler = make_sampler(SamplerType::Independent, 1, 0);
+  const auto shade_at = [&](ShadingMode mode, bool shadows, float x, float z) {
+    RenderOptions o = classic_options(mode);
+    o.shadows = shadows;
+    const ClassicIntegrator integrator(scene, o);
+    Ray ray;
+    ray.o = Vec3(x, 3.0f, z);
+    ray.d = Vec3(0.0f, -1.0f, 0.0f);
+    const auto hit = scene.intersect(ray);
+    EXPECT_TRUE(hit && hit->surface == 0 && hit->prim == 0) << x << " " << z;
+    return luminance(integrator.li(ray, hit, *sampler));
+  };
+  const float cx = -1.0f / 3.0f, cz = 1.0f / 3.0f;  // the centroid, in the shadow
+  const float px = -0.9f, pz = 0.8f;                // a lit corner of the same triangle
+  EXPECT_EQ(shade_at(ShadingMode::Phong, true, cx, cz), 0.0f);
+  EXPECT_GT(shade_at(ShadingMode::Phong, true, px, pz), 0.0f);
+  // Flat: the centroid decides for the whole triangle.
+  EXPECT_EQ(shade_at(ShadingMode::Flat, true, px, pz), 0.0f);
+  EXPECT_GT(shade_at(ShadingMode::Flat, false, px, pz), 0.0f);
+  // Gouraud: the three (lit) vertices decide; the shadow is missed.
+  EXPECT_GT(shade_at(ShadingMode::Gouraud, true, cx, cz), 0.0f);
+}
+
 // Relative RMS difference of two renders' R channel over the whole image.
 double relative_rms(const Image& a, const Image& b) {
   double se = 0.0, sum = 0.0;
