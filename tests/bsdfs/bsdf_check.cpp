@@ -1,0 +1,160 @@
+#include "bsdf_check.h"
+
+#include <radiant/hash.h>
+
+#include <cmath>
+
+namespace radiant::test {
+
+Vec3 direction_deg(double theta, double phi) {
+  const double t = theta * M_PI / 180.0, p = phi * M_PI / 180.0;
+  return Vec3(float(std::sin(t) * std::cos(p)), float(std::sin(t) * std::sin(p)), float(std::cos(t)));
+}
+
+double integrate_sphere(const std::function<double(Vec3)>& g, Vec3 axis, int n_theta, int n_phi) {
+  const Frame f = Frame::from_normal(glm::normalize(axis));
+  double sum = 0.0;
+  for (int i = 0; i < n_theta; ++i) {
+    // theta = pi t^2, dtheta = 2 pi t dt.
+    const double t = (i + 0.5) / n_theta, theta = M_PI * t * t;
+    const double weight = std::sin(theta) * 2.0 * M_PI * t / n_theta * (2.0 * M_PI / n_phi);
+    double ring = 0.0;
+    for (int j = 0; j < n_phi; ++j) {
+      const double phi = 2.0 * M_PI * (j + 0.5) / n_phi;
+      const Vec3 local(float(std::sin(theta) * std::cos(phi)), float(std::sin(theta) * std::sin(phi)),
+                       float(std::cos(theta)));
+      ring += g(f.to_world(local));
+    }
+    sum += ring * weight;
+  }
+  return sum;
+}
+
+Vec3d directional_albedo(const Bsdf& bsdf, Vec3 wo, Vec3 axis, int n_theta, int n_phi) {
+  Vec3d out;
+  for (int c = 0; c < 3; ++c) {
+    out[c] = integrate_sphere(
+        [&](Vec3 wi) { return wi.z > 0.0f ? double(bsdf.eval(wo, wi)[c]) * wi.z : 0.0; }, axis, n_theta, n_phi);
+  }
+  return out;
+}
+
+namespace {
+
+// Area-preserving maps, each with a constant Jacobian. hemisphere_to_sphere:
+// z -> 2 z - 1 at fixed azimuth (the upper hemisphere onto the sphere, the
+// horizon onto the pole z = -1). cap_to_sphere: the cap 1 - cos < cap about
+// +z onto the sphere, 1 - cos -> 2 (1 - cos) / cap. Both move a direction
+// along its meridian: set its z and rescale x, y.
+Vec3 with_z(Vec3 w, double z) {
+  const double r_old = std::sqrt(std::max(0.0, 1.0 - double(w.z) * w.z));
+  const double r_new = std::sqrt(std::max(0.0, 1.0 - z * z));
+  // At a pole the azimuth is arbitrary, but the direction must stay unit.
+  if (!(r_old > 0.0)) return Vec3(float(r_new), 0.0f, float(z));
+  return Vec3(float(w.x * r_new / r_old), float(w.y * r_new / r_old), float(z));
+}
+
+}  // namespace
+
+Chi2Result chi2_bsdf_zoomed(const Bsdf& bsdf, Vec3 wo, Vec3 axis, double cap_angle, const Chi2Options& options) {
+  // The upper hemisphere first goes onto the sphere, so the horizon, where
+  // every BRDF's density jumps to zero, is a single point (the pole) and no
+  // longer cuts through cells (where Simpson's rule would misjudge the jump);
+  // then the cap about the (mapped) axis is zoomed onto the sphere. The maps
+  // collapse a circle into a pole, where the density depends on the
+  // azimuth of approach; a fixed generic rotation at the end moves those
+  // points off the grid's poles and edges, so the quadrature of every cell
+  // sees a bounded function sampled away from its singular point.
+  const Vec3 a = glm::normalize(axis);
+  const Vec3 mapped_axis = with_z(a, 2.0 * a.z - 1.0);
+  const Frame f = Frame::from_normal(glm::normalize(mapped_axis));
+  const Frame rot = Frame::from_normal(glm::normalize(Vec3(0.31f, -0.47f, 0.83f)));
+  const double cap = cap_angle >= M_PI ? 2.0 : 1.0 - std::cos(cap_angle);
+  // The density is steep near the collapsed points: the callers raise
+  // `sub` (64 Simpson steps per cell side for grazing lobes; 16 are not
+  // enough for a Blinn-Phong lobe at 85 degrees).
+  const Chi2Options& o = options;
+  return chi2_test(
+      [&](Vec2 u, float u_lobe) -> std::optional<Vec3> {
+        const auto s = bsdf.sample(wo, u_lobe, u);
+        if (!s || !(s->wi.z > 0.0f)) return std::nullopt;
+        const Vec3 h = with_z(s->wi, 2.0 * double(s->wi.z) - 1.0);
+        const Vec3 l = f.to_local(h);
+        const double x = 1.0 - double(l.z);
+        if (x >= cap) return std::nullopt;
+        return rot.to_world(with_z(l, 1.0 - 2.0 * x / cap));
+      },
+      [&](Vec3 w) {
+        const Vec3 l = rot.to_local(w);
+        const Vec3 h = f.to_world(with_z(l, 1.0 - (1.0 - double(l.z)) * 0.5 * cap));
+        const Vec3 wi = with_z(h, (double(h.z) + 1.0) * 0.5);
+        return double(bsdf.pdf(wo, wi)) * 0.5 * (cap * 0.5);
+      },
+      o);
+}
+
+Chi2Result chi2_bsdf(const Bsdf& bsdf, Vec3 wo, const Chi2Options& options) {
+  return chi2_bsdf_zoomed(bsdf, wo, Vec3(0.0f, 0.0f, 1.0f), M_PI, options);
+}
+
+void expect_sample_consistent(const Bsdf& bsdf, Vec3 wo, int count) {
+  int valid = 0;
+  for (int i = 0; i < count; ++i) {
+    const uint64_t h = hash_values(uint64_t(i), uint64_t(11));
+    const Vec2 u(bits_to_unit_float(uint32_t(h)), bits_to_unit_float(uint32_t(h >> 32)));
+    const float u_lobe = bits_to_unit_float(uint32_t(hash_values(uint64_t(i), uint64_t(12))));
+    const auto s = bsdf.sample(wo, u_lobe, u);
+    if (!s) continue;
+    ++valid;
+    ASSERT_GT(s->wi.z, 0.0f);
+    ASSERT_NEAR(glm::length(s->wi), 1.0f, 1e-4f);
+    ASSERT_GT(s->pdf, 0.0f);
+    const float p = bsdf.pdf(wo, s->wi);
+    ASSERT_NEAR(s->pdf, p, 1e-4f * p) << bsdf.name() << " sample " << i;
+    const Rgb f = bsdf.eval(wo, s->wi);
+    for (int c = 0; c < 3; ++c) ASSERT_NEAR(s->f[c], f[c], 1e-4f * std::abs(f[c]) + 1e-12f) << bsdf.name();
+  }
+  EXPECT_GT(valid, count / 4) << bsdf.name();
+}
+
+Estimate sampled_albedo(const Bsdf& bsdf, Vec3 wo, size_t n, int channel, uint64_t seed) {
+  return estimate_of(
+      [&](size_t i) {
+        const uint64_t h = hash_values(uint64_t(i), seed);
+        const Vec2 u(bits_to_unit_float(uint32_t(h)), bits_to_unit_float(uint32_t(h >> 32)));
+        const float u_lobe = bits_to_unit_float(uint32_t(hash_values(uint64_t(i), seed, 5u)));
+        const auto s = bsdf.sample(wo, u_lobe, u);
+        if (!s) return 0.0;
+        return double(s->f[channel]) * s->wi.z / s->pdf;
+      },
+      n);
+}
+
+}  // namespace radiant::test
+
+#include "support/scene_support.h"
+
+#include <cstdio>
+
+namespace radiant::test {
+
+Scene tilted_quad_scene(const std::string& material, Vec3d l) {
+  const double b = 35.0 * M_PI / 180.0, h = 1e-3;  // half size of the quad
+  char buf[2048];
+  std::snprintf(buf, sizeof buf, R"({
+    "camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y": 1e-7,
+               "resolution": [1, 1]},
+    "materials": {"m": %s},
+    "shapes": [{"type": "quad", "corner": [%.12g, %.12g, %.12g], "edge_u": [%.12g, 0, %.12g],
+                "edge_v": [0, %.12g, 0], "material": "m"}],
+    "lights": [{"type": "point", "position": [%.12g, %.12g, %.12g], "intensity": 1}]})",
+                material.c_str(), -h * std::cos(b), -h, h * std::sin(b), 2 * h * std::cos(b), -2 * h * std::sin(b),
+                2 * h, 2.0 * l.x, 2.0 * l.y, 2.0 * l.z);
+  return scene_from_json(buf);
+}
+
+Vec3d rotate(Vec3d v, Vec3d k, double a) {
+  return v * std::cos(a) + glm::cross(k, v) * std::sin(a) + k * glm::dot(k, v) * (1.0 - std::cos(a));
+}
+
+}  // namespace radiant::test

@@ -1,0 +1,63 @@
+// Shared checks for the BSDF tests: directions from angles, deterministic
+// quadrature of the directional albedo, chi-square tests of sample() against
+// pdf() (plain, or zoomed onto a sharp lobe), and the sample/pdf/eval
+// agreement check.
+#pragma once
+
+#include <radiant/bsdf.h>
+
+#include "support/stats.h"
+
+#include <gtest/gtest.h>
+
+namespace radiant::test {
+
+// The unit direction at polar angle theta and azimuth phi (degrees) in the
+// local frame (normal +z).
+Vec3 direction_deg(double theta, double phi = 0.0);
+
+// int f(wo, wi) cos(theta_i) dwi over the upper hemisphere by a midpoint rule
+// in polar coordinates about `axis` (theta = pi t^2 with t uniform, so that
+// sharp lobes about the axis are resolved), per channel, in double.
+Vec3d directional_albedo(const Bsdf& bsdf, Vec3 wo, Vec3 axis, int n_theta = 1024, int n_phi = 512);
+// The same for a function g(wi) (already including any cosine).
+double integrate_sphere(const std::function<double(Vec3)>& g, Vec3 axis, int n_theta, int n_phi);
+
+// Chi-square of sample(wo, ...) against pdf(wo, .) over the upper
+// hemisphere, mapped onto the whole sphere with a constant Jacobian
+// (z -> 2 z - 1) so that the horizon is a point; samples that fail or fall
+// below the horizon count as failed.
+Chi2Result chi2_bsdf(const Bsdf& bsdf, Vec3 wo, const Chi2Options& options);
+// The same, then the cap of directions within cap_angle (radians) of the
+// mapped `axis` zoomed onto the sphere ((1 - cos) -> 2 (1 - cos) / (1 -
+// cos(cap)), again a constant Jacobian); samples outside the cap count as
+// failed. A sharp lobe then spreads over the whole grid and the test keeps
+// its power. cap_angle >= pi means no zoom.
+Chi2Result chi2_bsdf_zoomed(const Bsdf& bsdf, Vec3 wo, Vec3 axis, double cap_angle, const Chi2Options& options);
+
+// Every sample's pdf and f equal pdf() and eval() queried afterwards
+// (relative 1e-4), its direction is above the horizon and unit length.
+void expect_sample_consistent(const Bsdf& bsdf, Vec3 wo, int count = 20000);
+
+// Mean of f cos / pdf over sample() (the Monte Carlo directional albedo,
+// channel `channel`), with its standard error.
+Estimate sampled_albedo(const Bsdf& bsdf, Vec3 wo, size_t n, int channel = 0, uint64_t seed = 3);
+
+}  // namespace radiant::test
+
+#include <radiant/scene.h>
+
+namespace radiant::test {
+
+// The closed-form point-light set-up of the Phong-family tests: a tiny quad
+// through the origin whose normal n = (sin 35, 0, cos 35) is tilted about y,
+// seen along -z by a 1x1 camera at (0, 0, 3) with a tiny field of view (so
+// every camera sample shades the same point and the pixel has no variance),
+// lit by a point light of intensity 1 at distance 2 in direction l (world).
+// `material` is the material's JSON.
+Scene tilted_quad_scene(const std::string& material, Vec3d l);
+inline Vec3d tilted_quad_normal() { return {std::sin(35.0 * M_PI / 180.0), 0.0, std::cos(35.0 * M_PI / 180.0)}; }
+// Rotation of v about the unit axis k by angle a (radians), in double.
+Vec3d rotate(Vec3d v, Vec3d k, double a);
+
+}  // namespace radiant::test
