@@ -72,6 +72,9 @@ int run_compare(const std::vector<std::string>& argv) {
   if (json) {
     nlohmann::json out = {{"a", files[0]}, {"b", files[1]}, {"width", a.width}, {"height", a.height},
                           {"errors", to_json(errors)}};
+    out["bias"] = to_json(image_bias(a, b));
+    out["metadata_a"] = a.metadata;
+    out["metadata_b"] = b.metadata;
     if (zr) out["z_test"] = to_json(*zr);
     if (!heatmap.empty()) out["heatmap"] = heatmap;
     std::cout << out.dump(2) << "\n";
@@ -83,6 +86,10 @@ int run_compare(const std::vector<std::string>& argv) {
   print_row("G", errors.channel[1]);
   print_row("B", errors.channel[2]);
   print_row("overall", errors.overall);
+  const BiasResult bias = image_bias(a, b);
+  std::printf("image mean %.6g against %.6g: relative bias %+.4g", bias.mean_a, bias.mean_b, bias.relative);
+  if (bias.stderr_ > 0.0) std::printf(" (z = %+.3g from the stderr AOVs)", bias.z);
+  std::printf("\n");
   if (errors.overall.nonfinite) std::printf("non-finite values in %s: %zu\n", files[0].c_str(), errors.overall.nonfinite);
   if (zr) {
     std::printf("z-test (z = %g, sigma = %s): %.4g%% of %zu pixel channels beyond z sigma; expected by chance %.4g%%\n",

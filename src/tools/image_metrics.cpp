@@ -158,6 +158,36 @@ Image error_heatmap(const Image& a, const Image& b, HeatmapMetric metric, float 
   return canvas.to_image();
 }
 
+BiasResult image_bias(const Image& a, const Image& b) {
+  const auto pa = rgb_planes(a, "first image"), pb = rgb_planes(b, "second image");
+  double sa = 0.0, sb = 0.0, var = 0.0;
+  size_t n = 0;
+  const char* se[3] = {"stderr.R", "stderr.G", "stderr.B"};
+  for (int c = 0; c < 3; ++c) {
+    const int ia = a.channel(se[c]), ib = b.channel(se[c]);
+    for (size_t i = 0; i < pa[c]->size(); ++i) {
+      sa += (*pa[c])[i];
+      sb += (*pb[c])[i];
+      if (ia >= 0) var += sqr(a.planes[ia][i]);
+      if (ib >= 0) var += sqr(b.planes[ib][i]);
+      ++n;
+    }
+  }
+  BiasResult r;
+  if (n == 0) return r;
+  r.mean_a = sa / double(n);
+  r.mean_b = sb / double(n);
+  r.relative = r.mean_b != 0.0 ? (r.mean_a - r.mean_b) / std::abs(r.mean_b) : 0.0;
+  r.stderr_ = std::sqrt(var) / double(n);
+  r.z = r.stderr_ > 0.0 ? (r.mean_a - r.mean_b) / r.stderr_ : 0.0;
+  return r;
+}
+
+nlohmann::json to_json(const BiasResult& b) {
+  return {{"mean_a", number(b.mean_a)}, {"mean_b", number(b.mean_b)}, {"relative", number(b.relative)},
+          {"stderr", number(b.stderr_)}, {"z", number(b.z)}};
+}
+
 nlohmann::json to_json(const ErrorMetrics& m) {
   return {{"mse", number(m.mse)},         {"rmse", number(m.rmse)}, {"rel_mse", number(m.rel_mse)},
           {"mae", number(m.mae)},         {"max", number(m.max_error)}, {"count", m.count},

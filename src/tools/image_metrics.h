@@ -59,7 +59,17 @@ enum class HeatmapMetric { Absolute, Relative };
 // largest error in the image), with a colour bar and its labels at the right.
 Image error_heatmap(const Image& a, const Image& b, HeatmapMetric metric, float max_value);
 
+// The bias of a's image mean against b's: mean over all pixels and RGB of
+// a - b, relative to b's mean, and as a z-score with the standard error of
+// the mean difference from the stderr AOVs (sqrt(sum stderr^2) / n; 0 when
+// neither image has one).
+struct BiasResult {
+  double mean_a = 0.0, mean_b = 0.0, relative = 0.0, stderr_ = 0.0, z = 0.0;
+};
+BiasResult image_bias(const Image& a, const Image& b);
+
 nlohmann::json to_json(const ErrorMetrics& m);
+nlohmann::json to_json(const BiasResult& b);
 nlohmann::json to_json(const ImageErrors& e);
 nlohmann::json to_json(const ZTestResult& z);
 
