@@ -73,7 +73,7 @@ Rgb DirectIntegrator::sample_lights(const SurfaceHit& hit, const Frame& frame, V
       const Vec3 wi = frame.to_local(ls->wi);
       const Rgb f = hit.bsdf->eval(wo, wi) * wi.z;
       if (is_black(f)) continue;
-      if (m_options.shadows && m_scene.occluded(sp, ls->wi, ls->dist)) continue;
+      if (m_options.shadows && !visible(sp, *ls, k)) continue;
       const float light_pdf = p_select * ls->pdf;
       float w = 1.0f;
       if (weighted && m_options.bsdf_samples > 0) {
@@ -83,6 +83,30 @@ Rgb DirectIntegrator::sample_lights(const SurfaceHit& hit, const Frame& frame, V
     }
   }
   return sum;
+}
+
+bool DirectIntegrator::visible(const ShadingPoint& sp, const LightSample& ls, int light) const {
+  if (!m_scene.occluded(sp, ls.wi, ls.dist)) return true;
+  if (std::isinf(ls.dist)) return false;
+  // The any-hit query stops a relative margin short of the sampled point, but
+  // a ray grazing the light's own surface (near a sphere's silhouette) can
+  // meet it earlier than that: the sample is still visible when the first
+  // surface along wi is that light, at the sampled distance.
+  const auto first = m_scene.intersect(m_scene.spawn_ray(sp, ls.wi));
+  if (!first || first->light != light) return !first;
+  return std::abs(glm::distance(sp.p, first->p) - ls.dist) <= 1e-2f * ls.dist;
+}
+
+Rgb DirectIntegrator::emitter_seen(const ShadingPoint& sp, Vec3 wi_world, const SurfaceHit& next, float dir_pdf,
+                                   bool weighted) const {
+  if (next.light < 0 || m_slot_of_light[next.light] < 0) return Rgb(0.0f);
+  const Light& light = *m_scene.lights[next.light];
+  LightHit lh = next.light_hit();
+  lh.dist = glm::distance(sp.p, next.p);
+  const Rgb le = light.le(wi_world, lh);
+  if (is_black(le)) return Rgb(0.0f);
+  if (!weighted) return le;
+  return le * direction_weight(dir_pdf, selection_probability(next.light) * light.pdf_li(sp, wi_world, lh, m_strategy));
 }
 
 float DirectIntegrator::direction_weight(float dir_pdf, float light_pdf) const {
@@ -123,23 +147,29 @@ Rgb DirectIntegrator::sample_directions(const SurfaceHit& hit, const Frame& fram
     if (glm::dot(wi_world, sp.ng) <= 0.0f) continue;
     const Rgb fcos = f * (wi.z / (pdf * float(n)));
 
-    // What the direction sees: an emitter's surface or the environments.
-    // Without shadows only emitters can stop the ray, as light sampling
-    // ignores occluders too.
+    // What the direction sees. With shadows, the first surface along it: an
+    // emitter's, or nothing and then the environments. Without shadows,
+    // light sampling ignores every occluder, emitters included, so the
+    // direction must count every emitter along the ray (emitter-masked rays,
+    // hit after hit) and the environments behind them; otherwise the two
+    // techniques would integrate different functions and MIS would be biased.
     Ray ray = m_scene.spawn_ray(sp, wi_world);
-    if (!m_options.shadows) ray.mask = kMaskEmitter;
-    const auto next = m_scene.intersect(ray);
-    if (next) {
-      if (next->light < 0 || m_slot_of_light[next->light] < 0) continue;
-      const Light& light = *m_scene.lights[next->light];
-      LightHit lh = next->light_hit();
-      lh.dist = glm::distance(sp.p, next->p);
-      const Rgb le = light.le(wi_world, lh);
-      if (is_black(le)) continue;
-      float w = 1.0f;
-      if (weighted) w = direction_weight(pdf, selection_probability(next->light) * light.pdf_li(sp, wi_world, lh, m_strategy));
-      sum += fcos * le * w;
+    bool escaped = true;
+    if (m_options.shadows) {
+      if (const auto next = m_scene.intersect(ray)) {
+        escaped = false;
+        sum += fcos * emitter_seen(sp, wi_world, *next, pdf, weighted);
+      }
     } else {
+      ray.mask = kMaskEmitter;
+      for (int k = 0; k < kMaxEmitterHits; ++k) {
+        const auto next = m_scene.intersect(ray);
+        if (!next) break;
+        sum += fcos * emitter_seen(sp, wi_world, *next, pdf, weighted);
+        ray.tnear = next->t * (1.0f + 1e-5f) + 1e-6f;
+      }
+    }
+    if (escaped) {
       for (int k : m_scene.environment_lights()) {
         const Light& light = *m_scene.lights[k];
         const Rgb le = light.le(wi_world, LightHit{});

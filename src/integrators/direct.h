@@ -28,6 +28,15 @@ class DirectIntegrator final : public Integrator {
   // MIS weight of a direction found by the direction technique, which light
   // sampling would have produced with density light_pdf.
   float direction_weight(float dir_pdf, float light_pdf) const;
+  // Whether the light sample of light index `light` reaches sp (shadow ray).
+  bool visible(const ShadingPoint& sp, const LightSample& ls, int light) const;
+  // Emitted radiance a direction sample sees at `next` (0 unless it is an
+  // extended light's surface), MIS-weighted when `weighted`.
+  Rgb emitter_seen(const ShadingPoint& sp, Vec3 wi_world, const SurfaceHit& next, float dir_pdf,
+                   bool weighted) const;
+
+  // Most emitter surfaces an unshadowed direction sample passes through.
+  static constexpr int kMaxEmitterHits = 16;
 
   const Scene& m_scene;
   RenderOptions m_options;

@@ -1,0 +1,196 @@
+// Every unbiased estimator against closed forms through a 1x1-pixel camera
+// (t-test with the measured standard error, independent sampler, fixed
+// seeds): sphere lights above and straddling the horizon (Snyder 1996), quad
+// and triangle lights (Lambert's formula, clipped to the horizon), uniform
+// environments on Lambert and normalized Phong, an upper-half environment on
+// a tilted plane. Each case also shows that a 10% wrong answer is rejected.
+#include <radiant/image_io.h>
+
+#include <gtest/gtest.h>
+
+#include "integrators/estimator_support.h"
+#include "support/closed_forms.h"
+
+#include <cmath>
+#include <fstream>
+
+namespace radiant::test {
+namespace {
+
+constexpr double kAlpha = 1e-4;  // per t-test; ~60 t-tests in this file
+const double kRho = 0.8;
+
+double deg(double d) { return d * M_PI / 180.0; }
+
+std::string lambert_scene(const std::string& lights, glm::dvec3 normal = {0, 1, 0},
+                          glm::dvec3 view = {-0.6, 1, 0.25}) {
+  return "{" + pixel_camera(view) + R"(, "materials": {"m": {"type": "lambert", "albedo": 0.8}}, "shapes": [)" +
+         receiver_quad(normal, "m") + R"(], "lights": [)" + lights + "]}";
+}
+
+// Renders with every unbiased estimator and t-tests against `expected`;
+// spp per estimator scaled from `spp`.
+void check_all_estimators(const std::string& json, double expected, int spp, const std::string& what,
+                          int light_factor = 1) {
+  SCOPED_TRACE(what);
+  const Scene scene = scene_from_json(json);
+  for (Estimator e : kUnbiasedEstimators) {
+    // The hemisphere estimators need more samples for small lights.
+    int n = (e == Estimator::Uniform || e == Estimator::Cosine || e == Estimator::Bsdf) ? 3 * spp : spp;
+    if (e == Estimator::Light || e == Estimator::LightArea) n *= light_factor;
+    const Estimate est = render_pixel(scene, estimator_options(e, n, SamplerType::Independent, 3));
+    const TTestResult t = render_t_test(est, expected, kAlpha);
+    EXPECT_TRUE(t.passed) << to_string(e) << ": " << t.report;
+    std::printf("  %-28s %-10s mean %.6f expected %.6f rel.stderr %.2e\n", what.c_str(), to_string(e).c_str(),
+                est.mean, expected, est.stderr_ / expected);
+    // The test has the power to see a 10% error.
+    EXPECT_FALSE(render_t_test(est, expected * 1.1, kAlpha).passed) << to_string(e) << " cannot see a 10% error";
+  }
+}
+
+std::string sphere_light(glm::dvec3 c, double r, double L) {
+  std::ostringstream os;
+  os << R"({"type": "sphere", "center": )" << json_vec(c) << R"(, "radius": )" << r << R"(, "radiance": )" << L
+     << "}";
+  return os.str();
+}
+
+TEST(EstimatorClosedForm, SphereLightAboveTheHorizon) {
+  const double d = 2.0, R = 0.6, theta = deg(40), L = 3.0;
+  const glm::dvec3 c(d * std::sin(theta), d * std::cos(theta), 0.0);
+  const double expected = kRho / M_PI * sphere_irradiance(L, R, d, theta);
+  check_all_estimators(lambert_scene(sphere_light(c, R, L)), expected, 40000, "sphere above horizon");
+}
+
+TEST(EstimatorClosedForm, SphereLightStraddlingTheHorizon) {
+  const double d = 2.0, R = 1.0, theta = deg(100), L = 3.0;
+  const glm::dvec3 c(d * std::sin(theta), d * std::cos(theta), 0.2);
+  const double dist = glm::length(c), th = std::acos(c.y / dist);
+  const double expected = kRho / M_PI * sphere_irradiance(L, R, dist, th);
+  check_all_estimators(lambert_scene(sphere_light(c, R, L)), expected, 80000, "sphere straddling horizon");
+}
+
+// A parallelogram light whose emitting side faces the origin.
+std::string quad_light(glm::dvec3 corner, glm::dvec3 eu, glm::dvec3 ev, double L) {
+  if (glm::dot(glm::cross(eu, ev), -corner) < 0.0) std::swap(eu, ev);
+  std::ostringstream os;
+  os << R"({"type": "quad", "corner": )" << json_vec(corner) << R"(, "edge_u": )" << json_vec(eu)
+     << R"(, "edge_v": )" << json_vec(ev) << R"(, "radiance": )" << L << "}";
+  return os.str();
+}
+
+TEST(EstimatorClosedForm, QuadLightAboveAndStraddlingTheHorizon) {
+  const double L = 4.0;
+  struct Case {
+    glm::dvec3 corner, eu, ev;
+    const char* what;
+  };
+  const Case cases[] = {
+      {{0.3, 0.8, -0.4}, {0.7, 0.1, 0.0}, {0.0, 0.2, 0.9}, "tilted quad above horizon"},
+      {{0.5, -0.4, -0.5}, {0.0, 0.0, 1.0}, {0.2, 1.2, 0.0}, "quad straddling horizon"},
+      {{-0.6, 0.9, -0.3}, {1.0, 0.0, 0.0}, {0.4, 0.0, 0.6}, "non-rectangular quad"},
+  };
+  for (const Case& q : cases) {
+    const std::vector<DVec3> poly = {q.corner, q.corner + q.eu, q.corner + q.eu + q.ev, q.corner + q.ev};
+    const double expected = kRho / M_PI * polygon_irradiance(L, poly, DVec3(0.0), DVec3(0, 1, 0));
+    check_all_estimators(lambert_scene(quad_light(q.corner, q.eu, q.ev, L)), expected, 40000, q.what);
+  }
+}
+
+TEST(EstimatorClosedForm, TriangleMeshLightStraddlingTheHorizon) {
+  // Two separate triangles in one OBJ: one above the horizon, one crossing
+  // it; both emit towards the origin.
+  const std::vector<DVec3> t1 = {{0.2, 0.9, -0.5}, {0.9, 0.7, 0.1}, {-0.1, 1.0, 0.6}};
+  const std::vector<DVec3> t2 = {{-0.8, -0.3, 0.2}, {-0.5, 0.8, 0.7}, {-0.6, 0.6, -0.7}};
+  const auto facing = [](std::vector<DVec3> t) {
+    if (glm::dot(glm::cross(t[1] - t[0], t[2] - t[0]), -t[0]) < 0.0) std::swap(t[1], t[2]);
+    return t;
+  };
+  const auto a = facing(t1), b = facing(t2);
+  const auto dir = test_temp_dir("mesh_light");
+  {
+    std::ofstream obj(dir / "tris.obj");
+    obj.precision(17);
+    for (const auto& t : {a, b})
+      for (const DVec3& v : t) obj << "v " << v.x << " " << v.y << " " << v.z << "\n";
+    obj << "f 1 2 3\nf 4 5 6\n";
+  }
+  const double L = 2.5;
+  const double expected = kRho / M_PI *
+                          (polygon_irradiance(L, a, DVec3(0.0), DVec3(0, 1, 0)) +
+                           polygon_irradiance(L, b, DVec3(0.0), DVec3(0, 1, 0)));
+  const std::string light =
+      R"({"type": "mesh", "file": ")" + (dir / "tris.obj").string() + R"(", "radiance": 2.5})";
+  check_all_estimators(lambert_scene(light), expected, 40000, "triangle mesh light");
+}
+
+TEST(EstimatorClosedForm, UniformEnvironmentOnLambert) {
+  // rho L; cosine, bsdf, light (cosine-weighted for a constant environment)
+  // and mis have zero variance here and must match to 1e-5.
+  const double L = 1.5;
+  const Scene scene = scene_from_json(lambert_scene(R"({"type": "environment", "radiance": 1.5})"));
+  for (Estimator e : kUnbiasedEstimators) {
+    const Estimate est = render_pixel(scene, estimator_options(e, 40000, SamplerType::Independent, 3));
+    EXPECT_TRUE(render_t_test(est, kRho * L, kAlpha).passed) << to_string(e) << " " << est.mean << " +- " << est.stderr_;
+    EXPECT_FALSE(render_t_test(est, kRho * L * 1.1, kAlpha).passed) << to_string(e);
+    if (e == Estimator::Cosine || e == Estimator::Bsdf) EXPECT_LT(est.stderr_, 1e-7) << to_string(e);
+  }
+}
+
+TEST(EstimatorClosedForm, UniformEnvironmentOnNormalizedPhong) {
+  for (const auto [p, view_deg] : {std::pair{10, 60.0}, std::pair{40, 30.0}}) {
+    const double t = deg(view_deg);
+    const glm::dvec3 view(-std::sin(t), std::cos(t), 0.0);
+    std::ostringstream json;
+    json << "{" << pixel_camera(view) << R"(, "materials": {"m": {"type": "phong", "diffuse": 0, "specular": 1,
+          "exponent": )" << p << R"(, "variant": "normalized"}}, "shapes": [)" << receiver_quad({0, 1, 0}, "m")
+         << R"(], "lights": [{"type": "environment", "radiance": 2}]})";
+    const double expected = 2.0 * normalized_phong_albedo(p, t);
+    // Light sampling of a constant environment is cosine-weighted: poor for
+    // a narrow lobe, so it gets more samples.
+    check_all_estimators(json.str(), expected, 40000, "phong p " + std::to_string(p) + " furnace", 4);
+  }
+}
+
+TEST(EstimatorClosedForm, UpperHalfEnvironmentOnATiltedPlane) {
+  // A latitude-longitude map lit (L = 1) above the horizon, black below.
+  const auto dir = test_temp_dir("upper_half");
+  Image map(64, 32, {"R", "G", "B"});
+  for (int c = 0; c < 3; ++c)
+    for (int y = 0; y < 32; ++y)
+      for (int x = 0; x < 64; ++x) map.at(c, x, y) = y < 16 ? 1.0f : 0.0f;
+  write_image(map, (dir / "upper.exr").string());
+  for (double tilt : {30.0, 70.0, 120.0}) {
+    const double t = deg(tilt);
+    const glm::dvec3 n(std::sin(t), std::cos(t), 0.0);
+    const glm::dvec3 view = n + glm::dvec3(0.0, 0.0, 0.4);
+    const std::string json = "{" + pixel_camera(view) +
+                             R"(, "materials": {"m": {"type": "lambert", "albedo": 0.8}}, "shapes": [)" +
+                             receiver_quad(n, "m") + R"(], "lights": [{"type": "environment", "file": ")" +
+                             (dir / "upper.exr").string() + R"(", "scale": 1.25}]})";
+    const double expected = kRho / M_PI * upper_half_environment_irradiance(1.25, t);
+    check_all_estimators(json, expected, 40000, "upper half env, tilt " + std::to_string(int(tilt)));
+  }
+}
+
+TEST(EstimatorClosedForm, SobolMisRunMatchesTheSphereClosedForm) {
+  // The default sampler: its per-pixel standard error overestimates the true
+  // error of a stratified estimate, so the test is conservative; the error
+  // itself is far below the independent sampler's. (The light sits off the
+  // xy plane: Frame::from_normal flips across z = 0, and a cone axis on that
+  // plane would decorrelate the light samples of neighbouring shading
+  // points within the pixel's footprint, which costs the QMC rate.)
+  const double d = 2.0, R = 0.6, theta = deg(40), L = 3.0, phi = deg(30);
+  const glm::dvec3 c(d * std::sin(theta) * std::cos(phi), d * std::cos(theta), d * std::sin(theta) * std::sin(phi));
+  const double expected = kRho / M_PI * sphere_irradiance(L, R, d, theta);
+  const Scene scene = scene_from_json(lambert_scene(sphere_light(c, R, L)));
+  const Estimate s = render_pixel(scene, estimator_options(Estimator::Mis, 4096, SamplerType::Sobol, 3));
+  const Estimate i = render_pixel(scene, estimator_options(Estimator::Mis, 4096, SamplerType::Independent, 3));
+  EXPECT_TRUE(render_t_test(s, expected, kAlpha).passed) << render_t_test(s, expected, kAlpha).report;
+  std::printf("  sobol |error| %.3e, independent |error| %.3e, independent stderr %.3e\n",
+              std::abs(s.mean - expected), std::abs(i.mean - expected), i.stderr_);
+  EXPECT_LT(std::abs(s.mean - expected), 0.25 * i.stderr_);
+}
+
+}  // namespace
+}  // namespace radiant::test

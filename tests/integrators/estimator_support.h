@@ -1,0 +1,77 @@
+// Scene snippets and options shared by the estimator tests: a 1x1-pixel
+// orthographic camera looking at a small receiver at the origin, so one
+// pixel is one shading point (to 1e-7 relative) and its mean and standard
+// error feed the t-test.
+#pragma once
+
+#include <radiant/integrator.h>
+#include <radiant/render.h>
+
+#include "support/scene_support.h"
+#include "support/stats.h"
+
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+namespace radiant::test {
+
+inline const Estimator kUnbiasedEstimators[] = {Estimator::Uniform, Estimator::Cosine, Estimator::Bsdf,
+                                                Estimator::Light,   Estimator::LightArea, Estimator::Mis};
+
+inline std::string json_vec(glm::dvec3 v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "[" << v.x << ", " << v.y << ", " << v.z << "]";
+  return os.str();
+}
+
+// A 1x1 orthographic camera 3 m from the origin along `towards_camera`,
+// footprint 1e-3 m.
+inline std::string pixel_camera(glm::dvec3 towards_camera) {
+  const glm::dvec3 d = glm::normalize(towards_camera);
+  const glm::dvec3 up = std::abs(d.y) > 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+  return R"("camera": {"type": "orthographic", "position": )" + json_vec(3.0 * d) +
+         R"(, "look_at": [0, 0, 0], "up": )" + json_vec(up) + R"(, "height": 0.001, "resolution": [1, 1]})";
+}
+
+// A 0.1 m square receiver centred at the origin with unit normal n (its
+// edge_u x edge_v is n) and material `material`.
+inline std::string receiver_quad(glm::dvec3 n, const std::string& material, double size = 0.1) {
+  n = glm::normalize(n);
+  const glm::dvec3 a = std::abs(n.x) > 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0);
+  const glm::dvec3 eu = glm::normalize(glm::cross(n, a)) * size;
+  const glm::dvec3 ev = glm::cross(n, eu);  // eu x ev = |eu|^2 n... ordered so that eu x ev ~ n
+  const glm::dvec3 corner = -0.5 * (eu + ev);
+  return R"({"type": "quad", "corner": )" + json_vec(corner) + R"(, "edge_u": )" + json_vec(eu) +
+         R"(, "edge_v": )" + json_vec(ev) + R"(, "material": ")" + material + R"("})";
+}
+
+inline RenderOptions estimator_options(Estimator e, int spp, SamplerType sampler = SamplerType::Independent,
+                                       uint64_t seed = 1) {
+  RenderOptions o;
+  o.estimator = e;
+  o.spp = spp;
+  o.sampler = sampler;
+  o.seed = seed;
+  o.quiet = true;
+  return o;
+}
+
+// t_test for a render: float round-off in the accumulation leaves a spread
+// of ~1e-10 on zero-variance estimators; below 1e-7 relative the estimate
+// counts as exact and must match to 1e-5 relative.
+inline TTestResult render_t_test(Estimate e, double expected, double alpha) {
+  if (e.stderr_ <= 1e-7 * std::abs(e.mean)) e.stderr_ = 0.0;
+  return t_test(e, expected, alpha);
+}
+
+// A fresh, empty temporary directory for files a test writes.
+inline std::filesystem::path test_temp_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("radiant_estimator_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace radiant::test
