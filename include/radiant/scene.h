@@ -77,7 +77,7 @@ struct SurfaceHit {
 enum class AmbientMode { None, Constant, Auto };
 struct Ambient {
   AmbientMode mode = AmbientMode::None;
-  Rgb value{0.0f};  // c_a, resolved for Auto when the scene is built
+  Rgb value{0.0f};  // c_a for Constant; Auto is resolved by the classic integrator
 };
 
 class Scene {
