@@ -5,8 +5,10 @@
 #include <radiant/error.h>
 #include <radiant/scene_file.h>
 
+#include "bsdfs/ashikhmin_shirley.h"
 #include "bsdfs/blinn_phong.h"
 #include "bsdfs/energy.h"
+#include "bsdfs/ggx.h"
 #include "bsdfs/lambert.h"
 #include "bsdfs/phong.h"
 #include "io/obj_mesh.h"
@@ -65,7 +67,9 @@ using LightFactory = std::function<std::unique_ptr<Light>(const ParamSet&, Scene
 
 const std::map<std::string, BsdfFactory>& bsdf_factories() {
   static const std::map<std::string, BsdfFactory> table = {
+      {"ashikhmin_shirley", &AshikhminShirley::create},
       {"blinn_phong", &BlinnPhong::create},
+      {"ggx", &Ggx::create},
       {"lambert", &Lambert::create},
       {"phong", &Phong::create},
   };
