@@ -85,7 +85,11 @@ class ProgressBar {
   void update(double fraction) {
     if (!m_enabled) return;
     const double elapsed = std::chrono::duration<double>(clock::now() - m_start).count();
-    if (elapsed < 0.5 && fraction < 1.0) return;
+    // Only renders longer than half a second get a bar; redraw at most 10
+    // times a second, and always at the end once it is shown.
+    if (!m_drawn && elapsed < 0.5) return;
+    if (m_drawn && fraction < 1.0 && elapsed - m_last_draw < 0.1) return;
+    m_last_draw = elapsed;
     const int width = 30, filled = static_cast<int>(fraction * width);
     const double rate = elapsed > 0 ? fraction * double(m_total) / elapsed : 0.0;
     const double left = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
@@ -93,9 +97,12 @@ class ProgressBar {
                  std::string(width - filled, '.').c_str(), 100.0 * fraction, rate, left);
     m_drawn = true;
   }
-  ~ProgressBar() {
+  // Ends the bar's line, so that what follows starts on a line of its own.
+  void finish() {
     if (m_drawn) std::fprintf(stderr, "\n");
+    m_drawn = false;
   }
+  ~ProgressBar() { finish(); }
 
  private:
   using clock = std::chrono::steady_clock;
@@ -103,6 +110,7 @@ class ProgressBar {
   uint64_t m_total;
   clock::time_point m_start;
   bool m_drawn = false;
+  double m_last_draw = 0.0;
 };
 
 std::string replace_extension(const std::string& path, const std::string& ext) {
@@ -209,6 +217,7 @@ int run_render(Args& args) {
   ProgressBar bar(!options.quiet, uint64_t(scene.camera.width()) * scene.camera.height() * options.spp);
   RenderStats stats;
   Image image = render(scene, options, aovs, &stats, [&bar](double f) { bar.update(f); });
+  bar.finish();
   std::vector<std::string> outputs = {out_path};
   if (!preview_path.empty()) outputs.push_back(preview_path);
   write_images(image, outputs, options.exposure);
