@@ -1,0 +1,17 @@
+#!/bin/sh
+# Regenerates every chart and table in docs/: the convergence charts (error
+# against spp and time), the speed-against-accuracy chart of the local
+# shading approximations, the stability table in docs/stability.md, and the
+# HTML report. About 10 minutes on 2 cores.
+#   usage: bench/run_charts.sh [RADIANT_BINARY]
+# Intermediate images go to $RADIANT_BENCH_OUT (default build-bench-out/);
+# the Monte Carlo references are cached there between runs.
+set -e
+here=$(cd "$(dirname "$0")" && pwd)
+if [ -n "$1" ]; then RADIANT=$(cd "$(dirname "$1")" && pwd)/$(basename "$1"); export RADIANT; fi
+cd "$here"
+/usr/bin/python3 make_sky.py
+/usr/bin/python3 convergence.py
+/usr/bin/python3 approximations.py
+/usr/bin/python3 stability.py
+if [ -f report.py ]; then /usr/bin/python3 report.py; fi
