@@ -64,7 +64,9 @@ int ParamSet::get_int(const std::string& key, int fallback) const {
   const json& v = value(key);
   if (!v.is_number_integer()) fail(key, std::string("expected an integer, got ") + type_name(v));
   const auto i = v.get<int64_t>();
-  if (i < -2147483647 || i > 2147483647) fail(key, "integer out of range");
+  if (v.is_number_unsigned() ? v.get<uint64_t>() > 2147483647u : (i < -2147483647 || i > 2147483647)) {
+    fail(key, "integer out of range");
+  }
   return static_cast<int>(i);
 }
 
@@ -137,7 +139,11 @@ std::vector<int> ParamSet::get_int_list(const std::string& key) const {
   std::vector<int> out;
   for (const json& e : v) {
     if (!e.is_number_integer()) fail(key, "expected an array of integers");
-    out.push_back(static_cast<int>(e.get<int64_t>()));
+    const auto i = e.get<int64_t>();
+    if (e.is_number_unsigned() ? e.get<uint64_t>() > 2147483647u : (i < -2147483647 || i > 2147483647)) {
+      fail(key, "integer out of range");
+    }
+    out.push_back(static_cast<int>(i));
   }
   return out;
 }

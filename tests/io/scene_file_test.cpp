@@ -56,6 +56,15 @@ TEST(SceneFile, NumbersBeyondFloatAreRejected) {
   EXPECT_NE(error_of(R"({"camera": {"fov_y": 1e999}})").find("camera.fov_y"), std::string::npos);
 }
 
+TEST(SceneFile, IntegersBeyondIntAreRejectedNotWrapped) {
+  // 2^32 + 2 would wrap to 2, a valid n_theta.
+  const SceneDescription d = parse_scene_text(
+      R"({"camera": {"a": [4294967298, 8], "b": 18446744073709551615, "c": [3, 4]}})", "s.json", ".");
+  EXPECT_THROW(d.camera.get_int_list("a"), InputError);
+  EXPECT_THROW(d.camera.get_int("b", 0), InputError);
+  EXPECT_EQ(d.camera.get_int_list("c"), (std::vector<int>{3, 4}));
+}
+
 TEST(SceneFile, RenderBlockSetsEveryOption) {
   const SceneDescription d = parse_scene_text(R"({"camera": {}, "render": {
       "spp": 7, "estimator": "bsdf", "sampler": "stratified", "seed": 42, "shadows": false,
