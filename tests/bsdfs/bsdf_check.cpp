@@ -138,23 +138,74 @@ Estimate sampled_albedo(const Bsdf& bsdf, Vec3 wo, size_t n, int channel, uint64
 
 namespace radiant::test {
 
-Scene tilted_quad_scene(const std::string& material, Vec3d l) {
-  const double b = 35.0 * M_PI / 180.0, h = 1e-3;  // half size of the quad
-  char buf[2048];
+Scene tilted_quad_scene(const std::string& material, const std::string& lights, double tilt_deg) {
+  const double b = tilt_deg * M_PI / 180.0, h = 1e-3;  // half size of the quad
+  char buf[4096];
   std::snprintf(buf, sizeof buf, R"({
     "camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y": 1e-7,
                "resolution": [1, 1]},
     "materials": {"m": %s},
     "shapes": [{"type": "quad", "corner": [%.12g, %.12g, %.12g], "edge_u": [%.12g, 0, %.12g],
                 "edge_v": [0, %.12g, 0], "material": "m"}],
-    "lights": [{"type": "point", "position": [%.12g, %.12g, %.12g], "intensity": 1}]})",
+    "lights": [%s]})",
                 material.c_str(), -h * std::cos(b), -h, h * std::sin(b), 2 * h * std::cos(b), -2 * h * std::sin(b),
-                2 * h, 2.0 * l.x, 2.0 * l.y, 2.0 * l.z);
+                2 * h, lights.c_str());
   return scene_from_json(buf);
+}
+
+Scene tilted_quad_scene(const std::string& material, Vec3d l) {
+  char light[512];
+  std::snprintf(light, sizeof light, R"({"type": "point", "position": [%.12g, %.12g, %.12g], "intensity": 1})",
+                2.0 * l.x, 2.0 * l.y, 2.0 * l.z);
+  return tilted_quad_scene(material, light, 35.0);
 }
 
 Vec3d rotate(Vec3d v, Vec3d k, double a) {
   return v * std::cos(a) + glm::cross(k, v) * std::sin(a) + k * glm::dot(k, v) * (1.0 - std::cos(a));
+}
+
+}  // namespace radiant::test
+
+namespace radiant::test {
+
+namespace {
+
+RenderOptions furnace_options(int spp, Estimator estimator) {
+  RenderOptions o;
+  o.spp = spp;
+  o.estimator = estimator;
+  o.sampler = SamplerType::Independent;
+  o.seed = 5;
+  o.threads = 1;
+  o.quiet = true;
+  return o;
+}
+
+// Forwards to a BSDF owned elsewhere.
+class BorrowedBsdf final : public Bsdf {
+ public:
+  explicit BorrowedBsdf(const Bsdf& b) : m_b(b) {}
+  Rgb eval(Vec3 wo, Vec3 wi) const override { return m_b.eval(wo, wi); }
+  std::optional<BsdfSample> sample(Vec3 wo, float u_lobe, Vec2 u) const override { return m_b.sample(wo, u_lobe, u); }
+  float pdf(Vec3 wo, Vec3 wi) const override { return m_b.pdf(wo, wi); }
+  Rgb diffuse_albedo() const override { return m_b.diffuse_albedo(); }
+  std::string name() const override { return m_b.name(); }
+
+ private:
+  const Bsdf& m_b;
+};
+
+}  // namespace
+
+Estimate white_furnace(const std::string& material, double view_deg, int spp, Estimator estimator, int channel) {
+  const Scene scene = tilted_quad_scene(material, R"({"type": "environment", "radiance": 1})", view_deg);
+  return render_pixel(scene, furnace_options(spp, estimator), 0, 0, channel);
+}
+
+Estimate white_furnace(const Bsdf& bsdf, double view_deg, int spp, Estimator estimator) {
+  Scene scene = tilted_quad_scene(R"({"type": "lambert"})", R"({"type": "environment", "radiance": 1})", view_deg);
+  scene.bsdfs.at(0) = std::make_unique<BorrowedBsdf>(bsdf);
+  return render_pixel(scene, furnace_options(spp, estimator));
 }
 
 }  // namespace radiant::test

@@ -56,8 +56,27 @@ namespace radiant::test {
 // lit by a point light of intensity 1 at distance 2 in direction l (world).
 // `material` is the material's JSON.
 Scene tilted_quad_scene(const std::string& material, Vec3d l);
+// The same quad tilted by tilt_deg (so the viewer is tilt_deg off its
+// normal, its tangent (cos, 0, -sin) in the plane of view) under the lights
+// of `lights` (JSON array elements).
+Scene tilted_quad_scene(const std::string& material, const std::string& lights, double tilt_deg);
 inline Vec3d tilted_quad_normal() { return {std::sin(35.0 * M_PI / 180.0), 0.0, std::cos(35.0 * M_PI / 180.0)}; }
 // Rotation of v about the unit axis k by angle a (radians), in double.
 Vec3d rotate(Vec3d v, Vec3d k, double a);
+
+}  // namespace radiant::test
+
+#include <radiant/integrator.h>
+
+namespace radiant::test {
+
+// A white furnace: the tilted quad (viewer view_deg off its normal) under a
+// constant environment of radiance 1, rendered with the independent sampler
+// and `estimator`; the pixel (red channel) estimates the directional albedo.
+Estimate white_furnace(const std::string& material, double view_deg, int spp, Estimator estimator = Estimator::Mis,
+                       int channel = 0);
+// The same with the quad's material replaced by `bsdf` (not owned), for
+// terms that no scene parameter isolates.
+Estimate white_furnace(const Bsdf& bsdf, double view_deg, int spp, Estimator estimator = Estimator::Mis);
 
 }  // namespace radiant::test
