@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build/radiant_tests[1]_tests.cmake")
-  include("/work/main/build/radiant_tests[1]_tests.cmake")
-else()
-  add_test(radiant_tests_NOT_BUILT radiant_tests_NOT_BUILT)
-endif()
