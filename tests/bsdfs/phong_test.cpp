@@ -260,6 +260,30 @@ TEST(Phong, PointLightRenderMatchesFormulaExactly) {
   EXPECT_NEAR(test::render_pixel(scene, options).mean, 0.398029, 1e-6);
 }
 
+TEST(Phong, WhiteFurnaceRenderMatchesClosedFormAlbedo) {
+  for (int p : {1, 10}) {
+    char m[128];
+    std::snprintf(m, sizeof m, R"({"type": "phong", "diffuse": 0, "specular": 1, "exponent": %d})", p);
+    for (double a : {30.0, 60.0, 85.0}) {
+      const double expected = phong_albedo_closed_form(p, a * M_PI / 180.0);
+      for (Estimator e : {Estimator::Bsdf, Estimator::Mis}) {
+        const auto r = test::t_test(test::white_furnace(m, a, 2048, e), expected);
+        EXPECT_TRUE(r.passed) << "p " << p << " at " << a << " " << to_string(e) << ": " << r.report;
+      }
+    }
+  }
+  // With a diffuse part the albedo adds kd: 0.3 + 0.7 a_10(60).
+  const auto r = test::t_test(
+      test::white_furnace(R"({"type": "phong", "diffuse": 0.3, "specular": 0.7, "exponent": 10})", 60.0, 4096),
+      0.3 + 0.7 * phong_albedo_closed_form(10, M_PI / 3));
+  EXPECT_TRUE(r.passed) << r.report;
+  // The (p+1)/(2 pi) normalization would be told apart.
+  EXPECT_FALSE(test::t_test(test::white_furnace(R"({"type": "phong", "diffuse": 0, "specular": 1, "exponent": 10})",
+                                                60.0, 4096),
+                            phong_albedo_closed_form(10, M_PI / 3) * 11.0 / 12.0)
+                   .passed);
+}
+
 TEST(Phong, EnergyRuleRejectsBrightMaterials) {
   const auto build = [](const std::string& material) {
     return test::scene_from_json(R"({"camera": {"resolution": [1, 1]}, "materials": {"m": )" + material + "}}");
