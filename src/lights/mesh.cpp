@@ -90,16 +90,22 @@ std::optional<LightSample> MeshLight::sample_li(const ShadingPoint& sp, Vec2 u, 
   if (!(p_tri > 0.0f) || !faces(tri, sp.p)) return std::nullopt;
   const Vec3 v0 = m_mesh->vertex(tri, 0), v1 = m_mesh->vertex(tri, 1), v2 = m_mesh->vertex(tri, 2);
   const Vec3 n = m_normal[tri];
-  const double omega = strategy == LightStrategy::Best ? warp_solid_angle(tri, sp.p) : 0.0;
 
-  // A point on the triangle: by solid angle, or by area.
+  // A point on the triangle: by solid angle where the warp is accurate,
+  // otherwise by area.
+  double omega = 0.0;
   Vec3 point;
-  if (omega > 0.0) {
-    const Vec3 w = SphericalTriangle::from_points(sp.p, v0, v1, v2).sample({ux, u.y});
-    const float denom = glm::dot(w, n);
-    if (!(denom < 0.0f)) return std::nullopt;
-    point = sp.p + (glm::dot(v0 - sp.p, n) / denom) * w;
-  } else {
+  if (strategy == LightStrategy::Best) {
+    const SphericalTriangle st = SphericalTriangle::from_points(sp.p, v0, v1, v2);
+    if (st.solid_angle() >= kMinSphericalSolidAngle && st.solid_angle() <= kMaxSphericalTriangleSolidAngle) {
+      omega = st.solid_angle();
+      const Vec3 w = st.sample({ux, u.y});
+      const float denom = glm::dot(w, n);
+      if (!(denom < 0.0f)) return std::nullopt;
+      point = sp.p + (glm::dot(v0 - sp.p, n) / denom) * w;
+    }
+  }
+  if (omega == 0.0) {
     const Vec2 b = square_to_uniform_triangle({ux, u.y});
     point = (1.0f - b.x - b.y) * v0 + b.x * v1 + b.y * v2;
   }

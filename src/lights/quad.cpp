@@ -35,52 +35,69 @@ double QuadLight::solid_angle(Vec3 p) const {
          triangle_solid_angle(p, m_corner, far, m_corner + m_edge_v);
 }
 
-bool QuadLight::use_solid_angle(Vec3 p, double* omega, double* omega_first) const {
-  const Vec3 far = m_corner + m_edge_u + m_edge_v;
+namespace {
+
+bool in_triangle_warp_range(double omega) {
+  return omega >= kMinSphericalSolidAngle && omega <= kMaxSphericalTriangleSolidAngle;
+}
+
+}  // namespace
+
+double QuadLight::warp_solid_angle(Vec3 p) const {
   if (m_rectangle) {
-    *omega = SphericalRectangle(p, m_corner, m_edge_u, m_edge_v).solid_angle();
-    *omega_first = *omega;
-    return *omega >= kMinSphericalSolidAngle;
+    const double omega = SphericalRectangle(p, m_corner, m_edge_u, m_edge_v).solid_angle();
+    return omega >= kMinSphericalSolidAngle ? omega : 0.0;
   }
   // Two triangles: each must be within the triangle warp's accurate range.
-  *omega_first = triangle_solid_angle(p, m_corner, m_corner + m_edge_u, far);
+  const Vec3 far = m_corner + m_edge_u + m_edge_v;
+  const double first = triangle_solid_angle(p, m_corner, m_corner + m_edge_u, far);
   const double second = triangle_solid_angle(p, m_corner, far, m_corner + m_edge_v);
-  *omega = *omega_first + second;
-  const auto ok = [](double w) { return w >= kMinSphericalSolidAngle && w <= kMaxSphericalTriangleSolidAngle; };
-  return ok(*omega_first) && ok(second);
+  return in_triangle_warp_range(first) && in_triangle_warp_range(second) ? first + second : 0.0;
 }
 
 std::optional<LightSample> QuadLight::sample_li(const ShadingPoint& sp, Vec2 u, LightStrategy strategy) const {
   if (!faces(sp.p)) return std::nullopt;
   if (strategy == LightStrategy::Best) {
-    double omega, omega_first;
-    if (use_solid_angle(sp.p, &omega, &omega_first)) return sample_solid_angle(sp, u, omega, omega_first);
+    bool fallback = false;
+    auto s = m_rectangle ? sample_rectangle(sp, u, &fallback) : sample_triangles(sp, u, &fallback);
+    if (!fallback) return s;
   }
   return sample_area(sp, u);
 }
 
-std::optional<LightSample> QuadLight::sample_solid_angle(const ShadingPoint& sp, Vec2 u, double omega,
-                                                         double omega_first) const {
-  Vec3 point;
-  if (m_rectangle) {
-    point = SphericalRectangle(sp.p, m_corner, m_edge_u, m_edge_v).sample(u);
-  } else {
-    // Pick a triangle by its share of the solid angle, reuse u.x within it,
-    // and intersect the sampled direction with the quad's plane.
-    const Vec3 far = m_corner + m_edge_u + m_edge_v;
-    const double split = omega_first / omega;
-    Vec3 w;
-    if (u.x < split) {
-      const float ux = std::min(float(u.x / split), kOneMinusEpsilon);
-      w = SphericalTriangle::from_points(sp.p, m_corner, m_corner + m_edge_u, far).sample({ux, u.y});
-    } else {
-      const float ux = std::min(float((u.x - split) / (1.0 - split)), kOneMinusEpsilon);
-      w = SphericalTriangle::from_points(sp.p, m_corner, far, m_corner + m_edge_v).sample({ux, u.y});
-    }
-    const float denom = glm::dot(w, m_normal);
-    if (!(denom < 0.0f)) return std::nullopt;
-    point = sp.p + (glm::dot(m_corner - sp.p, m_normal) / denom) * w;
+std::optional<LightSample> QuadLight::sample_rectangle(const ShadingPoint& sp, Vec2 u, bool* fallback) const {
+  const SphericalRectangle sr(sp.p, m_corner, m_edge_u, m_edge_v);
+  if (!(sr.solid_angle() >= kMinSphericalSolidAngle)) {
+    *fallback = true;
+    return std::nullopt;
   }
+  return to_sample(sp, sr.sample(u), sr.solid_angle());
+}
+
+std::optional<LightSample> QuadLight::sample_triangles(const ShadingPoint& sp, Vec2 u, bool* fallback) const {
+  // Pick a triangle by its share of the solid angle, reuse u.x within it,
+  // and intersect the sampled direction with the quad's plane.
+  const Vec3 far = m_corner + m_edge_u + m_edge_v;
+  const SphericalTriangle first = SphericalTriangle::from_points(sp.p, m_corner, m_corner + m_edge_u, far);
+  const SphericalTriangle second = SphericalTriangle::from_points(sp.p, m_corner, far, m_corner + m_edge_v);
+  if (!in_triangle_warp_range(first.solid_angle()) || !in_triangle_warp_range(second.solid_angle())) {
+    *fallback = true;
+    return std::nullopt;
+  }
+  const double omega = first.solid_angle() + second.solid_angle();
+  const double split = first.solid_angle() / omega;
+  Vec3 w;
+  if (u.x < split) {
+    w = first.sample({std::min(float(u.x / split), kOneMinusEpsilon), u.y});
+  } else {
+    w = second.sample({std::min(float((u.x - split) / (1.0 - split)), kOneMinusEpsilon), u.y});
+  }
+  const float denom = glm::dot(w, m_normal);
+  if (!(denom < 0.0f)) return std::nullopt;
+  return to_sample(sp, sp.p + (glm::dot(m_corner - sp.p, m_normal) / denom) * w, omega);
+}
+
+std::optional<LightSample> QuadLight::to_sample(const ShadingPoint& sp, Vec3 point, double omega) const {
   const Vec3 d = point - sp.p;
   const float dist = glm::length(d);
   if (!(dist > 0.0f)) return std::nullopt;
@@ -117,8 +134,8 @@ float QuadLight::area_pdf(Vec3 wi, const LightHit& hit) const {
 float QuadLight::pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit& hit, LightStrategy strategy) const {
   if (!faces(sp.p)) return 0.0f;
   if (strategy == LightStrategy::Best) {
-    double omega, omega_first;
-    if (use_solid_angle(sp.p, &omega, &omega_first)) return static_cast<float>(1.0 / omega);
+    const double omega = warp_solid_angle(sp.p);
+    if (omega > 0.0) return static_cast<float>(1.0 / omega);
   }
   return area_pdf(wi, hit);
 }

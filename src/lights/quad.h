@@ -45,12 +45,15 @@ class QuadLight final : public Light {
 
  private:
   bool faces(Vec3 p) const;
-  // Which technique Best uses from p: the solid-angle warp (true, with the
-  // solid angle in *omega) or area sampling (false).
-  bool use_solid_angle(Vec3 p, double* omega, double* omega_first) const;
+  // The solid angle Best samples uniformly from p, or 0 where it uses area
+  // sampling instead.
+  double warp_solid_angle(Vec3 p) const;
   std::optional<LightSample> sample_area(const ShadingPoint& sp, Vec2 u) const;
-  std::optional<LightSample> sample_solid_angle(const ShadingPoint& sp, Vec2 u, double omega,
-                                                double omega_first) const;
+  // The solid-angle warps; *fallback is set when the solid angle is outside
+  // their accurate range (then nothing is sampled).
+  std::optional<LightSample> sample_rectangle(const ShadingPoint& sp, Vec2 u, bool* fallback) const;
+  std::optional<LightSample> sample_triangles(const ShadingPoint& sp, Vec2 u, bool* fallback) const;
+  std::optional<LightSample> to_sample(const ShadingPoint& sp, Vec3 point, double omega) const;
   float area_pdf(Vec3 wi, const LightHit& hit) const;
 
   Vec3 m_corner, m_edge_u, m_edge_v, m_normal;
