@@ -1,6 +1,7 @@
 #include "lights/sphere.h"
 
 #include <radiant/error.h>
+#include <radiant/hash.h>
 
 #include "lights/light_test_support.h"
 #include "support/scene_support.h"
@@ -131,6 +132,57 @@ TEST(SphereLight, TinySphereNeedsTheSmallAngleForm) {
   ASSERT_TRUE(s);
   EXPECT_NEAR(1.0 / s->pdf, cone_solid_angle(c), 1e-5 * cone_solid_angle(c));
   EXPECT_NEAR(s->dist, 1.0f - 1e-4f, 2e-5f);
+}
+
+// E = integral of L max(0, cos) over the light, estimated with n samples.
+test::Estimate irradiance(const SphereLight& light, const ShadingPoint& sp, LightStrategy strategy, int n) {
+  return test::estimate_of(
+      [&](size_t i) {
+        const uint64_t k = hash_values(uint64_t(i), 31u);
+        const Vec2 u(bits_to_unit_float(uint32_t(k)), bits_to_unit_float(uint32_t(k >> 32)));
+        const auto s = light.sample_li(sp, u, strategy);
+        return s ? double(s->li.x) * std::max(0.0f, glm::dot(s->wi, sp.n)) / s->pdf : 0.0;
+      },
+      size_t(n));
+}
+
+TEST(SphereLight, IrradianceMatchesSnyderAcrossTheHorizon) {
+  // CLOSED_FORMS.md: R 1, d 2, L 1, theta from the normal to the centre.
+  const std::pair<float, double> table[] = {
+      {0.0f, M_PI / 4}, {75.0f, 0.221201}, {90.0f, 0.0905861}, {100.0f, 0.0354490}, {110.0f, 0.00675307}};
+  for (const auto& [theta, expected] : table) {
+    const float t = radians(theta);
+    const SphereLight light(2.0f * Vec3(std::sin(t), std::cos(t), 0.0f), 1.0f, Rgb(1.0f));
+    for (LightStrategy strategy : {LightStrategy::Best, LightStrategy::Area}) {
+      const auto r = test::t_test(irradiance(light, {Vec3(0.0f), Vec3(0, 1, 0), Vec3(0, 1, 0)}, strategy, 100000),
+                                  expected);
+      EXPECT_TRUE(r.passed) << theta << " deg, strategy " << int(strategy) << ": " << r.report;
+    }
+  }
+}
+
+TEST(SphereLight, ShrinkingSphereOfFixedIntensityIsAPointLight) {
+  // Fully above the horizon E = pi L sin^2(s) cos(theta) = I cos(theta) / d^2
+  // for every radius: the estimate matches the point light at every r and
+  // its spread falls with r (zero variance in the limit).
+  const float intensity = 3.0f, theta = radians(30.0f);
+  const ShadingPoint sp{Vec3(0.0f), Vec3(0, 1, 0), Vec3(0, 1, 0)};
+  const Vec3 centre(std::sin(theta), std::cos(theta), 0.0f);
+  double previous = kInfinity;
+  for (float r : {0.3f, 0.1f, 0.01f, 1e-3f, 1e-4f}) {
+    const SphereLight light(centre, r, Rgb(intensity / (kPi * r * r)));
+    const auto e = irradiance(light, sp, LightStrategy::Best, 20000);
+    const double expected = intensity * std::cos(theta);
+    if (e.stderr_ > 1e-6 * expected) {
+      const auto t = test::t_test(e, expected);
+      EXPECT_TRUE(t.passed) << "r " << r << ": " << t.report;
+    } else {
+      EXPECT_NEAR(e.mean, expected, 1e-4 * expected) << "r " << r;
+    }
+    EXPECT_LT(e.stderr_, previous) << "r " << r;
+    previous = e.stderr_;
+  }
+  EXPECT_LT(previous, 1e-5 * intensity);
 }
 
 TEST(SphereLight, NothingFromInsideOrOnTheSphere) {
