@@ -1,6 +1,7 @@
 // The noise each estimator leaves at equal samples per pixel on one scene
 // with a quad light and occlusion (scenes/bench/quad_occlusion.json, 80 x 80,
-// 64 spp, independent sampler so the per-pixel standard error is valid):
+// 64 spp, one thread, independent sampler so the per-pixel standard error is
+// valid):
 // the header's mean relative standard error (RenderStats), the render time
 // and the efficiency 1 / (relative error^2 x time), printed as one table.
 // The sobol row shows the default sampler with mis (its per-pixel standard
@@ -41,6 +42,7 @@ void BM_EstimatorError(benchmark::State& state) {
       o.sampler = r.sampler;
       o.spp = kSpp;
       o.seed = 1;
+      o.threads = 1;
       o.quiet = true;
       RenderStats stats;
       render(scene, o, {}, &stats);

@@ -121,5 +121,31 @@ TEST(DirectIntegrator, UnshadowedDirectionSamplesSeeEveryEmitterAndTheEnvironmen
   }
 }
 
+TEST(DirectIntegrator, CameraRaysSeeLightsAndTheEnvironment) {
+  // Zero variance: a quad light's front, a sphere light, the environment
+  // where nothing is hit, and black from a quad light's back.
+  const std::string lights = R"("lights": [
+      {"type": "quad", "corner": [-1, -1, 0], "edge_u": [2, 0, 0], "edge_v": [0, 2, 0], "radiance": 3.5},
+      {"type": "sphere", "center": [0, 0, -8], "radius": 2, "radiance": 1.25},
+      {"type": "environment", "radiance": 0.75}])";
+  const auto pixel = [&](const std::string& camera, const std::string& ls) {
+    return render_pixel(scene_from_json("{" + camera + ", " + ls + "}"),
+                        estimator_options(Estimator::Mis, 16, SamplerType::Sobol, 1));
+  };
+  const std::string quad_only = R"("lights": [
+      {"type": "quad", "corner": [-1, -1, 0], "edge_u": [2, 0, 0], "edge_v": [0, 2, 0], "radiance": 3.5},
+      {"type": "environment", "radiance": 0.75}])";
+  const auto ortho = [](glm::dvec3 pos, glm::dvec3 at) {
+    return R"("camera": {"type": "orthographic", "position": )" + json_vec(pos) + R"(, "look_at": )" + json_vec(at) +
+           R"(, "height": 0.01, "resolution": [1, 1]})";
+  };
+  EXPECT_NEAR(pixel(ortho({0, 0, 3}, {0, 0, 0}), quad_only).mean, 3.5, 3.5e-6);
+  EXPECT_NEAR(pixel(ortho({0, 0, -3}, {0, 0, 0}), quad_only).mean, 0.0, 1e-7);
+  EXPECT_NEAR(pixel(ortho({0, 3, 3}, {0, 3, 0}), quad_only).mean, 0.75, 1e-6);
+  EXPECT_NEAR(pixel(ortho({0, 0, 9}, {0, 0, 0}), lights).mean, 3.5, 3.5e-6);
+  EXPECT_NEAR(pixel(ortho({0, 7, 9}, {0, 7, 0}), lights).mean, 0.75, 1e-6);
+  EXPECT_NEAR(pixel(ortho({9, 0.5, -8}, {0, 0.5, -8}), lights).mean, 1.25, 1.25e-6);
+}
+
 }  // namespace
 }  // namespace radiant::test
