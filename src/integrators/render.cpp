@@ -174,6 +174,7 @@ Image render(const Scene& scene, const RenderOptions& options, const std::vector
       {"mean_relative_stderr", format_double(mean_rel)},
       {"nonfinite_samples", std::to_string(nonfinite.load())},
   };
+  if (options.estimator == Estimator::Analytic) image.metadata["analytic"] = "unshadowed closed form";
   if (stats) {
     stats->seconds = seconds;
     stats->mean_relative_stderr = mean_rel;
