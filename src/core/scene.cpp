@@ -81,8 +81,9 @@ SurfaceHit Scene::make_hit(const Ray& ray, const RayHit& rh) const {
     const Vec3 n = glm::normalize(p - s.center);
     h.p = s.center + s.radius * n;
     h.ng = h.ns = h.ng_light = n;
-    // Tangent along increasing longitude about the y axis.
-    h.dpdu = glm::cross(Vec3(0, 1, 0), n);
+    // Tangent along increasing longitude about the y axis, unless the scene
+    // gave one.
+    h.dpdu = glm::length(s.tangent) > 0.0f ? s.tangent : glm::cross(Vec3(0, 1, 0), n);
   } else {
     const TriangleMesh& m = *s.mesh;
     const uint32_t* idx = &m.indices[3 * rh.prim_id];
@@ -97,7 +98,7 @@ SurfaceHit Scene::make_hit(const Ray& ray, const RayHit& rh) const {
       if (len > 0.0f) h.ns = n / len;
     }
     h.dpdu = glm::length(s.tangent) > 0.0f ? s.tangent : v1 - v0;
-    if (!m.uvs.empty()) {
+    if (!m.uvs.empty() && !(glm::length(s.tangent) > 0.0f)) {
       // dp/du from the triangle's uv parameterisation where it is not degenerate.
       const Vec2 duv1 = m.uvs[idx[1]] - m.uvs[idx[0]], duv2 = m.uvs[idx[2]] - m.uvs[idx[0]];
       const float det = duv1.x * duv2.y - duv1.y * duv2.x;

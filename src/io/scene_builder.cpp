@@ -170,6 +170,8 @@ std::unique_ptr<Bsdf> bsdf_from_mtl(const ObjMaterial& m, const std::string& whe
 
 void build_shape(const EntityDesc& e, Scene& scene, SceneBuilder& builder, std::map<std::string, int>& names) {
   const ParamSet& p = e.params;
+  // Optional world direction for anisotropic materials (docs/materials.md).
+  const Vec3 tangent = p.has("tangent") ? p.get_direction("tangent") : Vec3(0.0f);
   if (e.type == "sphere") {
     const Vec3 center = p.get_vec3("center");
     const float radius = p.get_positive("radius", 1.0f);
@@ -179,16 +181,17 @@ void build_shape(const EntityDesc& e, Scene& scene, SceneBuilder& builder, std::
       if (t.size() != 2 || t[0] < 2 || t[1] < 3 || t[0] > 4096 || t[1] > 4096) {
         p.fail("tessellation", "expected [n_theta >= 2, n_phi >= 3]");
       }
-      builder.add_mesh(tessellate_sphere(center, radius, t[0], t[1]), {bsdf}, -1);
+      builder.add_mesh(tessellate_sphere(center, radius, t[0], t[1]), {bsdf}, -1, tangent);
     } else {
       builder.add_sphere(center, radius, bsdf, -1);
+      scene.surfaces.back().tangent = tangent;
     }
   } else if (e.type == "quad") {
     const Vec3 corner = p.get_vec3("corner");
     const Vec3 eu = p.get_vec3("edge_u"), ev = p.get_vec3("edge_v");
     if (!(glm::length(glm::cross(eu, ev)) > 0.0f)) p.fail("edge_v", "the quad's edges are zero or parallel");
     const int bsdf = material_index(p, names);
-    builder.add_mesh(SceneBuilder::quad_mesh(corner, eu, ev), {bsdf}, -1, glm::normalize(eu));
+    builder.add_mesh(SceneBuilder::quad_mesh(corner, eu, ev), {bsdf}, -1, p.has("tangent") ? tangent : glm::normalize(eu));
   } else if (e.type == "mesh") {
     const auto path = p.get_file("file");
     ObjData obj = load_obj(path, p.file() + ": " + p.path_of("file"));
@@ -220,7 +223,9 @@ void build_shape(const EntityDesc& e, Scene& scene, SceneBuilder& builder, std::
       for (int m : obj.face_material) face_bsdf.push_back(m >= 0 ? mtl_to_bsdf[m] : fallback);
     }
     // Faces whose MTL material has a non-zero Ke become a mesh light.
+    const size_t first_surface = scene.surfaces.size();
     add_obj_surfaces(std::move(obj), std::move(face_bsdf), scene, builder);
+    for (size_t i = first_surface; i < scene.surfaces.size(); ++i) scene.surfaces[i].tangent = tangent;
   } else {
     p.fail("", "unknown shape type \"" + e.type + "\" (expected mesh, sphere or quad)");
   }

@@ -141,16 +141,16 @@ std::pair<int, int> highlight_extent(const Image& im) {
   return {wx, wy};
 }
 
-Image brushed_sphere(float nu, float nv) {
+Image brushed_sphere(float nu, float nv, const std::string& shape_extra = "") {
   // The sphere's tangent at the point facing the camera is +x (longitude
   // about y), so nu acts horizontally and nv vertically in the image.
   char buf[1024];
   std::snprintf(buf, sizeof buf, R"({
     "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "fov_y": 15, "resolution": [64, 64]},
     "materials": {"m": {"type": "ashikhmin_shirley", "diffuse": 0, "specular": 0.5, "nu": %g, "nv": %g}},
-    "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m"}],
+    "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m"%s}],
     "lights": [{"type": "point", "position": [0, 0, 5], "intensity": 10}]})",
-                nu, nv);
+                nu, nv, shape_extra.c_str());
   const Scene scene = test::scene_from_json(buf);
   RenderOptions o;
   o.spp = 4;
@@ -170,6 +170,31 @@ TEST(AshikhminShirley, BrushedSphereHighlightStretchesAlongTheSmallerExponent) {
   RecordProperty("extent_nu1000_nv50", std::to_string(wx) + "x" + std::to_string(wy));
   RecordProperty("extent_nu50_nv1000", std::to_string(sx) + "x" + std::to_string(sy));
   RecordProperty("extent_isotropic200", std::to_string(ix) + "x" + std::to_string(iy));
+}
+
+TEST(AshikhminShirley, SceneTangentTurnsTheBrushing) {
+  // "tangent": [0, 1, 0] on the shape: the tangent at the facing point is
+  // now vertical, so nu 1000 narrows the highlight vertically.
+  const auto [wx, wy] = highlight_extent(brushed_sphere(1000.0f, 50.0f, R"(, "tangent": [0, 1, 0])"));
+  EXPECT_GT(wx, 2 * wy) << wx << " x " << wy;
+  // On a quad the tangent replaces edge_u (which the UVs also give).
+  const auto quad = [](const std::string& extra) {
+    return test::scene_from_json(R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fov_y": 1e-7,
+        "resolution": [1, 1]},
+      "materials": {"m": {"type": "ashikhmin_shirley", "diffuse": 0, "specular": 0.5, "nu": 10, "nv": 400}},
+      "shapes": [{"type": "quad", "corner": [-1, -1, 0], "edge_u": [2, 0, 0], "edge_v": [0, 2, 0],
+                  "material": "m")" + extra + R"(}],
+      "lights": [{"type": "point", "position": [1.2, 0.3, 2], "intensity": 1}]})");
+  };
+  RenderOptions o;
+  o.spp = 1;
+  o.threads = 1;
+  const double along_u = test::render_pixel(quad(""), o).mean;
+  const double along_x = test::render_pixel(quad(R"(, "tangent": [1, 0, 0])"), o).mean;
+  const double along_y = test::render_pixel(quad(R"(, "tangent": [0, 1, 0])"), o).mean;
+  EXPECT_NEAR(along_x, along_u, 1e-5 * along_u);
+  EXPECT_GT(std::abs(along_y - along_x), 0.1 * along_x);
+  EXPECT_THROW(quad(R"(, "tangent": [0, 0, 0])"), InputError);
 }
 
 TEST(AshikhminShirley, BadParameters) {
