@@ -9,6 +9,7 @@
 // the true error of a stratified estimate).
 //   radiant_bench --benchmark_filter=EstimatorError
 #include <radiant/render.h>
+#include <radiant/sampler.h>
 #include <radiant/scene_file.h>
 
 #include <benchmark/benchmark.h>
@@ -56,6 +57,27 @@ void BM_EstimatorError(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_EstimatorError)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// The cost of one 2D request (start_pixel_sample + get_2d) per sampler.
+void BM_Sampler2D(benchmark::State& state) {
+  const auto type = static_cast<SamplerType>(state.range(0));
+  auto sampler = make_sampler(type, 64, 1);
+  uint32_t i = 0;
+  float sum = 0.0f;
+  for (auto _ : state) {
+    sampler->start_pixel_sample(Pixel(int(i >> 6) & 255, 3), i & 63u, 2);
+    const Vec2 u = sampler->get_2d();
+    sum += u.x + u.y;
+    ++i;
+  }
+  benchmark::DoNotOptimize(sum);
+  state.SetLabel(to_string(type));
+  state.SetItemsProcessed(int64_t(state.iterations()));
+}
+BENCHMARK(BM_Sampler2D)
+    ->Arg(int(SamplerType::Independent))
+    ->Arg(int(SamplerType::Stratified))
+    ->Arg(int(SamplerType::Sobol));
 
 }  // namespace
 }  // namespace radiant

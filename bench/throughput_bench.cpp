@@ -1,6 +1,7 @@
 // Raw Embree ray throughput against the full render, per estimator, on the
 // same scene (scenes/bench/quad_occlusion.json: a quad light, a box and a
-// sphere over a floor), single thread. One run reports, for each estimator,
+// sphere over a floor), single thread, 16 spp, best of 5 (rays) and 3
+// (renders) timings. One run reports, for each estimator,
 // camera samples per second and the ratio of its render time to the time
 // Scene::intersect needs for the same camera rays alone ("primary-ray
 // equivalents" per camera sample: 1 would mean shading is free).
@@ -19,7 +20,7 @@
 namespace radiant {
 namespace {
 
-constexpr int kSpp = 8;
+constexpr int kSpp = 16;
 
 Scene throughput_scene() { return load_scene(std::string(RADIANT_SOURCE_DIR) + "/scenes/bench/quad_occlusion.json"); }
 
@@ -55,9 +56,9 @@ void BM_ThroughputRatios(benchmark::State& state) {
   const Scene scene = throughput_scene();
   for (auto _ : state) {
     uint64_t rays = 0;
-    // The best of three trace timings, the ray count per second.
+    // The best of five trace timings, the ray count per second.
     double trace = 1e30;
-    for (int r = 0; r < 3; ++r) trace = std::min(trace, trace_camera_rays(scene, &rays));
+    for (int r = 0; r < 5; ++r) trace = std::min(trace, trace_camera_rays(scene, &rays));
     state.counters["camera_rays_per_s"] = double(rays) / trace;
     std::printf("\n  camera rays alone: %.3g rays/s (%llu rays, %.4f s)\n", rays / trace,
                 static_cast<unsigned long long>(rays), trace);
@@ -71,7 +72,7 @@ void BM_ThroughputRatios(benchmark::State& state) {
       o.quiet = true;
       RenderStats stats;
       double best = 1e30;
-      for (int r = 0; r < 2; ++r) {
+      for (int r = 0; r < 3; ++r) {
         render(scene, o, {}, &stats);
         best = std::min(best, stats.seconds);
       }

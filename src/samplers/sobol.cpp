@@ -47,14 +47,18 @@ uint32_t shuffle_index(uint32_t index, uint32_t seed) {
 }
 
 void SobolSampler::start_pixel_sample(Pixel pixel, uint32_t index, uint32_t dimension) {
+  if (pixel != m_pixel || !m_has_key) {
+    m_pixel_key = hash_values(static_cast<uint32_t>(pixel.x), static_cast<uint32_t>(pixel.y), m_seed, 0x50b0u);
+    m_has_key = true;
+  }
   m_pixel = pixel;
   m_index = index;
   m_dimension = dimension;
 }
 
 uint64_t SobolSampler::request_key() const {
-  return hash_values(static_cast<uint32_t>(m_pixel.x), static_cast<uint32_t>(m_pixel.y), m_dimension, m_seed,
-                     0x50b0u);
+  // One mix of the per-(pixel, seed) key with the dimension.
+  return mix_bits(m_pixel_key ^ (0xd1b54a32d192ed03ULL * (uint64_t(m_dimension) + 1)));
 }
 
 float SobolSampler::get_1d() {

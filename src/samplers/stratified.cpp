@@ -55,19 +55,22 @@ StratifiedSampler::StratifiedSampler(int spp, uint64_t seed) : m_spp(std::max(sp
 }
 
 void StratifiedSampler::start_pixel_sample(Pixel pixel, uint32_t index, uint32_t dimension) {
+  if (pixel != m_pixel || !m_has_key) {
+    m_pixel_key = hash_values(static_cast<uint32_t>(pixel.x), static_cast<uint32_t>(pixel.y), m_seed, 0x5a17u);
+    m_has_key = true;
+  }
   m_pixel = pixel;
   m_index = index;
   m_dimension = dimension;
 }
 
 uint64_t StratifiedSampler::permutation_key() const {
-  return hash_values(static_cast<uint32_t>(m_pixel.x), static_cast<uint32_t>(m_pixel.y), m_dimension, m_seed,
-                     0x5a17u);
+  return mix_bits(m_pixel_key ^ (0xd1b54a32d192ed03ULL * (uint64_t(m_dimension) + 1)));
 }
 
 float StratifiedSampler::jitter(uint32_t salt) const {
-  const uint64_t h = hash_values(static_cast<uint32_t>(m_pixel.x), static_cast<uint32_t>(m_pixel.y), m_index,
-                                 m_dimension + salt, m_seed);
+  const uint64_t d = uint64_t(m_dimension + salt) + 1;
+  const uint64_t h = mix_bits(m_pixel_key + mix_bits((uint64_t(m_index) << 32 | d) * 0x9e3779b97f4a7c15ULL));
   return bits_to_unit_float(static_cast<uint32_t>(h >> 16));
 }
 

@@ -42,6 +42,8 @@ class StratifiedSampler final : public Sampler {
   int m_spp;
   int m_nx = 1, m_ny = 1;
   uint64_t m_seed;
+  uint64_t m_pixel_key = 0;  // hash of (pixel, seed)
+  bool m_has_key = false;
   Pixel m_pixel{0, 0};
   uint32_t m_index = 0;
   uint32_t m_dimension = 0;
