@@ -27,7 +27,8 @@ class BlinnPhong final : public Bsdf {
 
   // The lobe's directional albedo with ks = 1 at normal incidence (closed
   // form), and its largest value over viewing angles 0..89 degrees (numerical
-  // quadrature, accurate to about 1e-3 relative). The energy rule is
+  // quadrature: within 1e-4 of the closed forms for exponents >= 1, 0.5%
+  // high for the classic variant at exponent 0). The energy rule is
   // kd + ks * max_lobe_albedo <= 1 per channel.
   static float normal_lobe_albedo(float exponent, PhongVariant variant);
   static float max_lobe_albedo(float exponent, PhongVariant variant);

@@ -113,6 +113,7 @@ TEST(BlinnPhong, DirectionalAlbedoAtMostOneUpTo89Degrees) {
   for (PhongVariant v : kVariants) {
     for (float p : {0.0f, 1.0f, 10.0f, 1000.0f}) {
       const float bound = BlinnPhong::max_lobe_albedo(p, v);
+      RecordProperty("max_lobe_albedo_" + to_string(v) + "_p" + std::to_string(int(p)), std::to_string(bound));
       EXPECT_GE(bound, BlinnPhong::normal_lobe_albedo(p, v) * (1.0f - 1e-3f));
       for (float kd : {0.0f, 0.4f}) {
         const float ks = std::min(1.0f, (1.0f - kd) / bound);
