@@ -18,6 +18,7 @@ SCENES = {
     "quad_occlusion": 4096,
     "hdr_environment": 4096,
     "glossy_phong": "analytic",
+    "smooth_floor": "analytic",
 }
 ESTIMATORS = "uniform,cosine,bsdf,light,mis"
 SAMPLERS = "independent,stratified,sobol"
@@ -29,7 +30,14 @@ COLOUR = {"uniform": "tab:gray", "cosine": "tab:brown", "bsdf": "tab:green", "li
 def main():
     out = work_dir()
     slopes = {}
+    only = os.environ.get("RADIANT_CHART_SCENES")
+    previous = os.path.join(CHARTS, "convergence_slopes.json")
+    if only and os.path.exists(previous):
+        with open(previous) as f:
+            slopes = json.load(f)
     for name, ref in SCENES.items():
+        if only and name not in only.split(","):
+            continue
         scene = os.path.join(ROOT, "scenes", "bench", name + ".json")
         js = os.path.join(out, f"converge_{name}.json")
         args = ["converge", scene, "--estimators", ESTIMATORS, "--samplers", SAMPLERS, "--spp", SPP,
