@@ -36,14 +36,14 @@ class EnvironmentLight final : public Light {
   std::optional<LightSample> sample_li(const ShadingPoint& sp, Vec2 u, LightStrategy strategy) const override;
   float pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit& hit, LightStrategy strategy) const override;
   // L(wi): the radiance arriving along -wi, from the direction wi.
-  Rgb le(Vec3 wi, const LightHit& hit) const override { return radiance(wi); }
+  Rgb le(Vec3 wi, const LightHit&) const override { return radiance(wi); }
   bool is_delta() const override { return false; }
   bool is_environment() const override { return true; }
   // pi R^2 times the mean luminance over the sphere, R the scene's bounding
   // radius (the power crossing the scene's bounding disk).
   float power() const override;
   std::string name() const override { return "environment"; }
-  void set_scene_bounds(Vec3 center, float radius) override { m_scene_radius = radius; }
+  void set_scene_bounds(Vec3, float radius) override { m_scene_radius = radius; }
 
   bool is_constant() const { return m_texels.empty(); }
   // The constant radiance (meaningful when is_constant()).
