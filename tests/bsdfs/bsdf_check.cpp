@@ -142,8 +142,8 @@ Scene tilted_quad_scene(const std::string& material, const std::string& lights, 
   const double b = tilt_deg * M_PI / 180.0, h = 1e-3;  // half size of the quad
   char buf[4096];
   std::snprintf(buf, sizeof buf, R"({
-    "camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y": 1e-7,
-               "resolution": [1, 1]},
+    "camera": {"type": "orthographic", "position": [0, 0, 3], "look_at": [0, 0, 0], "up": [0, 1, 0],
+               "height": 1e-20, "resolution": [1, 1]},
     "materials": {"m": %s},
     "shapes": [{"type": "quad", "corner": [%.12g, %.12g, %.12g], "edge_u": [%.12g, 0, %.12g],
                 "edge_v": [0, %.12g, 0], "material": "m"}],

@@ -51,8 +51,11 @@ namespace radiant::test {
 
 // The closed-form point-light set-up of the Phong-family tests: a tiny quad
 // through the origin whose normal n = (sin 35, 0, cos 35) is tilted about y,
-// seen along -z by a 1x1 camera at (0, 0, 3) with a tiny field of view (so
-// every camera sample shades the same point and the pixel has no variance),
+// seen along -z by a 1x1 orthographic camera at (0, 0, 3), 1e-20 high: every
+// camera ray has the same direction and its origin moves by less than half
+// an ulp of the quad's vertex coordinates, so the hit, its barycentrics and
+// every value computed from them are bit-identical whatever the jitter and
+// the pixel has no variance,
 // lit by a point light of intensity 1 at distance 2 in direction l (world).
 // `material` is the material's JSON.
 Scene tilted_quad_scene(const std::string& material, Vec3d l);

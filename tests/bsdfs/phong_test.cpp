@@ -250,9 +250,12 @@ TEST(Phong, PointLightRenderMatchesFormulaExactly) {
     };
     for (const Case& c : cases) {
       const Scene scene = test::tilted_quad_scene(c.json, l);
-      const test::Estimate est = test::render_pixel(scene, options);
-      EXPECT_EQ(est.stderr_, 0.0) << c.json;
-      EXPECT_NEAR(est.mean, c.expected, 1e-5 * c.expected) << c.json;
+      for (SamplerType sampler : {SamplerType::Independent, SamplerType::Stratified, SamplerType::Sobol}) {
+        options.sampler = sampler;
+        const test::Estimate est = test::render_pixel(scene, options);
+        EXPECT_EQ(est.stderr_, 0.0) << c.json;
+        EXPECT_NEAR(est.mean, c.expected, 1e-5 * c.expected) << c.json;
+      }
     }
   }
   // CLOSED_FORMS.md's worked value for the in-plane light.
