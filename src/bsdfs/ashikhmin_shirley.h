@@ -15,8 +15,10 @@
 // pdf_h = sqrt((nu + 1)(nv + 1)) / (2 pi) (n.h)^(nu cos^2(phi) + nv sin^2(phi)),
 // pdf(wi) = pdf_h / (4 wo.h), or the diffuse term by the cosine-weighted
 // hemisphere; the lobe is chosen with probability proportional to the
-// luminance of Rs against that of Rd (1 - Rs), at least 0.1 each when both
-// are present. pdf() is per unit solid angle and exactly what sample() draws.
+// luminance of Rs against that of Rd (1 - Rs), kept in [0.1, 0.9] (the lobe
+// is never black: Schlick's F reaches 1 at grazing angles even for Rs = 0);
+// 1 when Rd (1 - Rs) is black. pdf() is per unit solid angle and exactly
+// what sample() draws.
 #pragma once
 
 #include <radiant/bsdf.h>

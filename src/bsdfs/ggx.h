@@ -16,8 +16,8 @@
 // 2018, "Sampling the GGX Distribution of Visible Normals"),
 // pdf(wi) = G1(wo) D(h) / (4 cos(theta_o)), or the base by the cosine-
 // weighted hemisphere; the lobe is chosen with probability proportional to
-// the luminance of F(cos(theta_o)) against that of diffuse (1 - F), at least
-// 0.1 each when both are present. pdf() is per unit solid angle and exactly
+// the luminance of F(cos(theta_o)) against that of diffuse (1 - F), kept in
+// [0.1, 0.9], and 1 without a base. pdf() is per unit solid angle and exactly
 // what sample() draws from.
 #pragma once
 
