@@ -173,7 +173,7 @@ TEST(EstimatorClosedForm, UpperHalfEnvironmentOnATiltedPlane) {
   }
 }
 
-TEST(EstimatorClosedForm, SobolMisRunMatchesTheSphereClosedForm) {
+TEST(EstimatorClosedForm, SobolAndStratifiedMisRunsMatchTheSphereClosedForm) {
   // The default sampler: its per-pixel standard error overestimates the true
   // error of a stratified estimate, so the test is conservative; the error
   // itself is far below the independent sampler's. (The light sits off the
@@ -190,6 +190,12 @@ TEST(EstimatorClosedForm, SobolMisRunMatchesTheSphereClosedForm) {
   std::printf("  sobol |error| %.3e, independent |error| %.3e, independent stderr %.3e\n",
               std::abs(s.mean - expected), std::abs(i.mean - expected), i.stderr_);
   EXPECT_LT(std::abs(s.mean - expected), 0.25 * i.stderr_);
+  // Stratified (64 x 64 jittered strata) also passes and also beats
+  // independent sampling.
+  const Estimate j = render_pixel(scene, estimator_options(Estimator::Mis, 4096, SamplerType::Stratified, 3));
+  EXPECT_TRUE(render_t_test(j, expected, kAlpha).passed) << render_t_test(j, expected, kAlpha).report;
+  std::printf("  stratified |error| %.3e\n", std::abs(j.mean - expected));
+  EXPECT_LT(std::abs(j.mean - expected), 0.5 * i.stderr_);
 }
 
 }  // namespace
