@@ -81,11 +81,13 @@ std::vector<std::string> finite_test_scenes(const std::filesystem::path& dir) {
       "d": {"type": "lambert", "albedo": 0.7},
       "g": {"type": "phong", "diffuse": 0.2, "specular": 0.7, "exponent": 200, "variant": "normalized"},
       "c": {"type": "phong", "diffuse": 0.3, "specular": 0.5, "exponent": 5, "variant": "classic"},
-      "b": {"type": "blinn_phong", "diffuse": 0.3, "specular": 0.5, "exponent": 40, "variant": "normalized"}})";
+      "b": {"type": "blinn_phong", "diffuse": 0.3, "specular": 0.5, "exponent": 40, "variant": "normalized"},
+      "x": {"type": "ggx", "diffuse": 0.2, "specular": 0.9, "alpha_u": 0.02, "alpha_v": 0.3},
+      "a": {"type": "ashikhmin_shirley", "diffuse": 0.4, "specular": 0.3, "nu": 10, "nv": 1000}})";
   const std::string floor =
       R"({"type": "quad", "corner": [-2, 0, 2], "edge_u": [4, 0, 0], "edge_v": [0, 0, -4], "material": "d"})";
   std::vector<std::string> scenes;
-  for (const char* m : {"d", "g", "c", "b"}) {
+  for (const char* m : {"d", "g", "c", "b", "x", "a"}) {
     scenes.push_back("{" + camera + ", " + materials + R"(, "shapes": [)" + floor +
                      R"(, {"type": "sphere", "center": [0.6, 0.3, 0.2], "radius": 0.3, "material": ")" + m +
                      R"("}], "lights": [
