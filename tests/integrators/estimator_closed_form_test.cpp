@@ -124,6 +124,33 @@ TEST(EstimatorClosedForm, TriangleMeshLightStraddlingTheHorizon) {
   check_all_estimators(lambert_scene(light), expected, 40000, "triangle mesh light");
 }
 
+TEST(EstimatorClosedForm, QuadAndTriangleLightsOnPhongAgainstArvoMoments) {
+  // Glossy reflection of polygon lights: the reference is the analytic
+  // estimator (Arvo 1995's axial and double-axis moments, the polygon clipped
+  // to the horizon and to the lobe's half-space), an implementation
+  // independent of every sampling routine.
+  const std::string material =
+      R"({"type": "phong", "diffuse": 0.25, "specular": 0.6, "exponent": 20, "variant": "normalized"})";
+  const auto dir = test_temp_dir("phong_polygons");
+  {
+    std::ofstream obj(dir / "tri.obj");
+    obj << "v 0.9 0.2 -0.6\nv 1.1 1.3 -0.2\nv 0.7 -0.4 0.7\nf 1 3 2\n";
+  }
+  const std::pair<std::string, std::string> lights[] = {
+      {"quad light on phong", quad_light({0.5, 0.3, -0.6}, {0.2, 0.9, 0.0}, {0.0, 0.0, 1.0}, 4.0)},
+      {"triangle light on phong", R"({"type": "mesh", "file": ")" + (dir / "tri.obj").string() + R"(", "radiance": 3})"},
+  };
+  for (const auto& [what, light] : lights) {
+    // The viewer near the mirror direction of the light.
+    const std::string json = "{" + pixel_camera({-1.0, 0.8, 0.1}) + R"(, "materials": {"m": )" + material +
+                             R"(}, "shapes": [)" + receiver_quad({0, 1, 0}, "m") + R"(], "lights": [)" + light + "]}";
+    const Scene scene = scene_from_json(json);
+    const Estimate reference = render_pixel(scene, estimator_options(Estimator::Analytic, 4));
+    ASSERT_GT(reference.mean, 0.05);
+    check_all_estimators(json, reference.mean, 40000, what);
+  }
+}
+
 TEST(EstimatorClosedForm, UniformEnvironmentOnLambert) {
   // rho L; cosine, bsdf, light (cosine-weighted for a constant environment)
   // and mis have zero variance here and must match to 1e-5.
