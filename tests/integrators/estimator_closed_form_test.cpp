@@ -31,7 +31,7 @@ std::string lambert_scene(const std::string& lights, glm::dvec3 normal = {0, 1, 
 // Renders with every unbiased estimator and t-tests against `expected`;
 // spp per estimator scaled from `spp`.
 void check_all_estimators(const std::string& json, double expected, int spp, const std::string& what,
-                          int light_factor = 1) {
+                          int light_factor = 1, double detectable = 0.1) {
   SCOPED_TRACE(what);
   const Scene scene = scene_from_json(json);
   for (Estimator e : kUnbiasedEstimators) {
@@ -43,8 +43,9 @@ void check_all_estimators(const std::string& json, double expected, int spp, con
     EXPECT_TRUE(t.passed) << to_string(e) << ": " << t.report;
     std::printf("  %-28s %-10s mean %.6f expected %.6f rel.stderr %.2e\n", what.c_str(), to_string(e).c_str(),
                 est.mean, expected, est.stderr_ / expected);
-    // The test has the power to see a 10% error.
-    EXPECT_FALSE(render_t_test(est, expected * 1.1, kAlpha).passed) << to_string(e) << " cannot see a 10% error";
+    // The test has the power to see a 10% error (or `detectable`).
+    EXPECT_FALSE(render_t_test(est, expected * (1.0 + detectable), kAlpha).passed)
+        << to_string(e) << " cannot see a " << detectable << " relative error";
   }
 }
 
@@ -223,6 +224,25 @@ TEST(EstimatorClosedForm, SobolAndStratifiedMisRunsMatchTheSphereClosedForm) {
   EXPECT_TRUE(render_t_test(j, expected, kAlpha).passed) << render_t_test(j, expected, kAlpha).report;
   std::printf("  stratified |error| %.3e\n", std::abs(j.mean - expected));
   EXPECT_LT(std::abs(j.mean - expected), 0.5 * i.stderr_);
+}
+
+// The same closed forms with 25 times the samples, able to see a 3% error
+// with every estimator (CTest label "slow": radiant_tests --gtest_filter='*Slow*').
+TEST(EstimatorClosedFormSlow, TightSphereQuadAndEnvironmentCases) {
+  const double d = 2.0, L = 3.0;
+  const glm::dvec3 c1(d * std::sin(deg(40)), d * std::cos(deg(40)), 0.3);
+  const double d1 = glm::length(c1), t1 = std::acos(c1.y / d1);
+  check_all_estimators(lambert_scene(sphere_light(c1, 0.6, L)), kRho / M_PI * sphere_irradiance(L, 0.6, d1, t1),
+                       1000000, "slow sphere above horizon", 1, 0.03);
+  const glm::dvec3 c2(d * std::sin(deg(100)), d * std::cos(deg(100)), 0.2);
+  const double d2 = glm::length(c2), t2 = std::acos(c2.y / d2);
+  check_all_estimators(lambert_scene(sphere_light(c2, 1.0, L)), kRho / M_PI * sphere_irradiance(L, 1.0, d2, t2),
+                       1000000, "slow sphere straddling", 1, 0.03);
+  const DVec3 corner(0.5, -0.4, -0.5), eu(0.0, 0.0, 1.0), ev(0.2, 1.2, 0.3);
+  const std::vector<DVec3> poly = {corner, corner + eu, corner + eu + ev, corner + ev};
+  check_all_estimators(lambert_scene(quad_light(corner, eu, ev, 4.0)),
+                       kRho / M_PI * polygon_irradiance(4.0, poly, DVec3(0.0), DVec3(0, 1, 0)), 1000000,
+                       "slow parallelogram straddling", 1, 0.03);
 }
 
 }  // namespace
