@@ -7,6 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <pty.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <string>
 #include <vector>
 
@@ -118,6 +122,63 @@ TEST(Output, AFailedWriteLeavesNeitherFile) {
   EXPECT_EQ(r.err_lines()[0].rfind("radiant: render failed: ", 0), 0u) << r.err;
   EXPECT_NE(r.err.find("/proc/radiant-test.png"), std::string::npos);
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"s.json"});
+}
+
+// Runs radiant with stdout and stderr on a pseudo-terminal; returns what
+// the terminal received.
+std::string run_on_terminal(const std::vector<std::string>& args) {
+  std::vector<std::string> argv_strings = {RADIANT_BINARY};
+  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_strings) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  int master = -1;
+  const pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);
+  if (pid == 0) {
+    execv(RADIANT_BINARY, argv.data());
+    _exit(127);
+  }
+  if (pid < 0) return "<forkpty failed>";
+  std::string out;
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = read(master, buf, sizeof buf);
+    if (n <= 0) break;  // EIO once the child has closed the terminal
+    out.append(buf, size_t(n));
+  }
+  close(master);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return out;
+}
+
+TEST(Output, ProgressBarOnlyOnATerminalAndNotWhenQuiet) {
+  // The bar appears once a render has run for half a second. Whether this
+  // one does depends on the machine, so the render time it reports decides
+  // what to expect. (Not a terminal: see DefaultOutputIsTheSceneWithExr.)
+  ScratchDir dir;
+  // About a second on one thread: many shadow rays to a quad light.
+  const std::string slow = dir.write("slow.json", R"({
+    "camera": {"position": [0, 1, 3], "look_at": [0, 0.5, 0], "resolution": [64, 64]},
+    "materials": {"white": {"type": "lambert", "albedo": 0.7}},
+    "shapes": [{"type": "quad", "corner": [-2, 0, -2], "edge_u": [0, 0, 4], "edge_v": [4, 0, 0], "material": "white"},
+               {"type": "sphere", "center": [0, 0.5, 0], "radius": 0.5, "material": "white"}],
+    "lights": [{"type": "quad", "corner": [-0.5, 2, -0.5], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "radiance": 5}]
+  })").string();
+  const std::string shown = run_on_terminal({"render", slow, "-o", (dir / "a.exr").string(), "--spp", "16",
+                                             "--light-samples", "48", "--threads", "1"});
+  const auto pos = shown.find(" s, mean relative stderr");
+  ASSERT_NE(pos, std::string::npos) << shown;
+  const double seconds = std::stod(shown.substr(shown.rfind(", ", pos) + 2));
+  const bool bar = shown.find("samples/s") != std::string::npos && shown.find("100.0%") != std::string::npos;
+  if (seconds > 0.6) EXPECT_TRUE(bar) << shown;
+  if (seconds < 0.45) EXPECT_FALSE(bar) << shown;
+  if (bar) EXPECT_NE(shown.find("100.0%  "), std::string::npos);  // ends full, then the summary line
+
+  const std::string scene = dir.write("s.json", kScene).string();
+  const std::string q = run_on_terminal({"render", scene, "-o", (dir / "b.exr").string(), "--quiet"});
+  EXPECT_EQ(q.find("samples/s"), std::string::npos) << q;
+  EXPECT_NE(q.find("wrote "), std::string::npos) << q;
 }
 
 }  // namespace
