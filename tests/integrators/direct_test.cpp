@@ -23,6 +23,7 @@ struct TwoLights {
   double R = 0.3, Ls = 6.0;
   std::vector<DVec3> quad = {{-1.0, 0.9, -0.6}, {-1.0, 0.9, 0.2}, {-0.4, 1.3, 0.2}, {-0.4, 1.3, -0.6}};
   double Lq = 2.0;
+  double Le = 0.0;  // an optional uniform environment, hidden where the lights are
   std::string json() const {
     const glm::dvec3 eu = quad[1] - quad[0], ev = quad[3] - quad[0];
     const bool facing = glm::dot(glm::cross(eu, ev), -quad[0]) > 0.0;
@@ -32,41 +33,50 @@ struct TwoLights {
       "shapes": [)" << receiver_quad({0, 1, 0}, "m") << R"(], "lights": [
       {"type": "sphere", "center": )" << json_vec(c) << R"(, "radius": )" << R << R"(, "radiance": )" << Ls << R"(},
       {"type": "quad", "corner": )" << json_vec(quad[0]) << R"(, "edge_u": )" << json_vec(facing ? eu : ev)
-       << R"(, "edge_v": )" << json_vec(facing ? ev : eu) << R"(, "radiance": )" << Lq << "}]}";
+       << R"(, "edge_v": )" << json_vec(facing ? ev : eu) << R"(, "radiance": )" << Lq << "}";
+    if (Le > 0.0) os << R"(, {"type": "environment", "radiance": )" << Le << "}";
+    os << "]}";
     return os.str();
   }
   double expected() const {
     const double d = glm::length(c), theta = std::acos(c.y / d);
-    return kRho / M_PI * (sphere_irradiance(Ls, R, d, theta) + polygon_irradiance(Lq, quad, DVec3(0.0), DVec3(0, 1, 0)));
+    // Projected solid angles (E / L) of the two lights; the environment
+    // fills the rest of the hemisphere's pi.
+    const double ps = sphere_irradiance(1.0, R, d, theta), pq = polygon_irradiance(1.0, quad, DVec3(0.0), DVec3(0, 1, 0));
+    return kRho / M_PI * (Ls * ps + Lq * pq + Le * (M_PI - ps - pq));
   }
 };
 
 TEST(DirectIntegrator, LightSelectionAndSampleCountsKeepMisUnbiased) {
-  const TwoLights setup;
-  const Scene scene = scene_from_json(setup.json());
-  const double expected = setup.expected();
-  struct Counts {
-    int light, bsdf;
-  };
-  for (LightSelection sel : {LightSelection::All, LightSelection::Uniform, LightSelection::Power}) {
-    for (Counts n : {Counts{1, 1}, Counts{3, 2}, Counts{2, 0}, Counts{0, 3}, Counts{1, 4}}) {
-      RenderOptions o = estimator_options(Estimator::Mis, 30000, SamplerType::Independent, 9);
-      o.light_selection = sel;
-      o.light_samples = n.light;
-      o.bsdf_samples = n.bsdf;
-      const Estimate est = render_pixel(scene, o);
-      const TTestResult t = render_t_test(est, expected, kAlpha);
-      EXPECT_TRUE(t.passed) << to_string(sel) << " light " << n.light << " bsdf " << n.bsdf << ": " << t.report;
-      EXPECT_FALSE(render_t_test(est, expected * 1.1, kAlpha).passed) << to_string(sel);
-    }
-    // Light sampling alone with one selected light per sample.
-    for (Estimator e : {Estimator::Light, Estimator::LightArea}) {
-      RenderOptions o = estimator_options(e, 30000, SamplerType::Independent, 9);
-      o.light_selection = sel;
-      o.light_samples = 2;
-      const Estimate est = render_pixel(scene, o);
-      EXPECT_TRUE(render_t_test(est, expected, kAlpha).passed) << to_string(sel) << " " << to_string(e) << " "
-                                                               << render_t_test(est, expected, kAlpha).report;
+  for (const double env : {0.0, 0.3}) {
+    TwoLights setup;
+    setup.Le = env;
+    SCOPED_TRACE(env > 0.0 ? "with an environment the lights partly hide" : "two lights");
+    const Scene scene = scene_from_json(setup.json());
+    const double expected = setup.expected();
+    struct Counts {
+      int light, bsdf;
+    };
+    for (LightSelection sel : {LightSelection::All, LightSelection::Uniform, LightSelection::Power}) {
+      for (Counts n : {Counts{1, 1}, Counts{3, 2}, Counts{2, 0}, Counts{0, 3}, Counts{1, 4}}) {
+        RenderOptions o = estimator_options(Estimator::Mis, 30000, SamplerType::Independent, 9);
+        o.light_selection = sel;
+        o.light_samples = n.light;
+        o.bsdf_samples = n.bsdf;
+        const Estimate est = render_pixel(scene, o);
+        const TTestResult t = render_t_test(est, expected, kAlpha);
+        EXPECT_TRUE(t.passed) << to_string(sel) << " light " << n.light << " bsdf " << n.bsdf << ": " << t.report;
+        EXPECT_FALSE(render_t_test(est, expected * 1.1, kAlpha).passed) << to_string(sel);
+      }
+      // Light sampling alone, two samples per hit.
+      for (Estimator e : {Estimator::Light, Estimator::LightArea}) {
+        RenderOptions o = estimator_options(e, 30000, SamplerType::Independent, 9);
+        o.light_selection = sel;
+        o.light_samples = 2;
+        const Estimate est = render_pixel(scene, o);
+        EXPECT_TRUE(render_t_test(est, expected, kAlpha).passed) << to_string(sel) << " " << to_string(e) << " "
+                                                                 << render_t_test(est, expected, kAlpha).report;
+      }
     }
   }
 }
