@@ -127,44 +127,21 @@ TEST(AshikhminShirley, DiffuseTermAlbedoMatchesClosedForm) {
   EXPECT_FALSE(test::t_test(test::white_furnace(diffuse, 30.0, 4096), 0.8 * (1.0 - std::pow(1.0 - 0.433, 5))).passed);
 }
 
-// Extent (pixels at or above half the peak) along the row and the column
-// through the brightest pixel of a w x w image of the red channel.
-std::pair<int, int> highlight_extent(const Image& im) {
-  int px = 0, py = 0;
-  for (int y = 0; y < im.height; ++y)
-    for (int x = 0; x < im.width; ++x)
-      if (im.at(0, x, y) > im.at(0, px, py)) px = x, py = y;
-  const float half = 0.5f * im.at(0, px, py);
-  int wx = 0, wy = 0;
-  for (int x = 0; x < im.width; ++x) wx += im.at(0, x, py) >= half;
-  for (int y = 0; y < im.height; ++y) wy += im.at(0, px, y) >= half;
-  return {wx, wy};
-}
-
 Image brushed_sphere(float nu, float nv, const std::string& shape_extra = "") {
   // The sphere's tangent at the point facing the camera is +x (longitude
   // about y), so nu acts horizontally and nv vertically in the image.
-  char buf[1024];
-  std::snprintf(buf, sizeof buf, R"({
-    "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "fov_y": 15, "resolution": [64, 64]},
-    "materials": {"m": {"type": "ashikhmin_shirley", "diffuse": 0, "specular": 0.5, "nu": %g, "nv": %g}},
-    "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m"%s}],
-    "lights": [{"type": "point", "position": [0, 0, 5], "intensity": 10}]})",
-                nu, nv, shape_extra.c_str());
-  const Scene scene = test::scene_from_json(buf);
-  RenderOptions o;
-  o.spp = 4;
-  o.threads = 2;
-  o.quiet = true;
-  return render(scene, o, {});
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                R"({"type": "ashikhmin_shirley", "diffuse": 0, "specular": 0.5, "nu": %g, "nv": %g})", nu, nv);
+  return test::highlight_image(buf, shape_extra);
 }
 
 TEST(AshikhminShirley, BrushedSphereHighlightStretchesAlongTheSmallerExponent) {
-  const auto [wx, wy] = highlight_extent(brushed_sphere(1000.0f, 50.0f));
+  const auto [wx, wy] = test::highlight_extent(brushed_sphere(1000.0f, 50.0f));
   EXPECT_GT(wy, 2 * wx) << "nu 1000 along the tangent, nv 50 across: " << wx << " x " << wy;
-  const auto [sx, sy] = highlight_extent(brushed_sphere(50.0f, 1000.0f));
+  const auto [sx, sy] = test::highlight_extent(brushed_sphere(50.0f, 1000.0f));
   EXPECT_GT(sx, 2 * sy) << "swapped: " << sx << " x " << sy;
-  const auto [ix, iy] = highlight_extent(brushed_sphere(200.0f, 200.0f));
+  const auto [ix, iy] = test::highlight_extent(brushed_sphere(200.0f, 200.0f));
   EXPECT_LE(std::abs(ix - iy), 2) << "isotropic: " << ix << " x " << iy;
   EXPECT_GE(wx, 2);  // resolved, not a single pixel
   RecordProperty("extent_nu1000_nv50", std::to_string(wx) + "x" + std::to_string(wy));
@@ -175,7 +152,7 @@ TEST(AshikhminShirley, BrushedSphereHighlightStretchesAlongTheSmallerExponent) {
 TEST(AshikhminShirley, SceneTangentTurnsTheBrushing) {
   // "tangent": [0, 1, 0] on the shape: the tangent at the facing point is
   // now vertical, so nu 1000 narrows the highlight vertically.
-  const auto [wx, wy] = highlight_extent(brushed_sphere(1000.0f, 50.0f, R"(, "tangent": [0, 1, 0])"));
+  const auto [wx, wy] = test::highlight_extent(brushed_sphere(1000.0f, 50.0f, R"(, "tangent": [0, 1, 0])"));
   EXPECT_GT(wx, 2 * wy) << wx << " x " << wy;
   // On a quad the tangent replaces edge_u (which the UVs also give).
   const auto quad = [](const std::string& extra) {

@@ -209,3 +209,34 @@ Estimate white_furnace(const Bsdf& bsdf, double view_deg, int spp, Estimator est
 }
 
 }  // namespace radiant::test
+
+#include <radiant/render.h>
+
+namespace radiant::test {
+
+Image highlight_image(const std::string& material, const std::string& shape_extra) {
+  const Scene scene = scene_from_json(R"({
+    "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "fov_y": 15, "resolution": [64, 64]},
+    "materials": {"m": )" + material + R"(},
+    "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m")" + shape_extra + R"(}],
+    "lights": [{"type": "point", "position": [0, 0, 5], "intensity": 10}]})");
+  RenderOptions o;
+  o.spp = 4;
+  o.threads = 2;
+  o.quiet = true;
+  return render(scene, o, {});
+}
+
+std::pair<int, int> highlight_extent(const Image& im) {
+  int px = 0, py = 0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x)
+      if (im.at(0, x, y) > im.at(0, px, py)) px = x, py = y;
+  const float half = 0.5f * im.at(0, px, py);
+  int wx = 0, wy = 0;
+  for (int x = 0; x < im.width; ++x) wx += im.at(0, x, py) >= half;
+  for (int y = 0; y < im.height; ++y) wy += im.at(0, px, y) >= half;
+  return {wx, wy};
+}
+
+}  // namespace radiant::test

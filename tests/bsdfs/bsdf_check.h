@@ -83,3 +83,18 @@ Estimate white_furnace(const std::string& material, double view_deg, int spp, Es
 Estimate white_furnace(const Bsdf& bsdf, double view_deg, int spp, Estimator estimator = Estimator::Mis);
 
 }  // namespace radiant::test
+
+#include <radiant/film.h>
+
+namespace radiant::test {
+
+// A unit sphere of material `material` (JSON; `shape_extra` is appended to
+// the shape's JSON, e.g. a tangent) seen from (0, 0, 5) in a 64x64 image
+// (fov 15) with a point light at the camera: the highlight sits at the
+// image centre, where the sphere's default tangent is +x.
+Image highlight_image(const std::string& material, const std::string& shape_extra = "");
+// The extent (pixels at or above half the peak, red channel) along the row
+// and along the column through the brightest pixel.
+std::pair<int, int> highlight_extent(const Image& image);
+
+}  // namespace radiant::test

@@ -168,6 +168,21 @@ TEST(Ggx, PointLightMatchesFormula) {
   EXPECT_NEAR(est.mean, expected, 1e-5 * expected);
 }
 
+TEST(Ggx, AnisotropicHighlightStretchesAlongTheRougherDirection) {
+  // alpha_u along the sphere's tangent (+x at the image centre).
+  const auto [wx, wy] = test::highlight_extent(
+      test::highlight_image(R"({"type": "ggx", "specular": 0.5, "alpha_u": 0.04, "alpha_v": 0.2})"));
+  EXPECT_GT(wy, 2 * wx) << wx << " x " << wy;
+  const auto [sx, sy] = test::highlight_extent(
+      test::highlight_image(R"({"type": "ggx", "specular": 0.5, "alpha_u": 0.2, "alpha_v": 0.04})"));
+  EXPECT_GT(sx, 2 * sy) << sx << " x " << sy;
+  const auto [ix, iy] =
+      test::highlight_extent(test::highlight_image(R"({"type": "ggx", "specular": 0.5, "alpha": 0.1})"));
+  EXPECT_LE(std::abs(ix - iy), 2) << ix << " x " << iy;
+  RecordProperty("extents", std::to_string(wx) + "x" + std::to_string(wy) + ", " + std::to_string(sx) + "x" +
+                                std::to_string(sy) + ", " + std::to_string(ix) + "x" + std::to_string(iy));
+}
+
 TEST(Ggx, BadParameters) {
   const auto build = [](const std::string& m) {
     return test::scene_from_json(R"({"camera": {"resolution": [1, 1]}, "materials": {"m": )" + m + "}}");
