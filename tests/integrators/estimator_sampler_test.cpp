@@ -1,0 +1,53 @@
+// The samplers inside the renderer: on an unoccluded Lambert floor under a
+// quad light, images at equal spp are closer to the analytic reference with
+// sobol and stratified than with independent samples. This fails if the
+// renderer or the integrator reuse dimensions (camera and light samples
+// correlated) or stop stratifying them.
+#include <gtest/gtest.h>
+
+#include "integrators/estimator_support.h"
+
+#include <cmath>
+
+namespace radiant::test {
+namespace {
+
+double rms_difference(const Image& a, const Image& b) {
+  double sum = 0.0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      const double d = a.at(0, x, y) - b.at(0, x, y);
+      sum += d * d;
+    }
+  return std::sqrt(sum / (a.width * a.height));
+}
+
+TEST(EstimatorSamplers, QmcSamplersLowerTheImageErrorAtEqualSpp) {
+  const Scene scene = scene_from_json(R"({
+    "camera": {"position": [0, 1.5, 2.5], "look_at": [0, 0, 0], "fov_y": 40, "resolution": [16, 16]},
+    "materials": {"m": {"type": "lambert", "albedo": 0.8}},
+    "shapes": [{"type": "quad", "corner": [-2, 0, 2], "edge_u": [4, 0, 0], "edge_v": [0, 0, -4], "material": "m"}],
+    "lights": [{"type": "quad", "corner": [-0.4, 1.2, -0.3], "edge_u": [0.8, 0, 0], "edge_v": [0, 0.3, 0.6],
+                "radiance": 4}]})");
+  // The reference: the closed form at every camera sample, 1024 sobol
+  // samples per pixel (only the pixel footprint is sampled).
+  const Image reference = render(scene, estimator_options(Estimator::Analytic, 1024, SamplerType::Sobol, 7), {});
+  for (Estimator e : {Estimator::Light, Estimator::Mis, Estimator::Cosine}) {
+    double err[3];
+    const SamplerType types[] = {SamplerType::Independent, SamplerType::Stratified, SamplerType::Sobol};
+    for (int t = 0; t < 3; ++t) {
+      const Image img = render(scene, estimator_options(e, 64, types[t], 3), {});
+      err[t] = rms_difference(img, reference);
+    }
+    std::printf("  %-7s rms error at 64 spp: independent %.3e, stratified %.3e, sobol %.3e\n",
+                to_string(e).c_str(), err[0], err[1], err[2]);
+    // Light sampling is smooth here (a factor of ~10 measured); a cosine
+    // direction sees the light's edge, a discontinuity (~1.4).
+    const double gain = e == Estimator::Cosine ? 0.85 : 0.3;
+    EXPECT_LT(err[1], gain * err[0]) << to_string(e);
+    EXPECT_LT(err[2], gain * err[0]) << to_string(e);
+  }
+}
+
+}  // namespace
+}  // namespace radiant::test
