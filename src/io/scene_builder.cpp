@@ -113,9 +113,11 @@ CameraDesc build_camera(const ParamSet& p) {
   const Vec3 fwd = glm::normalize(c.look_at - c.position);
   if (!(glm::length(glm::cross(fwd, c.up)) > 1e-6f)) p.fail("up", "must not be parallel to the view direction");
   if (c.projection == Projection::Perspective) {
+    if (p.has("height")) p.fail("height", "only applies to an orthographic camera (use fov_y)");
     c.fov_y_degrees = p.get_positive("fov_y", 40.0f);
     if (!(c.fov_y_degrees < 180.0f)) p.fail("fov_y", "must be below 180 degrees");
   } else {
+    if (p.has("fov_y")) p.fail("fov_y", "only applies to a perspective camera (use height)");
     c.height = p.get_positive("height", 2.0f);
   }
   if (p.has("resolution")) {

@@ -66,6 +66,7 @@ const std::vector<BadScene> kBadScenes = {
     {"look_at_position.json", true, "camera.look_at"},
     {"up_parallel.json", true, "camera.up"},
     {"unknown_camera_type.json", false, "camera.type"},
+    {"ortho_with_fov.json", false, "camera.fov_y: only applies to a perspective camera"},
     {"unknown_estimator.json", true, "render.estimator: unknown estimator 'magic'"},
     {"zero_spp.json", false, "render.spp"},
     {"spot_falloff.json", true, "lights[0].falloff_start"},
