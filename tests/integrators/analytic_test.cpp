@@ -11,7 +11,11 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <numbers>
 
@@ -199,6 +203,32 @@ TEST(AnalyticIntegrator, MatchesMonteCarloForQuadAndSphereLights) {
     EXPECT_FALSE(test::t_test(r->mc, 1.05 * r->analytic).passed) << c.what;
   }
   if (ran == 0) GTEST_SKIP() << "no extended light types in this build yet";
+}
+
+TEST(AnalyticIntegrator, MatchesMonteCarloForTriangleMeshLights) {
+  // Two tilted triangles facing the receiver, written to
+  // an OBJ file, on Lambert and on modified Phong.
+  const auto dir = std::filesystem::temp_directory_path() / ("radiant_analytic_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto obj = dir / "panel.obj";
+  std::ofstream(obj) << "v -0.6 1.0 -0.5\nv 0.5 1.1 -0.4\nv -0.2 0.9 0.6\n"
+                        "v 0.6 1.3 0.2\nv 1.2 1.2 0.9\nv 0.7 1.4 1.0\n"
+                        "f 1 2 3\nf 4 5 6\n";
+  const std::string light = R"({"type": "mesh", "file": ")" + obj.string() + R"(", "radiance": 2.5})";
+  int ran = 0;
+  for (const char* material :
+       {R"({"type": "lambert", "albedo": 0.7})",
+        R"({"type": "phong", "diffuse": 0.2, "specular": 0.4, "exponent": 3, "variant": "modified"})"}) {
+    const auto r = render_both(receiver_scene(material, light), Estimator::Mis, 20000);
+    if (!r) continue;
+    ++ran;
+    EXPECT_GT(r->analytic, 0.0) << material;
+    const test::TTestResult t = test::t_test(r->mc, r->analytic);
+    EXPECT_TRUE(t.passed) << material << ": " << t.report;
+    EXPECT_FALSE(test::t_test(r->mc, 1.05 * r->analytic).passed) << material;
+  }
+  std::filesystem::remove_all(dir);
+  if (ran == 0) GTEST_SKIP() << "no mesh lights in this build yet";
 }
 
 TEST(AnalyticIntegrator, NamesWhatHasNoClosedForm) {
