@@ -13,5 +13,6 @@ cd "$here"
 /usr/bin/python3 make_sky.py
 /usr/bin/python3 convergence.py
 /usr/bin/python3 approximations.py
+/usr/bin/python3 lobes.py
 /usr/bin/python3 stability.py
 if [ -f report.py ]; then /usr/bin/python3 report.py; fi
