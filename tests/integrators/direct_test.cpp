@@ -63,7 +63,7 @@ TEST(DirectIntegrator, LightSelectionAndSampleCountsKeepMisUnbiased) {
         o.light_selection = sel;
         o.light_samples = n.light;
         o.bsdf_samples = n.bsdf;
-        const Estimate est = render_pixel(scene, o);
+        const Estimate est = render_estimate(scene, o);
         const TTestResult t = render_t_test(est, expected, kAlpha);
         EXPECT_TRUE(t.passed) << to_string(sel) << " light " << n.light << " bsdf " << n.bsdf << ": " << t.report;
         EXPECT_FALSE(render_t_test(est, expected * 1.1, kAlpha).passed) << to_string(sel);
@@ -73,7 +73,7 @@ TEST(DirectIntegrator, LightSelectionAndSampleCountsKeepMisUnbiased) {
         RenderOptions o = estimator_options(e, 30000, SamplerType::Independent, 9);
         o.light_selection = sel;
         o.light_samples = 2;
-        const Estimate est = render_pixel(scene, o);
+        const Estimate est = render_estimate(scene, o);
         EXPECT_TRUE(render_t_test(est, expected, kAlpha).passed) << to_string(sel) << " " << to_string(e) << " "
                                                                  << render_t_test(est, expected, kAlpha).report;
       }
@@ -91,7 +91,7 @@ TEST(DirectIntegrator, WeightsThatIgnoredTheSampleCountsWouldBeRejected) {
   RenderOptions o = estimator_options(Estimator::Mis, 30000, SamplerType::Independent, 9);
   o.light_samples = 3;
   o.bsdf_samples = 1;
-  const Estimate est = render_pixel(scene, o);
+  const Estimate est = render_estimate(scene, o);
   EXPECT_FALSE(render_t_test(est, setup.expected() * 1.03, kAlpha).passed);
   EXPECT_FALSE(render_t_test(est, setup.expected() * 0.97, kAlpha).passed);
 }
@@ -120,13 +120,13 @@ TEST(DirectIntegrator, UnshadowedDirectionSamplesSeeEveryEmitterAndTheEnvironmen
     const int spp = (e == Estimator::Light || e == Estimator::Mis) ? 30000 : 90000;
     RenderOptions o = estimator_options(e, spp, SamplerType::Independent, 4);
     o.shadows = false;
-    const Estimate off = render_pixel(scene, o);
+    const Estimate off = render_estimate(scene, o);
     EXPECT_TRUE(render_t_test(off, expected, kAlpha).passed)
         << to_string(e) << " " << render_t_test(off, expected, kAlpha).report;
     EXPECT_FALSE(render_t_test(off, expected * 1.1, kAlpha).passed) << to_string(e);
     // With shadows the occluder and the quad light's back matter.
     o.shadows = true;
-    const Estimate on = render_pixel(scene, o);
+    const Estimate on = render_estimate(scene, o);
     EXPECT_LT(on.mean, 0.9 * expected) << to_string(e);
   }
 }
@@ -139,7 +139,7 @@ TEST(DirectIntegrator, CameraRaysSeeLightsAndTheEnvironment) {
       {"type": "sphere", "center": [0, 0, -8], "radius": 2, "radiance": 1.25},
       {"type": "environment", "radiance": 0.75}])";
   const auto pixel = [&](const std::string& camera, const std::string& ls) {
-    return render_pixel(scene_from_json("{" + camera + ", " + ls + "}"),
+    return render_estimate(scene_from_json("{" + camera + ", " + ls + "}"),
                         estimator_options(Estimator::Mis, 16, SamplerType::Sobol, 1));
   };
   const std::string quad_only = R"("lights": [

@@ -34,7 +34,7 @@ TEST(EstimatorAgreement, UnbiasedEstimatorsAgreePairwiseUnderOcclusion) {
   std::vector<Estimate> est;
   for (Estimator e : kUnbiasedEstimators) {
     const int spp = (e == Estimator::Light || e == Estimator::Mis) ? 30000 : 120000;
-    est.push_back(render_pixel(scene, estimator_options(e, spp, SamplerType::Independent, 21)));
+    est.push_back(render_estimate(scene, estimator_options(e, spp, SamplerType::Independent, 21)));
     std::printf("  %-10s %.6f +- %.6f\n", to_string(e).c_str(), est.back().mean, est.back().stderr_);
   }
   // 15 pairs, Sidak-corrected to 1e-3 overall.
@@ -53,7 +53,7 @@ TEST(EstimatorAgreement, UnbiasedEstimatorsAgreePairwiseUnderOcclusion) {
   // unshadowed pixel is far brighter.
   RenderOptions o = estimator_options(Estimator::Mis, 30000, SamplerType::Independent, 21);
   o.shadows = false;
-  const Estimate unshadowed = render_pixel(scene, o);
+  const Estimate unshadowed = render_estimate(scene, o);
   EXPECT_GT(unshadowed.mean, est.back().mean * 1.3);
   // And the pairwise test sees a 3% difference between estimators.
   Estimate off = est.back();

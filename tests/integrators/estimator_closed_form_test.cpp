@@ -38,7 +38,7 @@ void check_all_estimators(const std::string& json, double expected, int spp, con
     // The hemisphere estimators need more samples for small lights.
     int n = (e == Estimator::Uniform || e == Estimator::Cosine || e == Estimator::Bsdf) ? 3 * spp : spp;
     if (e == Estimator::Light || e == Estimator::LightArea) n *= light_factor;
-    const Estimate est = render_pixel(scene, estimator_options(e, n, SamplerType::Independent, 3));
+    const Estimate est = render_estimate(scene, estimator_options(e, n, SamplerType::Independent, 3));
     const TTestResult t = render_t_test(est, expected, kAlpha);
     EXPECT_TRUE(t.passed) << to_string(e) << ": " << t.report;
     std::printf("  %-28s %-10s mean %.6f expected %.6f rel.stderr %.2e\n", what.c_str(), to_string(e).c_str(),
@@ -146,7 +146,7 @@ TEST(EstimatorClosedForm, QuadAndTriangleLightsOnPhongAgainstArvoMoments) {
     const std::string json = "{" + pixel_camera({-1.0, 0.8, 0.1}) + R"(, "materials": {"m": )" + material +
                              R"(}, "shapes": [)" + receiver_quad({0, 1, 0}, "m") + R"(], "lights": [)" + light + "]}";
     const Scene scene = scene_from_json(json);
-    const Estimate reference = render_pixel(scene, estimator_options(Estimator::Analytic, 4));
+    const Estimate reference = render_estimate(scene, estimator_options(Estimator::Analytic, 4));
     ASSERT_GT(reference.mean, 0.05);
     check_all_estimators(json, reference.mean, 40000, what);
   }
@@ -158,7 +158,7 @@ TEST(EstimatorClosedForm, UniformEnvironmentOnLambert) {
   const double L = 1.5;
   const Scene scene = scene_from_json(lambert_scene(R"({"type": "environment", "radiance": 1.5})"));
   for (Estimator e : kUnbiasedEstimators) {
-    const Estimate est = render_pixel(scene, estimator_options(e, 40000, SamplerType::Independent, 3));
+    const Estimate est = render_estimate(scene, estimator_options(e, 40000, SamplerType::Independent, 3));
     EXPECT_TRUE(render_t_test(est, kRho * L, kAlpha).passed) << to_string(e) << " " << est.mean << " +- " << est.stderr_;
     EXPECT_FALSE(render_t_test(est, kRho * L * 1.1, kAlpha).passed) << to_string(e);
     if (e == Estimator::Cosine || e == Estimator::Bsdf) EXPECT_LT(est.stderr_, 1e-7) << to_string(e);
@@ -212,15 +212,15 @@ TEST(EstimatorClosedForm, SobolAndStratifiedMisRunsMatchTheSphereClosedForm) {
   const glm::dvec3 c(d * std::sin(theta) * std::cos(phi), d * std::cos(theta), d * std::sin(theta) * std::sin(phi));
   const double expected = kRho / M_PI * sphere_irradiance(L, R, d, theta);
   const Scene scene = scene_from_json(lambert_scene(sphere_light(c, R, L)));
-  const Estimate s = render_pixel(scene, estimator_options(Estimator::Mis, 4096, SamplerType::Sobol, 3));
-  const Estimate i = render_pixel(scene, estimator_options(Estimator::Mis, 4096, SamplerType::Independent, 3));
+  const Estimate s = render_estimate(scene, estimator_options(Estimator::Mis, 4096, SamplerType::Sobol, 3));
+  const Estimate i = render_estimate(scene, estimator_options(Estimator::Mis, 4096, SamplerType::Independent, 3));
   EXPECT_TRUE(render_t_test(s, expected, kAlpha).passed) << render_t_test(s, expected, kAlpha).report;
   std::printf("  sobol |error| %.3e, independent |error| %.3e, independent stderr %.3e\n",
               std::abs(s.mean - expected), std::abs(i.mean - expected), i.stderr_);
   EXPECT_LT(std::abs(s.mean - expected), 0.25 * i.stderr_);
   // Stratified (64 x 64 jittered strata) also passes and also beats
   // independent sampling.
-  const Estimate j = render_pixel(scene, estimator_options(Estimator::Mis, 4096, SamplerType::Stratified, 3));
+  const Estimate j = render_estimate(scene, estimator_options(Estimator::Mis, 4096, SamplerType::Stratified, 3));
   EXPECT_TRUE(render_t_test(j, expected, kAlpha).passed) << render_t_test(j, expected, kAlpha).report;
   std::printf("  stratified |error| %.3e\n", std::abs(j.mean - expected));
   EXPECT_LT(std::abs(j.mean - expected), 0.5 * i.stderr_);

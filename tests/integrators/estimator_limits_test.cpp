@@ -42,7 +42,7 @@ TEST(EstimatorLimits, ShrinkingSphereLightOnLambertIsExactlyThePointLight) {
   for (double r : kRadii) {
     const Scene scene = scene_from_json(s.scene(R"({"type": "lambert", "albedo": 0.7})", r));
     for (Estimator e : {Estimator::Light, Estimator::Mis, Estimator::LightArea}) {
-      const Estimate est = render_pixel(scene, estimator_options(e, 20000, SamplerType::Independent, 5));
+      const Estimate est = render_estimate(scene, estimator_options(e, 20000, SamplerType::Independent, 5));
       std::printf("  lambert r %-8g %-10s error %+.3e (stderr %.1e)\n", r, to_string(e).c_str(), est.mean - expected,
                   est.stderr_);
       EXPECT_TRUE(render_t_test(est, expected, 1e-4).passed) << "r " << r << " " << to_string(e);
@@ -63,7 +63,7 @@ TEST(EstimatorLimits, ShrinkingSphereLightOnPhongConvergesToThePointLight) {
     std::vector<double> err, se;
     for (double r : kRadii) {
       const Scene scene = scene_from_json(s.scene(material, r));
-      const Estimate est = render_pixel(scene, estimator_options(e, 20000, SamplerType::Independent, 5));
+      const Estimate est = render_estimate(scene, estimator_options(e, 20000, SamplerType::Independent, 5));
       err.push_back(std::abs(est.mean - expected));
       se.push_back(est.stderr_);
       std::printf("  phong   r %-8g %-10s |error| %.3e (stderr %.1e, relative %.2e)\n", r, to_string(e).c_str(),

@@ -26,7 +26,7 @@ TEST(EstimatorStderr, StderrAovMatchesTheSpreadOfIndependentRenders) {
     const int runs = 60, spp = 400;
     double sum = 0.0, sum2 = 0.0, reported = 0.0;
     for (int r = 0; r < runs; ++r) {
-      const Estimate est = render_pixel(scene, estimator_options(e, spp, SamplerType::Independent, 100 + r));
+      const Estimate est = render_estimate(scene, estimator_options(e, spp, SamplerType::Independent, 100 + r));
       sum += est.mean;
       sum2 += est.mean * est.mean;
       reported += est.stderr_;

@@ -10,6 +10,7 @@
 #include "support/scene_support.h"
 #include "support/stats.h"
 
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -64,6 +65,19 @@ inline RenderOptions estimator_options(Estimator e, int spp, SamplerType sampler
 inline TTestResult render_t_test(Estimate e, double expected, double alpha) {
   if (e.stderr_ <= 1e-7 * std::abs(e.mean)) e.stderr_ = 0.0;
   return t_test(e, expected, alpha);
+}
+
+// render_pixel for the estimator tests: also checks that pixel (0, 0) is
+// finite and that no sample was non-finite (the header's nonfinite_samples).
+inline Estimate render_estimate(const Scene& scene, const RenderOptions& options) {
+  const Image image = render(scene, options, {"stderr"});
+  EXPECT_EQ(image.metadata.at("nonfinite_samples"), "0") << to_string(options.estimator);
+  Estimate e;
+  e.n = static_cast<size_t>(options.spp);
+  e.mean = image.at(0, 0, 0);
+  e.stderr_ = image.at(image.channel("stderr.R"), 0, 0);
+  EXPECT_TRUE(std::isfinite(e.mean) && std::isfinite(e.stderr_)) << to_string(options.estimator);
+  return e;
 }
 
 // A fresh, empty temporary directory for files a test writes.
