@@ -109,9 +109,11 @@ std::string svg_of(const LobeCurve& c, const std::string& title, int size, bool 
   for (const Vec2& p : c.points) s << X(p.x) << "," << Y(p.y) << " ";
   s << "\"/>\n";
   s << "<text x=\"10\" y=\"20\" font-family=\"sans-serif\" font-size=\"14\">" << title << "</text>\n";
+  s << "<text x=\"10\" y=\"" << int(size * 0.9f) - 28 << "\" font-family=\"sans-serif\" font-size=\"12\">"
+    << "f(wo, wi) cos(theta_i) over wo in the plane of incidence</text>\n";
   s << "<text x=\"10\" y=\"" << int(size * 0.9f) - 12 << "\" font-family=\"sans-serif\" font-size=\"12\">"
-    << "f(wo, wi) cos(theta_i) in the plane of incidence; outer circle = " << short_number(c.max_value)
-    << (log_scale ? " sr^-1 (log scale, 3 decades)" : " sr^-1") << "; red: wi and its mirror direction</text>\n";
+    << "outer circle " << short_number(c.max_value) << (log_scale ? " sr^-1 (log scale, 3 decades)" : " sr^-1")
+    << "; red: wi and its mirror direction</text>\n";
   s << "</svg>\n";
   return s.str();
 }
