@@ -196,13 +196,11 @@ double normalized_phong_albedo(double cos_theta, int p) {
   if (p < 1) return 0.0;
   cos_theta = std::clamp(cos_theta, -1.0, 1.0);
   const double sin_theta = std::sqrt(std::max(0.0, 1.0 - cos_theta * cos_theta));
-  double W_prev = kPiD, W = 2.0;  // W_0, W_1
+  // Wallis' integrals W_j = int_0^pi sin^j.
   std::vector<double> Ws(size_t(p) + 1);
   Ws[0] = kPiD;
-  if (p >= 1) Ws[1] = 2.0;
+  Ws[1] = 2.0;
   for (int j = 2; j <= p; ++j) Ws[j] = double(j - 1) / double(j) * Ws[j - 2];
-  (void)W_prev;
-  (void)W;
   return (double(p) * cos_theta * lune_moment(cos_theta, p - 1) + std::pow(sin_theta, p) * Ws[p]) / (2.0 * kPiD);
 }
 
