@@ -201,6 +201,36 @@ TEST(EstimatorClosedForm, UpperHalfEnvironmentOnATiltedPlane) {
   }
 }
 
+TEST(EstimatorClosedForm, OneBrightTexelEnvironment) {
+  // A 16 x 8 latitude-longitude map, black but for texel (5, 2) of radiance
+  // 50: the irradiance is L times the integral of max(0, n.d) over the
+  // texel's solid angle (SPEC.md mapping: theta = pi v, phi = 2 pi u,
+  // d = (sin theta sin phi, cos theta, -sin theta cos phi)), by quadrature.
+  const int W = 16, H = 8, tx = 5, ty = 2;
+  const double L = 50.0;
+  const auto dir = test_temp_dir("one_texel");
+  Image map(W, H, {"R", "G", "B"});
+  for (int c = 0; c < 3; ++c) map.at(c, tx, ty) = float(L);
+  write_image(map, (dir / "texel.exr").string());
+  const glm::dvec3 n(std::sin(deg(20)), std::cos(deg(20)), 0.0);
+  double e = 0.0;
+  const int m = 400;
+  const double t0 = M_PI * ty / H, t1 = M_PI * (ty + 1) / H, p0 = 2 * M_PI * tx / W, p1 = 2 * M_PI * (tx + 1) / W;
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j) {
+      const double t = t0 + (t1 - t0) * (i + 0.5) / m, p = p0 + (p1 - p0) * (j + 0.5) / m;
+      const glm::dvec3 d(std::sin(t) * std::sin(p), std::cos(t), -std::sin(t) * std::cos(p));
+      e += std::max(0.0, glm::dot(n, d)) * std::sin(t);
+    }
+  e *= L * (t1 - t0) * (p1 - p0) / (double(m) * m);
+  const std::string json = "{" + pixel_camera(n + glm::dvec3(-0.3, 0.0, -0.5)) +
+                           R"(, "materials": {"m": {"type": "lambert", "albedo": 0.8}}, "shapes": [)" +
+                           receiver_quad(n, "m") + R"(], "lights": [{"type": "environment", "file": ")" +
+                           (dir / "texel.exr").string() + R"("}]})";
+  // light-area samples the environment uniformly over the sphere: more samples.
+  check_all_estimators(json, kRho / M_PI * e, 40000, "one bright texel", 8);
+}
+
 TEST(EstimatorClosedForm, SobolAndStratifiedMisRunsMatchTheSphereClosedForm) {
   // The default sampler: its per-pixel standard error overestimates the true
   // error of a stratified estimate, so the test is conservative; the error
