@@ -64,7 +64,7 @@ struct Frame {
   Vec3 s{1, 0, 0}, t{0, 1, 0}, n{0, 0, 1};
 
   // Any tangent frame around n (Duff et al. 2017, "Building an Orthonormal
-  // Basis, Revisited"): branch-free and continuous away from n.z = -1.
+  // Basis, Revisited"): branch-free; it jumps where n.z changes sign.
   static Frame from_normal(Vec3 n);
   // The frame whose s axis is the part of `tangent` orthogonal to n; falls
   // back to from_normal when tangent is (nearly) parallel to n.

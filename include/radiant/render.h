@@ -17,7 +17,7 @@ std::vector<std::string> parse_aov_list(const std::string& list);
 
 struct RenderStats {
   double seconds = 0.0;                 // rendering only, not loading
-  double mean_relative_stderr = 0.0;    // mean over pixels of stderr / max(mean, 1e-3), luminance
+  double mean_relative_stderr = 0.0;    // mean of luminance(stderr) / luminance(mean) over pixels with mean luminance > 1e-6
   uint64_t camera_samples = 0;
 };
 
