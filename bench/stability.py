@@ -27,8 +27,10 @@ def render_time(exr, ref):
 
 def equal_time_spp(scene, out, estimator, ref):
     exr = os.path.join(out, "calibration.exr")
-    render(scene, exr, "--estimator", estimator, "--spp", CALIBRATION_SPP, "--no-shadows", "--threads", 1)
-    per_spp = max(render_time(exr, ref), 1e-6) / CALIBRATION_SPP
+    t = render(scene, exr, "--estimator", estimator, "--spp", CALIBRATION_SPP, "--no-shadows", "--threads", 1)
+    if not t >= 0.02:  # the printed time has 3 decimals: read the header's
+        t = render_time(exr, ref)
+    per_spp = max(t, 1e-6) / CALIBRATION_SPP
     return int(min(65536, max(1, round(BUDGET / per_spp))))
 
 
