@@ -57,10 +57,17 @@ if(RADIANT_BUILD_TESTS)
       RADIANT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       RADIANT_BINARY="$<TARGET_FILE:radiant>")
   add_dependencies(radiant_tests radiant)
-  include(GoogleTest)
-  # Long statistical runs carry the prefix Slow and run under the label "slow".
-  gtest_discover_tests(radiant_tests TEST_FILTER "-*Slow*" PROPERTIES LABELS "unit"
-                       DISCOVERY_TIMEOUT 60)
+  # The default suite runs as a few GoogleTest shards (one process each: a
+  # process start costs ~0.4 s of loading shared libraries, too much to pay
+  # per test). Long statistical runs carry "Slow" in their name and run under
+  # the label "slow".
+  set(RADIANT_TEST_SHARDS 4)
+  math(EXPR _last_shard "${RADIANT_TEST_SHARDS} - 1")
+  foreach(_shard RANGE ${_last_shard})
+    add_test(NAME unit_shard_${_shard} COMMAND radiant_tests --gtest_filter=-*Slow* --gtest_brief=1)
+    set_tests_properties(unit_shard_${_shard} PROPERTIES LABELS "unit"
+        ENVIRONMENT "GTEST_TOTAL_SHARDS=${RADIANT_TEST_SHARDS};GTEST_SHARD_INDEX=${_shard}")
+  endforeach()
   add_test(NAME slow_statistics COMMAND radiant_tests --gtest_filter=*Slow*)
   set_tests_properties(slow_statistics PROPERTIES LABELS "slow")
 endif()
