@@ -36,6 +36,17 @@ class Bsdf {
   // Splits eval into the diffuse and the specular part, for shading modes
   // that treat them differently (toon). Default: all diffuse.
   virtual Rgb eval_specular(Vec3 wo, Vec3 wi) const { return Rgb(0.0f); }
+
+ protected:
+  // The sample for a drawn direction wi, its value and density taken from
+  // eval() and pdf() so that the three cannot drift apart. Nothing when wi
+  // lies below the horizon or has no density.
+  std::optional<BsdfSample> sample_for(Vec3 wo, Vec3 wi) const {
+    if (wi.z <= 0.0f) return std::nullopt;
+    const float density = pdf(wo, wi);
+    if (!(density > 0.0f)) return std::nullopt;
+    return BsdfSample{eval(wo, wi), wi, density};
+  }
 };
 
 // Below the shading horizon on either side, every BRDF is zero (SPEC.md).

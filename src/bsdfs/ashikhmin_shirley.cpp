@@ -94,16 +94,12 @@ std::optional<BsdfSample> AshikhminShirley::sample(Vec3 wo, float u_lobe, Vec2 u
   Vec3 wi;
   if (u_lobe < m_lobe_probability) {
     const Vec3 h = sample_half_vector(u);
-    const float wo_h = glm::dot(wo, h);
-    if (wo_h <= 0.0f) return std::nullopt;
-    wi = 2.0f * wo_h * h - wo;
+    if (glm::dot(wo, h) <= 0.0f) return std::nullopt;
+    wi = reflect(wo, h);
   } else {
     wi = square_to_cosine_hemisphere(u);
   }
-  if (wi.z <= 0.0f) return std::nullopt;
-  const float density = pdf(wo, wi);
-  if (!(density > 0.0f)) return std::nullopt;
-  return BsdfSample{eval(wo, wi), wi, density};
+  return sample_for(wo, wi);
 }
 
 }  // namespace radiant

@@ -16,9 +16,7 @@ Rgb Lambert::eval(Vec3 wo, Vec3 wi) const {
 
 std::optional<BsdfSample> Lambert::sample(Vec3 wo, float, Vec2 u) const {
   if (wo.z <= 0.0f) return std::nullopt;
-  const Vec3 wi = square_to_cosine_hemisphere(u);
-  if (wi.z <= 0.0f) return std::nullopt;
-  return BsdfSample{eval(wo, wi), wi, pdf(wo, wi)};
+  return sample_for(wo, square_to_cosine_hemisphere(u));
 }
 
 float Lambert::pdf(Vec3 wo, Vec3 wi) const {

@@ -90,10 +90,7 @@ std::optional<BsdfSample> Phong::sample(Vec3 wo, float u_lobe, Vec2 u) const {
   } else {
     wi = square_to_cosine_hemisphere(u);
   }
-  if (wi.z <= 0.0f) return std::nullopt;
-  const float density = pdf(wo, wi);
-  if (!(density > 0.0f)) return std::nullopt;
-  return BsdfSample{eval(wo, wi), wi, density};
+  return sample_for(wo, wi);
 }
 
 }  // namespace radiant
