@@ -33,6 +33,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   python3-matplotlib python3-numpy
   chromium
+  blender-data
 )
 
 installed() {

@@ -4,6 +4,8 @@
 #include <radiant/image_io.h>
 #include <radiant/scene_file.h>
 
+#include <iostream>
+
 namespace radiant {
 
 EnvironmentLight::EnvironmentLight(Rgb radiance) : m_constant(radiance), m_mean(radiance) {}
@@ -45,16 +47,37 @@ std::unique_ptr<Light> EnvironmentLight::create(const ParamSet& params) {
   if (image.channel("R") < 0 && image.channel("G") < 0 && image.channel("B") < 0) {
     params.fail("file", path.string() + ": the image has no R, G, B or Y channel");
   }
+  const auto pixel_name = [&](int x, int y) {
+    return path.string() + ": pixel (" + std::to_string(x) + ", " + std::to_string(y) + ")";
+  };
+  // Real HDR photographs carry slightly negative texels (round-off of their
+  // colour conversion: every map in Debian's blender-data has some, down to
+  // -4e-3). Those are clamped to zero; a negative texel larger than 1e-3 of
+  // the map's brightest luminance is damage, and an error, as is NaN or Inf.
+  float max_luminance = 0.0f;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const Rgb c = image.rgb(x, y);
+      if (!is_finite(c)) params.fail("file", pixel_name(x, y) + " is not finite");
+      max_luminance = std::max(max_luminance, luminance(c));
+    }
+  }
+  const float tolerated = -1e-3f * max_luminance;
+  size_t clamped = 0;
   std::vector<Rgb> texels(size_t(image.width) * image.height);
   for (int y = 0; y < image.height; ++y) {
     for (int x = 0; x < image.width; ++x) {
       const Rgb c = image.rgb(x, y);
-      if (!is_finite(c) || c.x < 0.0f || c.y < 0.0f || c.z < 0.0f) {
-        params.fail("file", path.string() + ": pixel (" + std::to_string(x) + ", " + std::to_string(y) +
-                                ") is negative or not finite");
+      if (c.x < 0.0f || c.y < 0.0f || c.z < 0.0f) {
+        if (std::min(c.x, std::min(c.y, c.z)) < tolerated) params.fail("file", pixel_name(x, y) + " is negative");
+        ++clamped;
       }
-      texels[size_t(y) * image.width + x] = c * scale;
+      texels[size_t(y) * image.width + x] = glm::max(c, Rgb(0.0f)) * scale;
     }
+  }
+  if (clamped > 0) {
+    std::cerr << "warning: " << params.file() << ": " << params.path_of("file") << ": " << clamped
+              << " slightly negative texels clamped to 0\n";
   }
   return std::make_unique<EnvironmentLight>(image.width, image.height, std::move(texels));
 }

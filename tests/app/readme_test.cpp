@@ -61,7 +61,7 @@ TEST(Readme, SetupInstallsEveryDependency) {
   for (const char* package :
        {"build-essential", "cmake", "pkg-config", "libembree-dev", "libopenimageio-dev", "openimageio-tools",
         "libopenexr-dev", "libimath-dev", "libglm-dev", "libtinyobjloader-dev", "libtbb-dev", "nlohmann-json3-dev",
-        "libgtest-dev", "libbenchmark-dev", "python3-matplotlib", "python3-numpy", "chromium"}) {
+        "libgtest-dev", "libbenchmark-dev", "python3-matplotlib", "python3-numpy", "chromium", "blender-data"}) {
     EXPECT_NE(setup.find(std::string(" ") + package), std::string::npos) << package;
   }
   EXPECT_NE(setup.find("dpkg-query"), std::string::npos);

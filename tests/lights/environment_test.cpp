@@ -246,6 +246,23 @@ TEST(EnvironmentLight, CameraRaysThatMissSeeIt) {
   EXPECT_NEAR(test::render_pixel(scene, options, 0, 0, 2).mean, 3.0, 1e-6);
 }
 
+TEST(EnvironmentLight, RoundOffNegativesAreClampedToZero) {
+  // A texel of -1e-4 next to one of 10 is colour-conversion round-off, as in
+  // real photographs: it loads, and it emits nothing.
+  const auto dir = std::filesystem::temp_directory_path() / "radiant_env_clamp_test";
+  std::filesystem::create_directories(dir);
+  Image map(4, 2, {"R", "G", "B"});
+  for (int c = 0; c < 3; ++c) map.at(c, 0, 0) = 10.0f;
+  map.at(2, 3, 1) = -1e-4f;
+  write_image(map, (dir / "round_off.exr").string());
+  const Scene scene =
+      build_scene(parse_scene_text(R"({"camera": {}, "lights": [{"type": "environment", "file": "round_off.exr"}]})",
+                                   "test.json", dir));
+  const auto& light = dynamic_cast<const EnvironmentLight&>(*scene.lights[0]);
+  const Vec3 d = EnvironmentLight::uv_to_direction({3.5f / 4, 1.5f / 2});
+  EXPECT_EQ(light.le(d, LightHit{}), Rgb(0.0f));
+}
+
 TEST(EnvironmentLight, BadInput) {
   const auto dir = std::filesystem::temp_directory_path() / "radiant_env_test";
   std::filesystem::create_directories(dir);
@@ -268,7 +285,7 @@ TEST(EnvironmentLight, BadInput) {
   };
   fails(R"({"type": "environment", "file": "missing.exr"})", "lights[0].file");
   fails(R"({"type": "environment", "file": "garbage.exr"})", "lights[0].file");
-  fails(R"({"type": "environment", "file": "negative.exr"})", "pixel (2, 1)");
+  fails(R"({"type": "environment", "file": "negative.exr"})", "pixel (2, 1) is negative");
   fails(R"({"type": "environment", "file": "nan.exr"})", "pixel (0, 0)");
   fails(R"({"type": "environment", "file": "negative.exr", "radiance": 1})", "lights[0].radiance");
   fails(R"({"type": "environment", "radiance": 1, "scale": 2})", "lights[0].scale");
