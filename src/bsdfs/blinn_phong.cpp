@@ -54,13 +54,8 @@ float BlinnPhong::max_lobe_albedo(float p, PhongVariant variant) {
 }
 
 BlinnPhong::BlinnPhong(Rgb diffuse, Rgb specular, float exponent, PhongVariant variant)
-    : m_diffuse(diffuse), m_specular(specular), m_exponent(exponent), m_variant(variant) {
-  m_norm = normalization(exponent, variant);
-  // Lobe selection by albedo (luminance), the lobe's taken at normal incidence.
-  const float w_lobe = luminance(specular) * normal_lobe_albedo(exponent, variant);
-  const float w_diffuse = luminance(diffuse);
-  m_lobe_probability = w_lobe + w_diffuse > 0.0f ? w_lobe / (w_lobe + w_diffuse) : 0.0f;
-}
+    : DiffuseLobeBsdf(diffuse, specular, exponent, variant, normalization(exponent, variant),
+                      normal_lobe_albedo(exponent, variant)) {}
 
 std::unique_ptr<Bsdf> BlinnPhong::create(const ParamSet& params) {
   const Rgb kd = params.get_albedo("diffuse", Rgb(0.5f));
@@ -80,40 +75,18 @@ float BlinnPhong::lobe(Vec3 wo, Vec3 wi) const {
   return m_variant == PhongVariant::Classic ? value / wi.z : value;
 }
 
-Rgb BlinnPhong::eval_specular(Vec3 wo, Vec3 wi) const {
-  if (!same_hemisphere_above(wo, wi)) return Rgb(0.0f);
-  return m_specular * lobe(wo, wi);
+float BlinnPhong::lobe_pdf(Vec3 wo, Vec3 wi) const {
+  // pdf_h / (4 wo.h): the Jacobian of the reflection wi = 2 (wo.h) h - wo.
+  const Vec3 h = glm::normalize(wo + wi);
+  const float wo_h = glm::dot(wo, h);
+  return h.z > 0.0f && wo_h > 0.0f ? power_cosine_pdf(h, m_exponent) / (4.0f * wo_h) : 0.0f;
 }
 
-Rgb BlinnPhong::eval(Vec3 wo, Vec3 wi) const {
-  if (!same_hemisphere_above(wo, wi)) return Rgb(0.0f);
-  return m_diffuse * kInvPi + m_specular * lobe(wo, wi);
-}
-
-float BlinnPhong::pdf(Vec3 wo, Vec3 wi) const {
-  if (!same_hemisphere_above(wo, wi)) return 0.0f;
-  float lobe_pdf = 0.0f;
-  if (m_lobe_probability > 0.0f) {
-    // pdf_h / (4 wo.h): the Jacobian of the reflection wi = 2 (wo.h) h - wo.
-    const Vec3 h = glm::normalize(wo + wi);
-    const float wo_h = glm::dot(wo, h);
-    if (h.z > 0.0f && wo_h > 0.0f) lobe_pdf = power_cosine_pdf(h, m_exponent) / (4.0f * wo_h);
-  }
-  return m_lobe_probability * lobe_pdf + (1.0f - m_lobe_probability) * cosine_hemisphere_pdf(wi);
-}
-
-std::optional<BsdfSample> BlinnPhong::sample(Vec3 wo, float u_lobe, Vec2 u) const {
-  if (wo.z <= 0.0f) return std::nullopt;
-  Vec3 wi;
-  if (u_lobe < m_lobe_probability) {
-    // Half vector about the normal, reflected.
-    const Vec3 h = square_to_power_cosine(u, m_exponent);
-    if (glm::dot(wo, h) <= 0.0f) return std::nullopt;
-    wi = reflect(wo, h);
-  } else {
-    wi = square_to_cosine_hemisphere(u);
-  }
-  return sample_for(wo, wi);
+std::optional<Vec3> BlinnPhong::sample_lobe(Vec3 wo, Vec2 u) const {
+  // Half vector about the normal, reflected.
+  const Vec3 h = square_to_power_cosine(u, m_exponent);
+  if (glm::dot(wo, h) <= 0.0f) return std::nullopt;
+  return reflect(wo, h);
 }
 
 }  // namespace radiant

@@ -13,11 +13,11 @@
 // solid angle and exactly what sample() draws from.
 #pragma once
 
-#include "bsdfs/phong.h"
+#include "bsdfs/diffuse_lobe.h"
 
 namespace radiant {
 
-class BlinnPhong final : public Bsdf {
+class BlinnPhong final : public DiffuseLobeBsdf {
  public:
   BlinnPhong(Rgb diffuse, Rgb specular, float exponent, PhongVariant variant);
   // Scene type "blinn_phong": diffuse, specular, exponent, variant (default
@@ -33,27 +33,12 @@ class BlinnPhong final : public Bsdf {
   static float normal_lobe_albedo(float exponent, PhongVariant variant);
   static float max_lobe_albedo(float exponent, PhongVariant variant);
 
-  Rgb eval(Vec3 wo, Vec3 wi) const override;
-  std::optional<BsdfSample> sample(Vec3 wo, float u_lobe, Vec2 u) const override;
-  float pdf(Vec3 wo, Vec3 wi) const override;
-  Rgb diffuse_albedo() const override { return m_diffuse; }
   std::string name() const override { return "blinn_phong/" + to_string(m_variant); }
-  Rgb eval_specular(Vec3 wo, Vec3 wi) const override;
-
-  Rgb diffuse() const { return m_diffuse; }
-  Rgb specular() const { return m_specular; }
-  float exponent() const { return m_exponent; }
-  PhongVariant variant() const { return m_variant; }
-  float lobe_probability() const { return m_lobe_probability; }
 
  private:
-  float lobe(Vec3 wo, Vec3 wi) const;  // per unit ks, above the horizon
-
-  Rgb m_diffuse, m_specular;
-  float m_exponent;
-  PhongVariant m_variant;
-  float m_norm;  // 1 or (p + 8) / (8 pi)
-  float m_lobe_probability;
+  float lobe(Vec3 wo, Vec3 wi) const override;
+  float lobe_pdf(Vec3 wo, Vec3 wi) const override;
+  std::optional<Vec3> sample_lobe(Vec3 wo, Vec2 u) const override;
 };
 
 }  // namespace radiant

@@ -14,21 +14,11 @@
 // as a failed sample).
 #pragma once
 
-#include <radiant/bsdf.h>
-
-#include <string>
+#include "bsdfs/diffuse_lobe.h"
 
 namespace radiant {
 
-class ParamSet;
-
-enum class PhongVariant { Classic, Modified, Normalized };
-
-// "classic" | "modified" | "normalized"; ParamSet::fail otherwise.
-PhongVariant parse_phong_variant(const ParamSet& params, const std::string& key);
-std::string to_string(PhongVariant variant);
-
-class Phong final : public Bsdf {
+class Phong final : public DiffuseLobeBsdf {
  public:
   Phong(Rgb diffuse, Rgb specular, float exponent, PhongVariant variant);
   // Scene type "phong": diffuse, specular, exponent, variant (default
@@ -41,29 +31,12 @@ class Phong final : public Bsdf {
   // classic 2 pi / (p + 1). The energy rule is kd + ks * this <= 1 per channel.
   static float max_lobe_albedo(float exponent, PhongVariant variant);
 
-  Rgb eval(Vec3 wo, Vec3 wi) const override;
-  std::optional<BsdfSample> sample(Vec3 wo, float u_lobe, Vec2 u) const override;
-  float pdf(Vec3 wo, Vec3 wi) const override;
-  Rgb diffuse_albedo() const override { return m_diffuse; }
   std::string name() const override { return "phong/" + to_string(m_variant); }
-  Rgb eval_specular(Vec3 wo, Vec3 wi) const override;
-
-  Rgb diffuse() const { return m_diffuse; }
-  Rgb specular() const { return m_specular; }
-  float exponent() const { return m_exponent; }
-  PhongVariant variant() const { return m_variant; }
-  // Probability that sample() draws from the lobe rather than the diffuse part.
-  float lobe_probability() const { return m_lobe_probability; }
 
  private:
-  // The lobe per unit ks (without the cosine), for directions above the horizon.
-  float lobe(Vec3 wo, Vec3 wi) const;
-
-  Rgb m_diffuse, m_specular;
-  float m_exponent;
-  PhongVariant m_variant;
-  float m_norm;              // 1 or (p + 2) / (2 pi)
-  float m_lobe_probability;  // chosen by albedo
+  float lobe(Vec3 wo, Vec3 wi) const override;
+  float lobe_pdf(Vec3 wo, Vec3 wi) const override;
+  std::optional<Vec3> sample_lobe(Vec3 wo, Vec2 u) const override;
 };
 
 }  // namespace radiant
