@@ -12,26 +12,11 @@
 #include <numbers>
 #include <set>
 
-#if __has_include("lights/sphere.h")
 #include "lights/sphere.h"
-#define RADIANT_HAS_SPHERE_LIGHT 1
-#endif
-#if __has_include("lights/quad.h")
 #include "lights/quad.h"
-#define RADIANT_HAS_QUAD_LIGHT 1
-#endif
-#if __has_include("lights/mesh.h")
 #include "lights/mesh.h"
-#define RADIANT_HAS_MESH_LIGHT 1
-#endif
-#if __has_include("lights/environment.h")
 #include "lights/environment.h"
-#define RADIANT_HAS_ENVIRONMENT_LIGHT 1
-#endif
-#if __has_include("bsdfs/phong.h")
 #include "bsdfs/phong.h"
-#define RADIANT_HAS_PHONG 1
-#endif
 
 namespace radiant {
 
@@ -39,46 +24,26 @@ namespace {
 
 using analytic::Vec3d;
 
-// A mesh accessor may hand out a reference or a pointer.
-template <typename T>
-const T& deref(const T& t) { return t; }
-template <typename T>
-const T& deref(const T* t) { return *t; }
-template <typename T>
-const T& deref(const std::unique_ptr<T>& t) { return *t; }
-template <typename T>
-const T& deref(const std::shared_ptr<T>& t) { return *t; }
-
 enum class LightKind { Delta, Sphere, Polygon, ConstantEnvironment, Unsupported };
 enum class MaterialKind { Lambert, Phong, Unsupported };
 
 LightKind light_kind(const Light& light) {
   if (light.is_delta()) return LightKind::Delta;
-#ifdef RADIANT_HAS_SPHERE_LIGHT
   if (dynamic_cast<const SphereLight*>(&light)) return LightKind::Sphere;
-#endif
-#ifdef RADIANT_HAS_QUAD_LIGHT
   if (dynamic_cast<const QuadLight*>(&light)) return LightKind::Polygon;
-#endif
-#ifdef RADIANT_HAS_MESH_LIGHT
   if (dynamic_cast<const MeshLight*>(&light)) return LightKind::Polygon;
-#endif
-#ifdef RADIANT_HAS_ENVIRONMENT_LIGHT
   if (const auto* env = dynamic_cast<const EnvironmentLight*>(&light)) {
     return env->is_constant() ? LightKind::ConstantEnvironment : LightKind::Unsupported;
   }
-#endif
   return LightKind::Unsupported;
 }
 
 MaterialKind material_kind(const Bsdf& bsdf) {
   if (dynamic_cast<const Lambert*>(&bsdf)) return MaterialKind::Lambert;
-#ifdef RADIANT_HAS_PHONG
   if (const auto* p = dynamic_cast<const Phong*>(&bsdf)) {
     const float e = p->exponent();
     return (e >= 0.0f && e == std::floor(e)) ? MaterialKind::Phong : MaterialKind::Unsupported;
   }
-#endif
   return MaterialKind::Unsupported;
 }
 
@@ -95,7 +60,6 @@ Rgb polygon_reflection(std::vector<Vec3d> poly, Rgb L, const Bsdf& bsdf, Vec3d n
   if (material_kind(bsdf) == MaterialKind::Lambert) {
     return float(irradiance * std::numbers::inv_pi) * bsdf.diffuse_albedo() * L;
   }
-#ifdef RADIANT_HAS_PHONG
   const auto& phong = dynamic_cast<const Phong&>(bsdf);
   const int p = int(phong.exponent());
   Rgb out = float(irradiance * std::numbers::inv_pi) * phong.diffuse() * L;
@@ -113,15 +77,11 @@ Rgb polygon_reflection(std::vector<Vec3d> poly, Rgb L, const Bsdf& bsdf, Vec3d n
   }
   out += float(spec) * phong.specular() * L;
   return out;
-#else
-  return Rgb(0.0f);
-#endif
 }
 
 // The reflected radiance under a constant environment of radiance L.
 Rgb environment_reflection(Rgb L, const Bsdf& bsdf, double cos_view) {
   if (material_kind(bsdf) == MaterialKind::Lambert) return bsdf.diffuse_albedo() * L;
-#ifdef RADIANT_HAS_PHONG
   const auto& phong = dynamic_cast<const Phong&>(bsdf);
   const int p = int(phong.exponent());
   double spec = 0.0;
@@ -132,9 +92,6 @@ Rgb environment_reflection(Rgb L, const Bsdf& bsdf, double cos_view) {
     case PhongVariant::Normalized: spec = a; break;
   }
   return (phong.diffuse() + float(spec) * phong.specular()) * L;
-#else
-  return Rgb(0.0f);
-#endif
 }
 
 }  // namespace
@@ -191,18 +148,15 @@ Rgb AnalyticIntegrator::reflected(const SurfaceHit& hit, Vec3 wo_world) const {
       case LightKind::Delta:
       case LightKind::Unsupported: break;
       case LightKind::Sphere: {
-#ifdef RADIANT_HAS_SPHERE_LIGHT
         const auto& s = dynamic_cast<const SphereLight&>(light);
         const Vec3d to_c = to_d(s.center()) - x;
         const double d = glm::length(to_c), R = double(s.radius());
         if (!(d > R)) break;
         const double e = analytic::sphere_irradiance(R / d, glm::dot(n, to_c) / d);
         sum += float(e * std::numbers::inv_pi) * bsdf.diffuse_albedo() * Rgb(s.radiance());
-#endif
         break;
       }
       case LightKind::Polygon: {
-#ifdef RADIANT_HAS_QUAD_LIGHT
         if (const auto* q = dynamic_cast<const QuadLight*>(&light)) {
           const Vec3d c = to_d(q->corner()) - x, eu = to_d(q->edge_u()), ev = to_d(q->edge_v());
           // One-sided: only the side its normal faces is lit.
@@ -210,10 +164,8 @@ Rgb AnalyticIntegrator::reflected(const SurfaceHit& hit, Vec3 wo_world) const {
           sum += polygon_reflection({c, c + eu, c + eu + ev, c + ev}, Rgb(q->radiance()), bsdf, n, ng, wo);
           break;
         }
-#endif
-#ifdef RADIANT_HAS_MESH_LIGHT
         if (const auto* ml = dynamic_cast<const MeshLight*>(&light)) {
-          const TriangleMesh& mesh = deref(ml->mesh());
+          const TriangleMesh& mesh = ml->mesh();
           for (size_t i = 0; i < mesh.triangle_count(); ++i) {
             const Vec3d a = to_d(mesh.vertex(i, 0)) - x, b = to_d(mesh.vertex(i, 1)) - x,
                         c = to_d(mesh.vertex(i, 2)) - x;
@@ -221,14 +173,11 @@ Rgb AnalyticIntegrator::reflected(const SurfaceHit& hit, Vec3 wo_world) const {
             sum += polygon_reflection({a, b, c}, Rgb(ml->triangle_radiance(int(i))), bsdf, n, ng, wo);
           }
         }
-#endif
         break;
       }
       case LightKind::ConstantEnvironment: {
-#ifdef RADIANT_HAS_ENVIRONMENT_LIGHT
         const auto& env = dynamic_cast<const EnvironmentLight&>(light);
         sum += environment_reflection(Rgb(env.constant_radiance()), bsdf, cos_view);
-#endif
         break;
       }
     }
