@@ -44,6 +44,13 @@ struct LightHit {
   int prim = 0;
 };
 
+// The sample of `point` on an emitter's surface of (unflipped) normal n,
+// drawn with density pdf_area per unit area (m^-2), as seen from sp: its
+// solid-angle density is pdf_area dist^2 / cos_light. Nothing when the
+// receiver sees the surface edge-on or from behind, or the density is not
+// finite.
+std::optional<LightSample> sample_from_area(const ShadingPoint& sp, Vec3 point, Vec3 n, Rgb li, float pdf_area);
+
 // Which sampling technique a light uses: its best one (solid angle where the
 // light allows it) or plain uniform area sampling (`--estimator light-area`).
 enum class LightStrategy { Best, Area };

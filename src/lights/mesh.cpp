@@ -108,6 +108,7 @@ std::optional<LightSample> MeshLight::sample_li(const ShadingPoint& sp, Vec2 u, 
   if (omega == 0.0) {
     const Vec2 b = square_to_uniform_triangle({ux, u.y});
     point = (1.0f - b.x - b.y) * v0 + b.x * v1 + b.y * v2;
+    return sample_from_area(sp, point, n, triangle_radiance(tri), p_tri / m_area[tri]);
   }
   const Vec3 d = point - sp.p;
   const float dist = glm::length(d);
@@ -116,13 +117,7 @@ std::optional<LightSample> MeshLight::sample_li(const ShadingPoint& sp, Vec2 u, 
   s.wi = d / dist;
   s.dist = dist;
   s.li = triangle_radiance(tri);
-  if (omega > 0.0) {
-    s.pdf = static_cast<float>(double(p_tri) / omega);
-  } else {
-    const float cos_light = -glm::dot(n, s.wi);
-    if (!(cos_light > 0.0f)) return std::nullopt;
-    s.pdf = p_tri * dist * dist / (m_area[tri] * cos_light);
-  }
+  s.pdf = static_cast<float>(double(p_tri) / omega);
   if (!std::isfinite(s.pdf) || !(s.pdf > 0.0f)) return std::nullopt;
   return s;
 }

@@ -111,18 +111,7 @@ std::optional<LightSample> QuadLight::to_sample(const ShadingPoint& sp, Vec3 poi
 
 std::optional<LightSample> QuadLight::sample_area(const ShadingPoint& sp, Vec2 u) const {
   const Vec3 point = m_corner + u.x * m_edge_u + u.y * m_edge_v;
-  const Vec3 d = point - sp.p;
-  const float dist = glm::length(d);
-  if (!(dist > 0.0f)) return std::nullopt;
-  LightSample s;
-  s.wi = d / dist;
-  const float cos_light = -glm::dot(m_normal, s.wi);
-  if (!(cos_light > 0.0f)) return std::nullopt;
-  s.dist = dist;
-  s.li = m_radiance;
-  s.pdf = dist * dist / (m_area * cos_light);
-  if (!std::isfinite(s.pdf)) return std::nullopt;
-  return s;
+  return sample_from_area(sp, point, m_normal, m_radiance, 1.0f / m_area);
 }
 
 float QuadLight::area_pdf(Vec3 wi, const LightHit& hit) const {

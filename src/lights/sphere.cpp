@@ -79,19 +79,8 @@ std::optional<LightSample> SphereLight::sample_cap(const ShadingPoint& sp, Vec2 
   const float phi = kTwoPi * u.y;
   const Frame frame = Frame::from_normal(-cone.axis);
   const Vec3 n = frame.to_world(Vec3(sin_g * std::cos(phi), sin_g * std::sin(phi), cos_g));
-  const Vec3 point = m_center + m_radius * n;
-  const Vec3 d = point - sp.p;
-  const float dist = glm::length(d);
-  if (!(dist > 0.0f)) return std::nullopt;
-  LightSample s;
-  s.wi = d / dist;
-  const float cos_light = -glm::dot(n, s.wi);
-  if (!(cos_light > 0.0f)) return std::nullopt;  // on the rim: tangent to the sphere
-  s.dist = dist;
-  s.li = m_radiance;
-  s.pdf = cap_pdf_area(cone) * dist * dist / cos_light;
-  if (!std::isfinite(s.pdf)) return std::nullopt;
-  return s;
+  // Nothing on the rim, where the receiver sees the sphere edge-on.
+  return sample_from_area(sp, m_center + m_radius * n, n, m_radiance, cap_pdf_area(cone));
 }
 
 float SphereLight::pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit& hit, LightStrategy strategy) const {

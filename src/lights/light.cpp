@@ -1,0 +1,20 @@
+#include <radiant/light.h>
+
+namespace radiant {
+
+std::optional<LightSample> sample_from_area(const ShadingPoint& sp, Vec3 point, Vec3 n, Rgb li, float pdf_area) {
+  const Vec3 d = point - sp.p;
+  const float dist = glm::length(d);
+  if (!(dist > 0.0f)) return std::nullopt;
+  LightSample s;
+  s.wi = d / dist;
+  const float cos_light = -glm::dot(n, s.wi);
+  if (!(cos_light > 0.0f)) return std::nullopt;
+  s.dist = dist;
+  s.li = li;
+  s.pdf = pdf_area * dist * dist / cos_light;
+  if (!std::isfinite(s.pdf) || !(s.pdf > 0.0f)) return std::nullopt;
+  return s;
+}
+
+}  // namespace radiant
