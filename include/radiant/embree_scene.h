@@ -14,6 +14,14 @@ namespace radiant {
 // geometry was added, the hit distance and Embree's barycentric (u, v) (for a
 // triangle (v0, v1, v2): p = (1-u-v) v0 + u v1 + v v2). ng is the
 // unnormalised geometric normal Embree reports.
+// How many queries an EmbreeScene has answered since it was built: closest
+// hits (camera and BSDF rays) and any-hit queries (shadow rays).
+struct RayCounts {
+  uint64_t closest = 0;
+  uint64_t occluded = 0;
+  uint64_t total() const { return closest + occluded; }
+};
+
 struct RayHit {
   float t = kInfinity;
   unsigned geom_id = kNoHit;
@@ -39,6 +47,12 @@ class EmbreeScene {
   // Builds the acceleration structure. Throws RenderError with Embree's
   // message if the device reported an error at any point.
   void commit();
+  // Seconds the last commit() spent building the BVH.
+  double build_seconds() const;
+
+  // Queries answered so far, summed over the threads that asked. Counted in
+  // per-thread slots, so counting costs no shared write per ray.
+  RayCounts ray_counts() const;
 
   // Closest hits for a batch of rays (a tile of camera rays).
   void intersect(std::span<const Ray> rays, std::span<RayHit> hits) const;

@@ -19,6 +19,14 @@ struct RenderStats {
   double seconds = 0.0;                 // rendering only, not loading
   double mean_relative_stderr = 0.0;    // mean of luminance(stderr) / luminance(mean) over pixels with mean luminance > 1e-6
   uint64_t camera_samples = 0;
+  // Rays traced by this render: camera rays, shadow rays (any-hit queries)
+  // and the other closest-hit rays (BSDF and direction samples, the shadow
+  // test's grazing rescue). Counted by the EmbreeScene, so a second render
+  // of the same scene running at the same time would be counted in both.
+  uint64_t camera_rays = 0;
+  uint64_t shadow_rays = 0;
+  uint64_t bsdf_rays = 0;
+  uint64_t rays() const { return camera_rays + shadow_rays + bsdf_rays; }
 };
 
 // Renders the scene. The result has channels R, G, B and the requested AOVs,

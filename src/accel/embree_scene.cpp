@@ -4,15 +4,45 @@
 
 #include <embree3/rtcore.h>
 
+#include <tbb/task_arena.h>
+
+#include <array>
+#include <atomic>
+#include <chrono>
 #include <mutex>
 #include <string>
 #include <vector>
 
 namespace radiant {
 
+namespace {
+
+// One thread's query counters, on its own cache line. Each TBB worker owns the
+// slot of its arena index; threads outside an arena share the last one. Plain
+// load + store (relaxed) keeps the count free of locked instructions; two
+// threads sharing a slot could only lose counts, never race undefinedly.
+struct alignas(64) CounterSlot {
+  std::atomic<uint64_t> closest{0};
+  std::atomic<uint64_t> occluded{0};
+};
+constexpr size_t kCounterSlots = 256;
+
+void bump(std::atomic<uint64_t>& c, uint64_t n = 1) {
+  c.store(c.load(std::memory_order_relaxed) + n, std::memory_order_relaxed);
+}
+
+}  // namespace
+
 struct EmbreeScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
+  double build_seconds = 0.0;
+  std::array<CounterSlot, kCounterSlots> counters;
+
+  CounterSlot& slot() {
+    const int index = tbb::this_task_arena::current_thread_index();
+    return counters[index >= 0 ? size_t(index) % (kCounterSlots - 1) : kCounterSlots - 1];
+  }
   // Errors are stored by the callback (never thrown through Embree) and
   // turned into exceptions at the next API boundary.
   std::mutex error_mutex;
@@ -85,8 +115,21 @@ unsigned EmbreeScene::add_sphere(Vec3 center, float radius, unsigned mask) {
 }
 
 void EmbreeScene::commit() {
+  const auto start = std::chrono::steady_clock::now();
   rtcCommitScene(m_impl->scene);
+  m_impl->build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   m_impl->throw_if_error("building the scene");
+}
+
+double EmbreeScene::build_seconds() const { return m_impl->build_seconds; }
+
+RayCounts EmbreeScene::ray_counts() const {
+  RayCounts sum;
+  for (const CounterSlot& s : m_impl->counters) {
+    sum.closest += s.closest.load(std::memory_order_relaxed);
+    sum.occluded += s.occluded.load(std::memory_order_relaxed);
+  }
+  return sum;
 }
 
 static RTCRayHit to_embree(const Ray& ray) {
@@ -114,6 +157,7 @@ RayHit EmbreeScene::intersect(const Ray& ray) const {
   rtcInitIntersectContext(&context);
   RTCRayHit rh = to_embree(ray);
   rtcIntersect1(m_impl->scene, &context, &rh);
+  bump(m_impl->slot().closest);
   RayHit hit;
   if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
     hit.t = rh.ray.tfar;
@@ -135,6 +179,7 @@ bool EmbreeScene::occluded(const Ray& ray) const {
   rtcInitIntersectContext(&context);
   RTCRayHit rh = to_embree(ray);
   rtcOccluded1(m_impl->scene, &context, &rh.ray);
+  bump(m_impl->slot().occluded);
   return rh.ray.tfar == -kInfinity;
 }
 

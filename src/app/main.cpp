@@ -5,12 +5,17 @@
 #include <radiant/render.h>
 #include <radiant/scene_file.h>
 
+#include <sys/resource.h>
 #include <unistd.h>
+
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -23,7 +28,8 @@ const char* kUsage =
     "usage: radiant render SCENE.json [-o OUT] [--preview PNG] [--spp N] [--estimator E]\n"
     "                      [--sampler S] [--seed N] [--threads N] [--no-shadows] [--shading M]\n"
     "                      [--light-selection all|uniform|power] [--light-samples N] [--bsdf-samples N]\n"
-    "                      [--resolution W H] [--aov LIST] [--exposure STOPS] [--quiet]\n"
+    "                      [--resolution W H] [--aov LIST] [--exposure STOPS] [--stats-json FILE]\n"
+    "                      [--quiet]\n"
     "       radiant compare|converge|lobe ...   (see docs/)\n"
     "       radiant --help | --version\n";
 
@@ -117,8 +123,43 @@ std::string replace_extension(const std::string& path, const std::string& ext) {
   return std::filesystem::path(path).replace_extension(ext).string();
 }
 
+// Peak resident memory of this process so far, in bytes.
+uint64_t peak_rss_bytes() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0;
+  return uint64_t(usage.ru_maxrss) * 1024u;  // Linux reports KiB
+}
+
+void check_stats_path(const std::string& path) {
+  std::error_code ec;
+  const std::filesystem::path p(path);
+  const std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
+  if (!std::filesystem::is_directory(dir, ec))
+    throw InputError("--stats-json: " + path + ": directory " + dir.string() + " does not exist");
+  if (std::filesystem::is_directory(p, ec)) throw InputError("--stats-json: " + path + ": is a directory");
+}
+
+// Written under a temporary name and renamed, like the images.
+void write_stats(const std::string& path, const nlohmann::json& stats) {
+  const std::string tmp = path + ".radiant-" + std::to_string(getpid()) + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << stats.dump(2) << "\n";
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw RenderError(path + ": cannot write");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw RenderError(path + ": cannot write: " + ec.message());
+  }
+}
+
 int run_render(Args& args) {
-  std::string scene_path, out_path, preview_path;
+  std::string scene_path, out_path, preview_path, stats_path;
   RenderOptions flags;
   // Flags override the scene's render block, so remember which were given.
   struct Given {
@@ -132,6 +173,8 @@ int run_render(Args& args) {
       out_path = args.value(a);
     } else if (a == "--preview") {
       preview_path = args.value(a);
+    } else if (a == "--stats-json") {
+      stats_path = args.value(a);
     } else if (a == "--spp") {
       flags.spp = args.integer(a, 1, 1 << 24);
       given.spp = true;
@@ -187,10 +230,12 @@ int run_render(Args& args) {
   if (!preview_path.empty() && preview_path == out_path) throw InputError("--preview: same file as -o");
 
   // Load the scene and merge its render block with the flags.
+  const auto load_start = std::chrono::steady_clock::now();
   SceneDescription desc = parse_scene_file(scene_path);
   // Fail before rendering, not after, when an output cannot be written.
   check_output_path(out_path, "-o");
   if (!preview_path.empty()) check_output_path(preview_path, "--preview");
+  if (!stats_path.empty()) check_stats_path(stats_path);
   RenderOptions options;
   apply_render_block(desc.render, options);
   if (given.spp) options.spp = flags.spp;
@@ -207,6 +252,8 @@ int run_render(Args& args) {
   options.quiet = flags.quiet;
   options.resolution = flags.resolution;
   Scene scene = build_scene(desc);
+  const double load_and_build =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
   if (options.resolution) {
     CameraDesc c = scene.camera.desc();
     c.width_px = options.resolution->first;
@@ -224,6 +271,36 @@ int run_render(Args& args) {
   std::printf("wrote %s%s%s (%dx%d, %d spp, %.3f s, mean relative stderr %.4g)\n", out_path.c_str(),
               preview_path.empty() ? "" : " and ", preview_path.c_str(), scene.camera.width(),
               scene.camera.height(), options.spp, stats.seconds, stats.mean_relative_stderr);
+  if (!stats_path.empty()) {
+    // What the performance benchmarks read (docs/performance.md).
+    size_t triangles = 0;
+    for (const auto& mesh : scene.meshes) triangles += mesh->triangle_count();
+    const double bvh = scene.accel().build_seconds();
+    const double per_s = stats.seconds > 0.0 ? 1.0 / stats.seconds : 0.0;
+    const unsigned threads =
+        options.threads > 0 ? unsigned(options.threads) : std::max(1u, std::thread::hardware_concurrency());
+    nlohmann::json j = {
+        {"scene", scene_path},
+        {"width", scene.camera.width()},
+        {"height", scene.camera.height()},
+        {"spp", options.spp},
+        {"estimator", to_string(options.estimator)},
+        {"sampler", to_string(options.sampler)},
+        {"threads", threads},
+        {"triangles", triangles},
+        {"load_seconds", std::max(0.0, load_and_build - bvh)},
+        {"bvh_build_seconds", bvh},
+        {"render_seconds", stats.seconds},
+        {"camera_samples", stats.camera_samples},
+        {"samples_per_second", double(stats.camera_samples) * per_s},
+        {"rays", {{"camera", stats.camera_rays}, {"shadow", stats.shadow_rays}, {"bsdf", stats.bsdf_rays},
+                  {"total", stats.rays()}}},
+        {"rays_per_second", double(stats.rays()) * per_s},
+        {"mean_relative_stderr", stats.mean_relative_stderr},
+        {"peak_rss_bytes", peak_rss_bytes()},
+    };
+    write_stats(stats_path, j);
+  }
   return 0;
 }
 

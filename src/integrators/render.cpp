@@ -74,6 +74,7 @@ Image render(const Scene& scene, const RenderOptions& options, const std::vector
   if (options.threads > 0) {
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, options.threads);
   }
+  const RayCounts rays_before = scene.accel().ray_counts();
   const auto start = std::chrono::steady_clock::now();
 
   tbb::parallel_for(tbb::blocked_range<int>(0, tile_count, 1), [&](const tbb::blocked_range<int>& range) {
@@ -149,6 +150,12 @@ Image render(const Scene& scene, const RenderOptions& options, const std::vector
   });
 
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const RayCounts rays_after = scene.accel().ray_counts();
+  const uint64_t camera_rays = uint64_t(width) * height * options.spp;
+  const uint64_t closest = rays_after.closest - rays_before.closest;
+  const uint64_t shadow_rays = rays_after.occluded - rays_before.occluded;
+  const uint64_t bsdf_rays = closest > camera_rays ? closest - camera_rays : 0;
+  const uint64_t rays_traced = closest + shadow_rays;
   double rel_sum = 0.0;
   size_t rel_n = 0;
   for (double r : rel_err)
@@ -173,12 +180,17 @@ Image render(const Scene& scene, const RenderOptions& options, const std::vector
       {"render_time_seconds", format_double(seconds)},
       {"mean_relative_stderr", format_double(mean_rel)},
       {"nonfinite_samples", std::to_string(nonfinite.load())},
+      {"rays_traced", std::to_string(rays_traced)},
+      {"rays_per_second", format_double(seconds > 0.0 ? double(rays_traced) / seconds : 0.0)},
   };
   if (options.estimator == Estimator::Analytic) image.metadata["analytic"] = "unshadowed closed form";
   if (stats) {
     stats->seconds = seconds;
     stats->mean_relative_stderr = mean_rel;
-    stats->camera_samples = uint64_t(width) * height * options.spp;
+    stats->camera_samples = camera_rays;
+    stats->camera_rays = camera_rays;
+    stats->shadow_rays = shadow_rays;
+    stats->bsdf_rays = bsdf_rays;
   }
   return image;
 }
