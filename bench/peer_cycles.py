@@ -1,0 +1,375 @@
+#!/usr/bin/python3
+"""Peer benchmark against Blender's Cycles: the render time radiant and Cycles
+each need to reach the same relative MSE against one converged reference, on
+the quad-light scene with occlusion and on the HDR-environment scene. Opt-in
+(Blender is a large install; not run in CI).
+
+    /usr/bin/python3 bench/peer_cycles.py [--json OUT.json] [--radiant BIN]
+        [--resolution N] [--reference-spp 4096] [--max-spp 256] [--repeat 3]
+        [--targets 1e-3,3e-4,1e-4] [--no-agreement] [--scenes a,b]
+
+Installs Debian's `blender` package when it is missing (apt-get, with sudo
+when not root). The radiant binary is --radiant, else $RADIANT, else the
+first of build/, build-release/, build-tools/. Work files go to
+$RADIANT_BENCH_OUT (default build-bench-out/)/peer_cycles/. Takes about
+5 minutes with the defaults on 2 cores.
+
+Method
+------
+Per scene (80x80, the scenes' own resolution, unless --resolution):
+
+1. Reference: radiant, `mis`, Sobol, `--reference-spp` (4096) spp, seed 1.
+   The seed differs from the ladders' seed 0 so that no ladder image shares
+   samples with the reference (a ladder image sharing the reference's first
+   N of M samples would have its error lowered by 2 sigma^2 / M).
+2. Agreement: Cycles at the same spp (seed 0) against that reference: the
+   relative bias of the image mean and the relative MSE, next to the relMSE
+   two independent converged renders would show from noise alone (estimated
+   from the ladders' 1/N fit). If Cycles converged to another image, its
+   relMSE against radiant's reference would flatten out; it does not (see
+   the figures), so the one reference serves both.
+3. Ladders: spp 1, 2, 4, ..., --max-spp (256), seed 0, for both, repeated
+   --repeat (3) times, interleaved (Cycles ladder, radiant ladder, Cycles,
+   ...). Time per rung = the minimum over the repeats. Images are
+   deterministic in both, so the error is computed once per rung.
+4. Error: `radiant compare --json` overall relative MSE, mean over pixels and
+   channels of (a - b)^2 / (b^2 + 1e-2) (docs/convergence.md).
+5. Time to a target relMSE: linear interpolation of log(time) against
+   log(relMSE) between the two rungs that bracket the target (the first rung
+   at or below it and the one before). Targets outside a ladder give null.
+   Speedup = cycles seconds / radiant seconds at the same target.
+
+Times
+-----
+- radiant: `render_seconds` of `--stats-json` (the render loop only: no
+  scene load, no BVH build, no image write), or the seconds of the stdout
+  line with an older binary.
+- Cycles: "Render time (without synchronization)" from Cycles' own log
+  (Blender run with --debug-cycles): the session's render time minus the
+  scene sync (BVH build, image load, light and background importance
+  distributions), so, like radiant's, the path tracing and film work only.
+  Blender's startup is excluded too. The Python-side wall time of each
+  bpy.ops.render.render (which includes the sync) and Cycles' "Path Tracing"
+  line are kept in the JSON for reference.
+- Both on the CPU with all threads (2 here). The machine is shared, so
+  figures are noisy; the ratio inside one run is what counts.
+
+How the scenes correspond (bench/cycles_scene.py builds the Cycles scene
+from radiant's own JSON file, so both render the same description)
+------------------------------------------------------------------
+| radiant | Cycles (Blender 3.4.1) |
+|---------|------------------------|
+| y up, point (x, y, z) | z up, point (z, x, y): a rotation chosen so the lat-long mappings agree with no extra turn |
+| camera position, look_at, up; `fov_y` vertical, degrees; square pixels | camera with that frame; sensor_fit VERTICAL, angle_y = fov_y; clip start 1e-4 |
+| pixel = box average over its square | pixel_filter_type BOX, filter_width 1.0 px |
+| `lambert` albedo a: f = a / pi, both sides | Diffuse BSDF, colour a, roughness 0 (Lambert, not Oren-Nayar) |
+| `quad` shape | a one-quad mesh (flat); shadow terminator offsets 0 |
+| `sphere` shape (true sphere) | a point-cloud point of that radius (Geometry Nodes Mesh to Points): Cycles intersects it as a true sphere with the exact normal |
+| `quad` light, rectangle, radiance L [W/(m^2 sr)], emits on the side of edge_u x edge_v | area light RECTANGLE size \|edge_u\| x \|edge_v\|, spread 180 deg, facing edge_u x edge_v (one-sided), Power P = 4 A L [W] |
+| `environment`, lat-long `file`, `scale` s; texel lookup, no filtering | World: Environment Texture (EQUIRECTANGULAR, interpolation Closest, colour space Linear) into Background, strength s; importance map at the image's width |
+| no environment: black | World black, sampling NONE (no background light) |
+| estimator `mis`: one light sample (the quad: spherical rectangle, Urena et al. 2013; the map: per-texel piecewise constant) and one BSDF (cosine) sample, power heuristic | max_bounces 0 and every per-type bounce 0: the camera hit gets one light sample with MIS and a BSDF ray that only collects emission ("Multiple Importance" direct light sampling; Cycles' area light also samples the spherical rectangle) |
+| sampler Sobol, Owen-scrambled per seed | Progressive Multi-Jitter (Blender 3.4's default; 3.4 has no Sobol-Burley), seed fixed |
+| no clamping, no adaptive sampling, no denoising | sample_clamp_direct/indirect 0, light_sampling_threshold 0, adaptive off, denoising off, caustics off |
+| EXR: linear float RGB radiance | OPEN_EXR, 32-bit float, RGB, film not transparent; view transform Standard, look None, exposure 0, gamma 1 (EXR is written linear anyway) |
+
+Units: radiance in W/(m^2 sr) in both. Cycles' world Background strength
+times the texture value is the radiance directly. An area light of Power P
+watts and area A has radiance P / (4 A) in Blender 3.4 (its kernel weights an
+area-light sample by 1/(4 A); not P / (pi A), which is what a Lambertian
+emitter of true radiant power P would have), so P = 4 A L. The run checks it:
+the image means of converged Cycles and radiant agree to ~1e-4 (a factor pi/4
+would show as -21%).
+
+The HDR scene is scenes/bench/hdr_environment_lambert.json:
+hdr_environment.json with its normalized-Phong sphere made Lambert (albedo
+[0.3, 0.45, 0.65]), since Cycles has no normalized Phong.
+
+Figures (JSON keys, SCENE = quad_occlusion | hdr_environment_lambert; T =
+each target, e.g. 1e-3)
+-------
+- SCENE.radiant_seconds_to_relmse_T, SCENE.cycles_seconds_to_relmse_T:
+  render seconds to reach relative MSE T; SCENE.speedup_at_relmse_T: their
+  ratio cycles / radiant (> 1: radiant is faster; the issue asks >= 2).
+- SCENE.radiant_samples_per_second, SCENE.cycles_samples_per_second: camera
+  samples (pixels x spp) per render second at the top rung.
+- SCENE.relmse_ratio_cycles_over_radiant_at_equal_spp: geometric mean over
+  the upper half of the ladder of relMSE_cycles / relMSE_radiant at the
+  same spp (the noise per sample; speedup ~ this x the time-per-sample
+  ratio).
+- SCENE.converged_mean_bias_relative, SCENE.converged_relmse_cycles_vs_radiant,
+  SCENE.converged_noise_relmse_expected: the agreement check of step 2.
+- SCENE.radiant_relmse_by_spp / cycles_relmse_by_spp / *_seconds_by_spp: the
+  ladders.
+"""
+import argparse
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from common import ROOT, load_scene, radiant_binary, work_dir  # noqa: E402
+
+SCENES = {
+    "quad_occlusion": "scenes/bench/quad_occlusion.json",
+    "hdr_environment_lambert": "scenes/bench/hdr_environment_lambert.json",
+}
+CYCLES_SCRIPT = os.path.join(ROOT, "bench", "cycles_scene.py")
+AREA_LIGHT_WATTS_PER_RADIANCE_AREA = 4.0  # Blender 3.4: P = 4 A L
+
+
+# ------------------------------------------------------------------ setup
+def ensure_blender():
+    status = subprocess.run(["dpkg-query", "-W", "-f=${Status}", "blender"],
+                            capture_output=True, text=True).stdout
+    if status.strip() != "install ok installed" or not shutil.which("blender"):
+        print("peer_cycles: installing Debian's blender package", flush=True)
+        sudo = [] if os.geteuid() == 0 else ["sudo"]
+        env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
+        subprocess.run(sudo + ["apt-get", "update"], check=True, env=env)
+        subprocess.run(sudo + ["apt-get", "install", "-y", "--no-install-recommends", "blender"],
+                       check=True, env=env)
+    out = subprocess.run(["blender", "-b", "--factory-startup", "--version"],
+                         capture_output=True, text=True).stdout
+    m = re.search(r"Blender (\d+\.\d+(?:\.\d+)?)", out)
+    return m.group(1) if m else "unknown"
+
+
+# ---------------------------------------------------------------- radiant
+class Radiant:
+    def __init__(self, binary):
+        self.binary = binary
+        help_text = subprocess.run([binary, "render", "--help"], capture_output=True,
+                                   text=True).stdout
+        self.stats_json = "--stats-json" in help_text
+
+    def run(self, args):
+        p = subprocess.run([self.binary] + [str(a) for a in args], capture_output=True, text=True)
+        if p.returncode != 0:
+            sys.exit(f"peer_cycles: {self.binary} {' '.join(map(str, args))} failed:\n{p.stderr}")
+        return p.stdout
+
+    def render(self, scene, out, spp, seed, resolution):
+        """Renders with mis/sobol; returns the render-only seconds."""
+        args = ["render", scene, "-o", out, "--spp", spp, "--seed", seed, "--estimator", "mis",
+                "--sampler", "sobol", "--quiet"]
+        if resolution:
+            args += ["--resolution", resolution, resolution]
+        if self.stats_json:
+            stats = out + ".stats.json"
+            self.run(args + ["--stats-json", stats])
+            with open(stats) as f:
+                return float(json.load(f)["render_seconds"])
+        text = self.run(args)
+        m = re.search(r", ([0-9.eE+-]+) s, ", text)
+        return float(m.group(1))
+
+    def rel_mse(self, image, reference):
+        d = json.loads(self.run(["compare", image, reference, "--json"]))
+        return d["errors"]["overall"]["rel_mse"], d["bias"]["relative"]
+
+
+# ----------------------------------------------------------------- Cycles
+def cycles_ladder(scene, out_dir, spps, seed, resolution, repeat=1):
+    """Runs Blender once for the whole list; returns {spp: [(render_s, path_s, wall_s, file)]}."""
+    cmd = ["blender", "-b", "--factory-startup", "--debug-cycles", "-P", CYCLES_SCRIPT, "--",
+           "--scene", scene, "--out-dir", out_dir, "--spp", ",".join(map(str, spps)),
+           "--seed", seed, "--repeat", repeat]
+    if resolution:
+        cmd += ["--resolution", resolution, resolution]
+    p = subprocess.run([str(c) for c in cmd], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                       text=True)
+    results, current = {}, None
+    for line in p.stdout.splitlines():
+        m = re.match(r"PEER_CYCLES_BEGIN spp=(\d+) rep=(\d+) file=(.*)$", line)
+        if m:
+            current = {"spp": int(m.group(1)), "file": m.group(3), "render": None, "path": None}
+            continue
+        if current is None:
+            continue
+        m = re.search(r"Render time \(without synchronization\): ([0-9.eE+-]+)", line)
+        if m:
+            current["render"] = float(m.group(1))
+        m = re.match(r"\s+Path Tracing\s+([0-9.eE+-]+)", line)
+        if m:
+            current["path"] = float(m.group(1))
+        m = re.match(r"PEER_CYCLES_END spp=(\d+) rep=(\d+) wall=([0-9.eE+-]+)", line)
+        if m:
+            if current["render"] is None or not os.path.exists(current["file"]):
+                sys.exit(f"peer_cycles: no Cycles render time or image for spp {current['spp']}:\n"
+                         + p.stdout[-3000:])
+            results.setdefault(current["spp"], []).append(
+                (current["render"], current["path"], float(m.group(3)), current["file"]))
+            current = None
+    if p.returncode != 0 or len(results) != len(set(spps)):
+        sys.exit(f"peer_cycles: Blender failed ({p.returncode}):\n{p.stdout[-3000:]}")
+    return results
+
+
+# -------------------------------------------------------------- analysis
+def seconds_to_target(spps, errors, seconds, target):
+    """log-log interpolation of time against relMSE at the first crossing."""
+    for i, e in enumerate(errors):
+        if e <= target:
+            if i == 0:
+                return None  # already below at the first rung: not bracketed
+            e0, e1 = errors[i - 1], e
+            t0, t1 = seconds[i - 1], seconds[i]
+            if e0 <= e1:
+                return t1
+            f = (math.log(target) - math.log(e0)) / (math.log(e1) - math.log(e0))
+            return math.exp(math.log(t0) + f * (math.log(t1) - math.log(t0)))
+    return None
+
+
+def fit_inverse_n(spps, errors):
+    """c in relMSE ~ c / spp, fitted on the upper half of the ladder (log mean)."""
+    half = len(spps) // 2
+    logs = [math.log(e * n) for n, e in zip(spps[half:], errors[half:])]
+    return math.exp(sum(logs) / len(logs))
+
+
+def target_key(t):
+    mantissa, exponent = f"{t:.0e}".split("e")
+    return f"{mantissa}e{int(exponent)}"
+
+
+def fmt(x, spec=".3g"):
+    return "n/a" if x is None else format(x, spec)
+
+
+# ------------------------------------------------------------------ main
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--json", help="write the figures here")
+    ap.add_argument("--radiant", help="radiant binary")
+    ap.add_argument("--resolution", type=int, default=0, help="square resolution (default: the scene's)")
+    ap.add_argument("--reference-spp", type=int, default=4096)
+    ap.add_argument("--max-spp", type=int, default=256)
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--targets", default="1e-3,3e-4,1e-4")
+    ap.add_argument("--no-agreement", action="store_true", help="skip the converged Cycles render")
+    ap.add_argument("--scenes", default=",".join(SCENES))
+    args = ap.parse_args()
+
+    blender_version = ensure_blender()
+    radiant = Radiant(args.radiant or radiant_binary())
+    targets = [float(t) for t in args.targets.split(",")]
+    spps = []
+    n = 1
+    while n <= args.max_spp:
+        spps.append(n)
+        n *= 2
+    out_root = os.path.join(work_dir(), "peer_cycles")
+    res = args.resolution or None
+    figures = {
+        "blender_version": blender_version,
+        "cycles_sampling_pattern": "PROGRESSIVE_MULTI_JITTER",
+        "radiant_sampler": "sobol",
+        "estimator": "mis",
+        "reference_spp": args.reference_spp,
+        "ladder_spp": spps,
+        "repeats": args.repeat,
+        "area_light_watts_per_radiance_times_area": AREA_LIGHT_WATTS_PER_RADIANCE_AREA,
+        "radiant_time": "render_seconds (--stats-json)" if radiant.stats_json else "stdout seconds",
+        "cycles_time": "Render time (without synchronization)",
+    }
+    rows = []
+    for name in args.scenes.split(","):
+        scene = os.path.join(ROOT, SCENES[name])
+        out_dir = os.path.join(out_root, name)
+        os.makedirs(out_dir, exist_ok=True)
+        print(f"peer_cycles: {name}: reference ({args.reference_spp} spp, radiant)", flush=True)
+        reference = os.path.join(out_dir, "reference.exr")
+        ref_seconds = radiant.render(scene, reference, args.reference_spp, 1, res)
+        width, height = (res, res) if res else load_scene(scene)["camera"]["resolution"]
+        pixels = width * height
+        figures[f"{name}.resolution"] = [width, height]
+        figures[f"{name}.reference_render_seconds"] = ref_seconds
+
+        # Ladders, interleaved repeats; the minimum time per rung.
+        cyc_times = {s: [] for s in spps}
+        cyc_path = {s: [] for s in spps}
+        cyc_wall = {s: [] for s in spps}
+        rad_times = {s: [] for s in spps}
+        cyc_files, rad_files = {}, {}
+        for rep in range(args.repeat):
+            print(f"peer_cycles: {name}: ladders, repeat {rep + 1}/{args.repeat}", flush=True)
+            got = cycles_ladder(scene, os.path.join(out_dir, "cycles"), spps, 0, res)
+            for s in spps:
+                render_s, path_s, wall_s, f = got[s][0]
+                cyc_times[s].append(render_s)
+                cyc_path[s].append(path_s)
+                cyc_wall[s].append(wall_s)
+                cyc_files[s] = f
+            for s in spps:
+                f = os.path.join(out_dir, f"radiant_{s}spp.exr")
+                rad_times[s].append(radiant.render(scene, f, s, 0, res))
+                rad_files[s] = f
+        cyc_sec = [min(cyc_times[s]) for s in spps]
+        rad_sec = [min(rad_times[s]) for s in spps]
+        cyc_err = [radiant.rel_mse(cyc_files[s], reference)[0] for s in spps]
+        rad_err = [radiant.rel_mse(rad_files[s], reference)[0] for s in spps]
+
+        # Agreement of the converged images.
+        if not args.no_agreement:
+            print(f"peer_cycles: {name}: converged Cycles ({args.reference_spp} spp)", flush=True)
+            got = cycles_ladder(scene, os.path.join(out_dir, "cycles_converged"),
+                                [args.reference_spp], 0, res)
+            conv_err, conv_bias = radiant.rel_mse(got[args.reference_spp][0][3], reference)
+            noise = (fit_inverse_n(spps, cyc_err) + fit_inverse_n(spps, rad_err)) / args.reference_spp
+            figures[f"{name}.converged_mean_bias_relative"] = conv_bias
+            figures[f"{name}.converged_relmse_cycles_vs_radiant"] = conv_err
+            figures[f"{name}.converged_noise_relmse_expected"] = noise
+            figures[f"{name}.cycles_converged_render_seconds"] = got[args.reference_spp][0][0]
+
+        half = len(spps) // 2
+        ratio = math.exp(sum(math.log(c / r) for c, r in zip(cyc_err[half:], rad_err[half:]))
+                         / (len(spps) - half))
+        figures[f"{name}.ladder_spp"] = spps
+        figures[f"{name}.radiant_relmse_by_spp"] = rad_err
+        figures[f"{name}.cycles_relmse_by_spp"] = cyc_err
+        figures[f"{name}.radiant_seconds_by_spp"] = rad_sec
+        figures[f"{name}.cycles_seconds_by_spp"] = cyc_sec
+        figures[f"{name}.cycles_path_tracing_seconds_by_spp"] = [min(cyc_path[s]) for s in spps]
+        figures[f"{name}.cycles_wall_with_sync_seconds_by_spp"] = [min(cyc_wall[s]) for s in spps]
+        figures[f"{name}.radiant_samples_per_second"] = pixels * spps[-1] / rad_sec[-1]
+        figures[f"{name}.cycles_samples_per_second"] = pixels * spps[-1] / cyc_sec[-1]
+        figures[f"{name}.relmse_ratio_cycles_over_radiant_at_equal_spp"] = ratio
+        for t in targets:
+            k = target_key(t)
+            tr = seconds_to_target(spps, rad_err, rad_sec, t)
+            tc = seconds_to_target(spps, cyc_err, cyc_sec, t)
+            figures[f"{name}.radiant_seconds_to_relmse_{k}"] = tr
+            figures[f"{name}.cycles_seconds_to_relmse_{k}"] = tc
+            figures[f"{name}.speedup_at_relmse_{k}"] = tc / tr if tr and tc else None
+            rows.append((name, k, tr, tc, tc / tr if tr and tc else None))
+
+        print(f"\n{name} ({width}x{height}), relMSE against radiant {args.reference_spp} spp:")
+        print("| spp | radiant s | radiant relMSE | Cycles s | Cycles relMSE |")
+        print("|----:|----------:|---------------:|---------:|--------------:|")
+        for s, a, b, c, d in zip(spps, rad_sec, rad_err, cyc_sec, cyc_err):
+            print(f"| {s} | {a:.4f} | {b:.3e} | {c:.4f} | {d:.3e} |")
+        if not args.no_agreement:
+            print(f"converged Cycles vs radiant: mean bias {conv_bias:+.2e}, relMSE {conv_err:.2e} "
+                  f"(noise alone ~{noise:.2e})")
+        print(f"samples/s: radiant {figures[name + '.radiant_samples_per_second']:.3g}, "
+              f"Cycles {figures[name + '.cycles_samples_per_second']:.3g}; "
+              f"relMSE ratio Cycles/radiant at equal spp {ratio:.3f}", flush=True)
+
+    print("\n| scene | target relMSE | radiant s | Cycles s | speedup (Cycles/radiant) |")
+    print("|-------|--------------:|----------:|---------:|-------------------------:|")
+    for name, k, tr, tc, sp in rows:
+        print(f"| {name} | {k} | {fmt(tr, '.4f')} | {fmt(tc, '.4f')} | {fmt(sp, '.2f')} |")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(figures, f, indent=1)
+        print(f"wrote {args.json}")
+
+
+if __name__ == "__main__":
+    main()
