@@ -6,7 +6,7 @@ the quad-light scene with occlusion and on the HDR-environment scene. Opt-in
 
     /usr/bin/python3 bench/peer_cycles.py [--json OUT.json] [--radiant BIN]
         [--resolution N] [--reference-spp 4096] [--max-spp 256] [--repeat 3]
-        [--targets 1e-3,3e-4,1e-4] [--no-agreement] [--scenes a,b]
+        [--targets 3e-3,1e-3,3e-4] [--no-agreement] [--scenes a,b]
 
 Installs Debian's `blender` package when it is missing (apt-get, with sudo
 when not root). The radiant binary is --radiant, else $RADIANT, else the
@@ -23,11 +23,12 @@ Per scene (80x80, the scenes' own resolution, unless --resolution):
    samples with the reference (a ladder image sharing the reference's first
    N of M samples would have its error lowered by 2 sigma^2 / M).
 2. Agreement: Cycles at the same spp (seed 0) against that reference: the
-   relative bias of the image mean and the relative MSE, next to the relMSE
-   two independent converged renders would show from noise alone (estimated
-   from the ladders' 1/N fit). If Cycles converged to another image, its
-   relMSE against radiant's reference would flatten out; it does not (see
-   the figures), so the one reference serves both.
+   relative bias of the image mean and the relative MSE. The yardstick is a
+   second radiant render at that spp with seed 2 against the same
+   reference: two images that differ by noise alone. Cycles' figures at
+   that level mean both renderers converge to the same image (no
+   systematic difference is visible above the noise), so the one reference
+   serves both ladders.
 3. Ladders: spp 1, 2, 4, ..., --max-spp (256), seed 0, for both, repeated
    --repeat (3) times, interleaved (Cycles ladder, radiant ladder, Cycles,
    ...). Time per rung = the minimum over the repeats. Images are
@@ -97,8 +98,11 @@ each target, e.g. 1e-3)
   the upper half of the ladder of relMSE_cycles / relMSE_radiant at the
   same spp (the noise per sample; speedup ~ this x the time-per-sample
   ratio).
-- SCENE.converged_mean_bias_relative, SCENE.converged_relmse_cycles_vs_radiant,
-  SCENE.converged_noise_relmse_expected: the agreement check of step 2.
+- SCENE.converged_mean_bias_relative, SCENE.converged_relmse_cycles_vs_radiant
+  (Cycles at --reference-spp against the reference), and the yardstick
+  SCENE.converged_mean_bias_relative_radiant_seed2_vs_seed1,
+  SCENE.converged_relmse_radiant_seed2_vs_seed1: the agreement check of
+  step 2.
 - SCENE.radiant_relmse_by_spp / cycles_relmse_by_spp / *_seconds_by_spp: the
   ladders.
 """
@@ -226,13 +230,6 @@ def seconds_to_target(spps, errors, seconds, target):
     return None
 
 
-def fit_inverse_n(spps, errors):
-    """c in relMSE ~ c / spp, fitted on the upper half of the ladder (log mean)."""
-    half = len(spps) // 2
-    logs = [math.log(e * n) for n, e in zip(spps[half:], errors[half:])]
-    return math.exp(sum(logs) / len(logs))
-
-
 def target_key(t):
     mantissa, exponent = f"{t:.0e}".split("e")
     return f"{mantissa}e{int(exponent)}"
@@ -251,7 +248,7 @@ def main():
     ap.add_argument("--reference-spp", type=int, default=4096)
     ap.add_argument("--max-spp", type=int, default=256)
     ap.add_argument("--repeat", type=int, default=3)
-    ap.add_argument("--targets", default="1e-3,3e-4,1e-4")
+    ap.add_argument("--targets", default="3e-3,1e-3,3e-4")
     ap.add_argument("--no-agreement", action="store_true", help="skip the converged Cycles render")
     ap.add_argument("--scenes", default=",".join(SCENES))
     args = ap.parse_args()
@@ -321,10 +318,14 @@ def main():
             got = cycles_ladder(scene, os.path.join(out_dir, "cycles_converged"),
                                 [args.reference_spp], 0, res)
             conv_err, conv_bias = radiant.rel_mse(got[args.reference_spp][0][3], reference)
-            noise = (fit_inverse_n(spps, cyc_err) + fit_inverse_n(spps, rad_err)) / args.reference_spp
+            # The yardstick: two radiant renders that differ only in the seed.
+            second = os.path.join(out_dir, "reference_seed2.exr")
+            radiant.render(scene, second, args.reference_spp, 2, res)
+            noise, noise_bias = radiant.rel_mse(second, reference)
             figures[f"{name}.converged_mean_bias_relative"] = conv_bias
             figures[f"{name}.converged_relmse_cycles_vs_radiant"] = conv_err
-            figures[f"{name}.converged_noise_relmse_expected"] = noise
+            figures[f"{name}.converged_mean_bias_relative_radiant_seed2_vs_seed1"] = noise_bias
+            figures[f"{name}.converged_relmse_radiant_seed2_vs_seed1"] = noise
             figures[f"{name}.cycles_converged_render_seconds"] = got[args.reference_spp][0][0]
 
         half = len(spps) // 2
@@ -355,8 +356,9 @@ def main():
         for s, a, b, c, d in zip(spps, rad_sec, rad_err, cyc_sec, cyc_err):
             print(f"| {s} | {a:.4f} | {b:.3e} | {c:.4f} | {d:.3e} |")
         if not args.no_agreement:
-            print(f"converged Cycles vs radiant: mean bias {conv_bias:+.2e}, relMSE {conv_err:.2e} "
-                  f"(noise alone ~{noise:.2e})")
+            print(f"converged ({args.reference_spp} spp) against the reference: Cycles mean bias "
+                  f"{conv_bias:+.2e}, relMSE {conv_err:.2e}; radiant with another seed: mean bias "
+                  f"{noise_bias:+.2e}, relMSE {noise:.2e} (noise alone)")
         print(f"samples/s: radiant {figures[name + '.radiant_samples_per_second']:.3g}, "
               f"Cycles {figures[name + '.cycles_samples_per_second']:.3g}; "
               f"relMSE ratio Cycles/radiant at equal spp {ratio:.3f}", flush=True)
