@@ -26,7 +26,10 @@ rays.shadow, rays.bsdf, kept as `rays_camera`, `rays_shadow`, `rays_bsdf`,
 machine is shared: the minimum is the least disturbed run); memory is the
 maximum. `threads` is the worker count radiant used (`--threads 0`, all
 cores). `loadavg_start`/`loadavg_end` record the 1-minute load average around
-the run: a load above the core count means other processes shared the cores.
+the run and `busy_fraction_start`/`busy_fraction_end` the fraction of all
+cores that other processes kept busy over one second before and after (from
+/proc/stat, while no render runs): well above 0 means the figures are low
+because the cores were shared.
 
 The scenes (each with its own render block: estimator mis, sampler sobol,
 seed 0; only resolution and spp are set on the command line):
@@ -99,9 +102,37 @@ def machine_info():
             "python": platform.python_version()}
 
 
+def cpu_busy_fraction(seconds=1.0):
+    """The fraction of all cores busy over the next `seconds` (/proc/stat):
+    other tenants' load, when measured while no benchmark runs."""
+    def read():
+        with open("/proc/stat") as f:
+            v = [int(x) for x in f.readline().split()[1:]]
+        idle = v[3] + (v[4] if len(v) > 4 else 0)
+        return sum(v), idle
+    try:
+        t0, i0 = read()
+        time.sleep(seconds)
+        t1, i1 = read()
+    except OSError:
+        return None
+    return 1.0 - (i1 - i0) / max(1, t1 - t0)
+
+
+def wait_for_quiet(max_seconds, busy_limit=0.25):
+    """Waits up to max_seconds for the machine to be mostly idle; returns the
+    last busy fraction measured."""
+    deadline = time.monotonic() + max_seconds
+    busy = cpu_busy_fraction()
+    while busy is not None and busy > busy_limit and time.monotonic() < deadline:
+        busy = cpu_busy_fraction(2.0)
+    return busy
+
+
 class RssSampler:
     """Polls the RSS of the child of /usr/bin/time (radiant) every `period` s:
-    a timeline of (seconds since start, bytes)."""
+    a timeline of (seconds since start, resident bytes, file-backed/shared
+    resident bytes); resident minus shared is the anonymous memory."""
 
     def __init__(self, time_pid, period=0.005):
         self.time_pid, self.period, self.samples = time_pid, period, []
@@ -126,8 +157,9 @@ class RssSampler:
             if pid is not None:
                 try:
                     with open(f"/proc/{pid}/statm") as f:
-                        rss_pages = int(f.read().split()[1])
-                    self.samples.append((time.monotonic() - self.t0, rss_pages * os.sysconf("SC_PAGE_SIZE")))
+                        fields = f.read().split()
+                    page = os.sysconf("SC_PAGE_SIZE")
+                    self.samples.append((time.monotonic() - self.t0, int(fields[1]) * page, int(fields[2]) * page))
                 except (OSError, ValueError, IndexError):
                     pass
             time.sleep(self.period)
@@ -262,7 +294,8 @@ def main():
         print("note: this radiant has no --stats-json; rays and load/BVH times are missing", file=sys.stderr)
 
     result = {"machine": machine_info(), "binary": os.path.abspath(a.radiant), "repeats": repeats,
-              "quick": a.quick, "loadavg_start": os.getloadavg()[0], "scenes": {}}
+              "quick": a.quick, "loadavg_start": os.getloadavg()[0], "busy_fraction_start": cpu_busy_fraction(),
+              "scenes": {}}
     for key in SCENES:
         path, res, spp = scene_path(key, a.work)
         if a.quick:
@@ -272,9 +305,12 @@ def main():
         result["scenes"][key] = r
         print(f"{key}: {r['render_seconds']:.3f} s", file=sys.stderr)
     result["loadavg_end"] = os.getloadavg()[0]
+    result["busy_fraction_end"] = cpu_busy_fraction()
 
     print(f"\nEnd to end (`radiant render`, best of {repeats}; {result['machine']['cpu']}, "
-          f"{result['machine']['cores']} cores, load average {result['loadavg_start']:.1f} -> {result['loadavg_end']:.1f})\n")
+          f"{result['machine']['cores']} cores, load average {result['loadavg_start']:.1f} -> {result['loadavg_end']:.1f}, "
+          f"other processes kept {fmt(result['busy_fraction_start'], '.0%')} -> {fmt(result['busy_fraction_end'], '.0%')} "
+          f"of the cores busy)\n")
     rows = []
     for key, r in result["scenes"].items():
         rows.append([key, f"{r['width']}x{r['height']}", str(r["spp"]), fmt(r["triangles"]), fmt(r["threads"]),

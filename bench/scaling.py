@@ -1,0 +1,264 @@
+#!/usr/bin/python3
+"""Scaling benchmarks of `radiant render`: threads, triangle count, image size.
+
+    bench/scaling.py [--radiant build/radiant] [--json OUT.json] [--quick]
+                     [--repeats 3] [--work build/perf] [--only threads,triangles,image]
+                     [--wait-quiet SECONDS]
+
+Every figure is the best (minimum time) of `--repeats` runs (default 3),
+measured with bench/end_to_end.py's harness (`--stats-json` plus
+`/usr/bin/time -v`); memory is the largest over the runs. The whole default
+run takes ~4-6 minutes on 2 cores (the 2M-triangle OBJ is generated once,
+~15 s, and cached under WORK/meshes); `--quick` (one run each, fewer sizes)
+about a minute.
+
+1. Threads (`threads`): each of the three end-to-end scenes (cornell =
+   scenes/default.json 384x384 4 spp, mesh_1m = the generated 1M-triangle
+   object under the HDR sky 256x256 8 spp, glossy = scenes/bench/glossy_phong.json
+   256x256 16 spp) with `--threads 1` and `--threads 0` (all cores; N = the
+   `threads` radiant reports). The two settings alternate run by run, so
+   that load from other processes hits both alike.
+   - `t1_render_seconds`, `tn_render_seconds`: render loop, best run
+   - `speedup` = T1 / TN
+   - `efficiency` = T1 / (N TN) (1 = perfect scaling; the issue asks >= 0.9)
+   - `cpu_utilisation` = user CPU seconds / (N wall seconds) of the TN run
+     (the whole process, loading included): well below 1 with a low
+     efficiency means the cores were not free (other processes), not that
+     radiant idles
+   - `cpu_work_ratio` = CPU seconds (user + system) of the 1-thread run /
+     those of the N-thread run: below 1 when threading adds work (spinning,
+     contention); independent of the other load, unlike the efficiency
+   - `busy_fraction_before`: the fraction of the cores other processes kept
+     busy just before (/proc/stat over 1 s). The efficiency is only
+     meaningful when this is near 0; `--wait-quiet SECONDS` waits up to that
+     long for it to drop below 0.25 before each scene.
+2. Triangle count (`triangles`): the same bumpy object (bench/make_mesh.py)
+   at 10k, 30k, 100k, 300k, 1M and 2M triangles (exact counts 12 n^2, plus the
+   2-triangle floor), same camera, 256x256, 4 spp:
+   `render_seconds`, `load_seconds` (OBJ parse + mesh build), `bvh_build_seconds`,
+   `peak_rss_bytes` (getrusage max RSS) and, from a 5 ms poll of
+   /proc/PID/statm, the anonymous memory (RSS minus file-backed pages, i.e.
+   without the ~85 MB of mapped shared libraries):
+   `anon_load_peak_bytes` (max before the BVH build starts),
+   `anon_render_bytes` (median over the middle 60% of the render: what stays
+   resident while tracing). Linear fits against the triangle count give
+   `peak_rss_bytes_per_triangle` (the documented bytes-per-triangle figure:
+   slope of peak RSS), `render_bytes_per_triangle` (slope of the resident
+   memory while rendering), `load_peak_bytes_per_triangle`, and the
+   intercepts (`*_intercept_bytes`, the cost of an empty scene); also
+   `load_seconds_per_million_triangles`, `bvh_build_seconds_per_million_triangles`.
+3. Image size (`image`): scenes/default.json at 64^2, 128^2, 256^2, 512^2 and
+   1024^2, 2 spp: `render_seconds` and `nanoseconds_per_pixel`
+   = render_seconds / (W H) * 1e9 (should be flat: the per-pixel work does not
+   depend on the image size; the smallest images show thread start-up and
+   tile-imbalance overhead: 64^2 is only 16 tiles of 16x16 for 2 threads).
+
+`--json OUT` writes {"machine", "threads": {scene: {...}}, "triangles":
+{"runs": [...], "fit": {...}}, "image": [...]} with the keys above.
+"""
+import argparse
+import json
+import os
+import sys
+
+import numpy as np
+
+import end_to_end as e2e
+
+ROOT = e2e.ROOT
+TRIANGLE_COUNTS = [10000, 30000, 100000, 300000, 1000000, 2000000]
+IMAGE_SIZES = [64, 128, 256, 512, 1024]
+THREAD_SCENES = {"cornell": 4, "mesh_1m": 8, "glossy": 16}  # spp (half the end-to-end spp)
+
+
+def cpu_seconds(r):
+    if r.get("user_cpu_seconds") is None:
+        return None
+    return r["user_cpu_seconds"] + (r.get("system_cpu_seconds") or 0.0)
+
+
+def bench_threads(binary, work, repeats, quick, wait_quiet=0.0):
+    out = {}
+    for key, spp in THREAD_SCENES.items():
+        busy = e2e.wait_for_quiet(wait_quiet) if wait_quiet > 0 else e2e.cpu_busy_fraction()
+        path, res, _ = e2e.scene_path(key, work)
+        if quick:
+            spp = max(1, spp // 2)
+        flags = ["--resolution", res, res, "--spp", spp]
+        one, all_ = [], []
+        for _ in range(repeats):
+            one.append(e2e.run_radiant(binary, path, flags + ["--threads", 1]))
+            all_.append(e2e.run_radiant(binary, path, flags + ["--threads", 0]))
+        b1, bn = e2e.best_of(one), e2e.best_of(all_)
+        n = bn["threads"] or os.cpu_count()
+        t1, tn = b1["render_seconds"], bn["render_seconds"]
+        best_n = min(all_, key=lambda r: r["render_seconds"])
+        best_1 = min(one, key=lambda r: r["render_seconds"])
+        cpu = None
+        if best_n.get("user_cpu_seconds") is not None and best_n.get("wall_seconds"):
+            cpu = best_n["user_cpu_seconds"] / (n * best_n["wall_seconds"])
+        c1, cn = cpu_seconds(best_1), cpu_seconds(best_n)
+        work_eff = c1 / cn if c1 and cn else None
+        out[key] = {"file": os.path.relpath(path, ROOT), "width": res, "height": res, "spp": spp, "threads": n,
+                    "t1_render_seconds": t1, "tn_render_seconds": tn, "speedup": t1 / tn,
+                    "efficiency": t1 / (n * tn), "cpu_utilisation": cpu, "cpu_work_ratio": work_eff,
+                    "busy_fraction_before": busy,
+                    "t1_samples_per_second": b1["samples_per_second"],
+                    "tn_samples_per_second": bn["samples_per_second"],
+                    "t1_render_seconds_all": b1["render_seconds_all"],
+                    "tn_render_seconds_all": bn["render_seconds_all"]}
+        print(f"threads {key}: T1 {t1:.3f} s, T{n} {tn:.3f} s, efficiency {t1 / (n * tn):.2f}", file=sys.stderr)
+    return out
+
+
+def timeline_figures(timeline, render_s, bvh_s):
+    """Anonymous memory before the BVH build and during the render, from
+    (t, rss, shared) samples; the render is the last render_s of the run."""
+    if not timeline:
+        return None, None
+    t = np.array([s[0] for s in timeline])
+    anon = np.array([s[1] - s[2] for s in timeline], dtype=np.float64)
+    t_end = t[-1]
+    render_start = t_end - render_s
+    mid = (t >= render_start + 0.2 * render_s) & (t <= t_end - 0.2 * render_s)
+    before = t <= render_start - bvh_s
+    render = float(np.median(anon[mid])) if mid.any() else None
+    load = float(anon[before].max()) if before.any() else None
+    return load, render
+
+
+def fit(x, y):
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    ok = np.isfinite(y)
+    if ok.sum() < 2:
+        return None, None
+    slope, intercept = np.polyfit(x[ok], y[ok], 1)
+    return float(slope), float(intercept)
+
+
+def bench_triangles(binary, work, repeats, quick):
+    counts = [10000, 100000, 1000000] if quick else TRIANGLE_COUNTS
+    runs = []
+    for n in counts:
+        path, exact = e2e.ensure_mesh(work, n)
+        best, timelines = e2e.measure(binary, path, ["--resolution", 256, 256, "--spp", 4], repeats,
+                                      sample_rss=True)
+        loads, renders = [], []
+        for tl in timelines:
+            lo, re_ = timeline_figures(tl, best["render_seconds"], best["bvh_build_seconds"] or 0.0)
+            if lo is not None:
+                loads.append(lo)
+            if re_ is not None:
+                renders.append(re_)
+        r = {"object_triangles": exact, "triangles": best["triangles"], "file": os.path.relpath(path, ROOT),
+             "render_seconds": best["render_seconds"], "load_seconds": best["load_seconds"],
+             "bvh_build_seconds": best["bvh_build_seconds"], "wall_seconds": best["wall_seconds"],
+             "samples_per_second": best["samples_per_second"], "rays_per_second": best["rays_per_second"],
+             "peak_rss_bytes": best["peak_rss_bytes"], "peak_rss_time_v_bytes": best["peak_rss_time_v_bytes"],
+             "anon_load_peak_bytes": max(loads) if loads else None,
+             "anon_render_bytes": float(np.median(renders)) if renders else None}
+        runs.append(r)
+        print(f"triangles {exact}: render {r['render_seconds']:.3f} s, load {r['load_seconds']:.3f} s, "
+              f"BVH {r['bvh_build_seconds']:.3f} s, peak {r['peak_rss_bytes'] / 2**20:.0f} MiB", file=sys.stderr)
+    tri = [r["triangles"] for r in runs]
+    f = {}
+    for name, key in (("peak_rss", "peak_rss_bytes"), ("render", "anon_render_bytes"),
+                      ("load_peak", "anon_load_peak_bytes")):
+        s, i = fit(tri, [r[key] if r[key] is not None else np.nan for r in runs])
+        f[f"{name}_bytes_per_triangle"] = s
+        f[f"{name}_intercept_bytes"] = i
+    s, _ = fit(tri, [r["load_seconds"] for r in runs])
+    f["load_seconds_per_million_triangles"] = s * 1e6 if s is not None else None
+    s, _ = fit(tri, [r["bvh_build_seconds"] for r in runs])
+    f["bvh_build_seconds_per_million_triangles"] = s * 1e6 if s is not None else None
+    f["render_seconds_ratio_largest_to_smallest"] = runs[-1]["render_seconds"] / runs[0]["render_seconds"]
+    return {"width": 256, "height": 256, "spp": 4, "runs": runs, "fit": f}
+
+
+def bench_image(binary, repeats, quick):
+    sizes = [64, 256, 1024] if quick else IMAGE_SIZES
+    path = os.path.join(ROOT, "scenes", "default.json")
+    out = []
+    for s in sizes:
+        b = e2e.measure(binary, path, ["--resolution", s, s, "--spp", 2], repeats)
+        r = {"width": s, "height": s, "spp": 2, "render_seconds": b["render_seconds"],
+             "nanoseconds_per_pixel": b["render_seconds"] / (s * s) * 1e9,
+             "samples_per_second": b["samples_per_second"], "rays_per_second": b["rays_per_second"],
+             "wall_seconds": b["wall_seconds"], "peak_rss_bytes": b["peak_rss_bytes"]}
+        out.append(r)
+        print(f"image {s}^2: {r['render_seconds']:.3f} s, {r['nanoseconds_per_pixel']:.0f} ns/pixel", file=sys.stderr)
+    return out
+
+
+def print_results(res):
+    f = e2e.fmt
+    if "threads" in res:
+        print("\nThreads (render loop, best of runs; efficiency = T1 / (N TN))\n")
+        rows = [[k, f"{r['width']}x{r['height']}", str(r["spp"]), f"{r['t1_render_seconds']:.3f}",
+                 f"{r['tn_render_seconds']:.3f}", str(r["threads"]), f"{r['speedup']:.2f}",
+                 f"{r['efficiency']:.2f}", f(r["cpu_utilisation"], ".2f"), f(r["cpu_work_ratio"], ".2f"),
+                 f(r["busy_fraction_before"], ".0%")] for k, r in res["threads"].items()]
+        e2e.print_table(["scene", "size", "spp", "T1 s", "TN s", "N", "speedup", "efficiency",
+                         "CPU use (TN run)", "CPU work T1/TN", "busy before"], rows)
+    if "triangles" in res:
+        t = res["triangles"]
+        print(f"\nTriangle count (bumpy object, {t['width']}x{t['height']}, {t['spp']} spp)\n")
+        mib = lambda v: f(None if v is None else v / 2**20, ".1f")
+        rows = [[str(r["triangles"]), f"{r['render_seconds']:.3f}", f(e2e.mega(r["rays_per_second"])),
+                 f"{r['load_seconds']:.3f}", f"{r['bvh_build_seconds']:.3f}", mib(r["peak_rss_bytes"]),
+                 mib(r["anon_load_peak_bytes"]), mib(r["anon_render_bytes"])] for r in t["runs"]]
+        e2e.print_table(["triangles", "render s", "Mrays/s", "load s", "BVH s", "peak RSS MiB",
+                         "anon peak (load) MiB", "anon (render) MiB"], rows)
+        fit_ = t["fit"]
+        print(f"\npeak RSS: {f(fit_['peak_rss_bytes_per_triangle'], '.1f')} bytes/triangle "
+              f"(+ {mib(fit_['peak_rss_intercept_bytes'])} MiB); resident while rendering: "
+              f"{f(fit_['render_bytes_per_triangle'], '.1f')} bytes/triangle; load peak: "
+              f"{f(fit_['load_peak_bytes_per_triangle'], '.1f')} bytes/triangle")
+        print(f"load {f(fit_['load_seconds_per_million_triangles'], '.2f')} s and BVH build "
+              f"{f(fit_['bvh_build_seconds_per_million_triangles'], '.2f')} s per million triangles; "
+              f"render time x{fit_['render_seconds_ratio_largest_to_smallest']:.2f} from the smallest to the largest mesh")
+    if "image" in res:
+        print("\nImage size (scenes/default.json, 2 spp)\n")
+        rows = [[f"{r['width']}x{r['height']}", f"{r['render_seconds']:.3f}", f"{r['nanoseconds_per_pixel']:.0f}",
+                 f(e2e.mega(r["samples_per_second"]))] for r in res["image"]]
+        e2e.print_table(["size", "render s", "ns/pixel", "Msamples/s"], rows)
+
+
+def main():
+    ap = argparse.ArgumentParser(description="Scaling benchmarks of radiant render")
+    ap.add_argument("--radiant", default=e2e.default_binary())
+    ap.add_argument("--json")
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--work", default=os.path.join(ROOT, "build", "perf"))
+    ap.add_argument("--only", default="threads,triangles,image")
+    ap.add_argument("--wait-quiet", type=float, default=0.0,
+                    help="wait up to this many seconds for an idle machine before each thread-scaling scene")
+    a = ap.parse_args()
+    if not os.path.exists(a.radiant):
+        sys.exit(f"scaling: no radiant binary at {a.radiant} (use --radiant)")
+    if not e2e.has_stats_json(a.radiant):
+        sys.exit("scaling: this radiant has no --stats-json (rebuild it)")
+    repeats = 1 if a.quick else a.repeats
+    parts = set(a.only.split(","))
+    res = {"machine": e2e.machine_info(), "binary": os.path.abspath(a.radiant), "repeats": repeats,
+           "quick": a.quick, "loadavg_start": os.getloadavg()[0], "busy_fraction_start": e2e.cpu_busy_fraction()}
+    if "threads" in parts:
+        res["threads"] = bench_threads(a.radiant, a.work, repeats, a.quick, a.wait_quiet)
+    if "triangles" in parts:
+        res["triangles"] = bench_triangles(a.radiant, a.work, repeats, a.quick)
+    if "image" in parts:
+        res["image"] = bench_image(a.radiant, repeats, a.quick)
+    res["loadavg_end"] = os.getloadavg()[0]
+    print(f"\nScaling ({res['machine']['cpu']}, {res['machine']['cores']} cores, best of {repeats}, "
+          f"load average {res['loadavg_start']:.1f} -> {res['loadavg_end']:.1f}, other processes kept "
+          f"{e2e.fmt(res['busy_fraction_start'], '.0%')} of the cores busy at the start)")
+    print_results(res)
+    if a.json:
+        with open(a.json, "w") as fh:
+            json.dump(res, fh, indent=1)
+        print(f"\nwrote {a.json}")
+
+
+if __name__ == "__main__":
+    main()
