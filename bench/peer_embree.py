@@ -11,6 +11,14 @@ threads and with one thread. Each figure is the best of --repeat runs
 processes on the machine hits both alike. The ratio is radiant / tutorial:
 above 1 means radiant is faster per sample.
 
+Wall-clock rates suffer when other processes share the cores. The script
+therefore also gives a one-thread rate per CPU second, which they hardly
+move: for each renderer, the CPU time (user + system, from the child's
+rusage) of a whole run at spp * frames samples per pixel minus that of a run
+at 1 spp, divided into the extra samples (start-up, scene load, BVH build and
+image writing cancel out). It records the 1-minute load average before and
+after, next to the CPU count.
+
     /usr/bin/python3 bench/peer_embree.py [--json OUT] [--radiant BIN]
         [--size 512] [--spp 4] [--frames 4] [--repeat 3]
 
@@ -52,17 +60,21 @@ The scene, on both sides
 
 What each renderer traces per sample
 ------------------------------------
-- Tutorial with --max-path-length 1: one camera ray (rtcIntersect1), then at
+- Tutorial: Debian builds the tutorials' scalar C++ path (no ISPC, no AVX
+  in the tutorial code): single rays only (rtcIntersect1, rtcOccluded1),
+  one pixel sample at a time in 4x4-pixel tiles over TBB.
+  With --max-path-length 1 it traces one camera ray, then at
   the hit one shadow ray (rtcOccluded1, through its transparency filter
   callback) to each light, here the one point light, whatever the sign of
   cos(theta_i). It also draws a time sample (motion blur) and samples the
   OBJ material's BRDF for a continuation direction, but the loop ends before
   that ray is traced: no BSDF ray. Its ray counter reports exactly 2 rays
   per sample on this scene.
-- radiant with a delta light only: one camera ray and one shadow ray per hit
-  that faces the light (no shadow ray where cos(theta_i) <= 0, about 10% of
-  the hits here); no BSDF ray in any estimator, since there is no extended
-  light. The JSON records both ray counts.
+- radiant with a delta light only: one camera ray (a 16x16 tile's camera
+  rays go to Embree together, as single rays) and one shadow ray (also
+  rtcOccluded1) per hit that faces the light: none where cos(theta_i) <= 0,
+  about 10% of the hits here. No BSDF ray in any estimator, since there is
+  no extended light. The JSON records both ray counts.
 
 Image correspondence
 --------------------
@@ -83,7 +95,12 @@ Figures in the JSON (--json OUT)
 width, height, spp_per_frame, frames, spp_total (= spp_per_frame * frames),
 triangles; for T in all, 1: embree_pathtracer_samples_per_second_threads_T,
 radiant_samples_per_second_threads_T, ratio_radiant_over_embree_threads_T,
-and radiant_rays_per_second_threads_T; embree_pathtracer_rays_per_sample,
+and radiant_rays_per_second_threads_T; the CPU-time figures
+embree_pathtracer_samples_per_cpu_second_threads_1,
+radiant_samples_per_cpu_second_threads_1 and
+ratio_radiant_over_embree_cpu_threads_1; cpu_count,
+load_average_1min_before, load_average_1min_after;
+embree_pathtracer_rays_per_sample,
 radiant_rays_per_sample (camera + shadow), radiant_shadow_rays_per_sample,
 threads_all_count (threads radiant used for "all"), and the image figures
 mean_luminance_ratio_radiant_over_embree, median_pixel_ratio_radiant_over_embree,
@@ -158,6 +175,38 @@ def radiant_run(rb, a, threads, out, log):
          "--stats-json", stats], log)
     with open(stats) as f:
         return json.load(f)
+
+
+def cpu_seconds(cmd, log):
+    """User + system CPU time of one run of cmd (its own rusage)."""
+    with open(log, "a") as f:
+        f.write("$ " + " ".join(str(c) for c in cmd) + "   (CPU time only)\n")
+        p = subprocess.Popen([str(c) for c in cmd], stdout=subprocess.DEVNULL, stderr=f)
+        _, status, usage = os.wait4(p.pid, 0)
+    if status != 0:
+        sys.exit(f"peer_embree: {' '.join(str(c) for c in cmd)} failed (see {log})")
+    return usage.ru_utime + usage.ru_stime
+
+
+def cpu_rates(pt, rb, a, out, log):
+    """Samples per CPU second on one thread, from the CPU time of a run at
+    spp * frames minus that of a run at 1 spp (start-up, load, build and
+    writing cancel out). Other processes on the machine barely move it."""
+    spp = a.spp * a.frames
+    ppm = os.path.join(out, "cpu_tutorial.ppm")
+    exr = os.path.join(out, "cpu_radiant.exr")
+    tutorial = lambda n: [pt, "-c", ECS, "--max-path-length", 1, "--spp", n, "--size", a.size, a.size,
+                          "--threads", 1, "-o", ppm]
+    radiant = lambda n: [rb, "render", SCENE, "-o", exr, "--quiet", "--resolution", a.size, a.size,
+                         "--spp", n, "--threads", 1]
+    best_e = best_r = 0.0
+    extra = a.size * a.size * (spp - 1)
+    for _ in range(a.repeat):
+        best_e = max(best_e, extra / (cpu_seconds(tutorial(spp), log) - cpu_seconds(tutorial(1), log)))
+        best_r = max(best_r, extra / (cpu_seconds(radiant(spp), log) - cpu_seconds(radiant(1), log)))
+    return {"embree_pathtracer_samples_per_cpu_second_threads_1": best_e,
+            "radiant_samples_per_cpu_second_threads_1": best_r,
+            "ratio_radiant_over_embree_cpu_threads_1": best_r / best_e}
 
 
 def read_ppm(path):
@@ -235,7 +284,8 @@ def main():
     log = os.path.join(out, "log.txt")
     open(log, "w").close()
 
-    fig = {"width": a.size, "height": a.size, "spp_per_frame": a.spp, "frames": a.frames,
+    fig = {"cpu_count": os.cpu_count(), "load_average_1min_before": os.getloadavg()[0],
+           "width": a.size, "height": a.size, "spp_per_frame": a.spp, "frames": a.frames,
            "spp_total": a.spp * a.frames, "repeat": a.repeat}
     for threads, tag in ((0, "all"), (1, "1")):
         best_e, best_r, e_rays, stats = 0.0, None, 0.0, None
@@ -257,6 +307,8 @@ def main():
         fig["radiant_rays_per_sample"] = best_r["rays"]["total"] / n
         fig["radiant_shadow_rays_per_sample"] = best_r["rays"]["shadow"] / n
         fig["triangles"] = best_r["triangles"]
+    fig.update(cpu_rates(pt, rb, a, out, log))
+    fig["load_average_1min_after"] = os.getloadavg()[0]
     fig.update(compare_images(pt, rb, a, out, log))
 
     print(f"radiant vs Embree tutorial pathtracer (cornell_box.obj, point light), "
@@ -268,6 +320,11 @@ def main():
         print(f"| {label} | {fig[f'embree_pathtracer_samples_per_second_threads_{tag}'] / 1e6:.2f} M "
               f"| {fig[f'radiant_samples_per_second_threads_{tag}'] / 1e6:.2f} M "
               f"| {fig[f'ratio_radiant_over_embree_threads_{tag}']:.2f} |")
+    print(f"| 1, per CPU second | {fig['embree_pathtracer_samples_per_cpu_second_threads_1'] / 1e6:.2f} M "
+          f"| {fig['radiant_samples_per_cpu_second_threads_1'] / 1e6:.2f} M "
+          f"| {fig['ratio_radiant_over_embree_cpu_threads_1']:.2f} |")
+    print(f"load average (1 min) {fig['load_average_1min_before']:.1f} before, "
+          f"{fig['load_average_1min_after']:.1f} after, on {fig['cpu_count']} CPUs")
     print(f"rays/sample: Embree {fig['embree_pathtracer_rays_per_sample']:.3f}, "
           f"radiant {fig['radiant_rays_per_sample']:.3f}")
     print(f"images ({out}): mean luminance radiant/Embree "
