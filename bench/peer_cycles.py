@@ -35,10 +35,16 @@ Per scene (80x80, the scenes' own resolution, unless --resolution):
    deterministic in both, so the error is computed once per rung.
 4. Error: `radiant compare --json` overall relative MSE, mean over pixels and
    channels of (a - b)^2 / (b^2 + 1e-2) (docs/convergence.md).
-5. Time to a target relMSE: linear interpolation of log(time) against
-   log(relMSE) between the two rungs that bracket the target (the first rung
-   at or below it and the one before). Targets outside a ladder give null.
-   Speedup = cycles seconds / radiant seconds at the same target.
+5. Time to a target relMSE: first the spp each renderer needs, by linear
+   interpolation of log(spp) against log(relMSE) between the two rungs that
+   bracket the target (the first rung at or below it and the one before;
+   deterministic, since the images are). Then the time of that spp from a
+   least-squares line seconds = fixed + per_spp * spp through the ladder's
+   (minimum) times, which averages out the timing noise of single rungs on
+   a shared machine. Targets outside a ladder give null. Speedup = Cycles
+   seconds / radiant seconds at the same target; it factors into
+   (Cycles per_spp / radiant per_spp) x (Cycles spp / radiant spp), i.e.
+   time per sample x noise per sample.
 
 Times
 -----
@@ -92,8 +98,11 @@ each target, e.g. 1e-3)
 - SCENE.radiant_seconds_to_relmse_T, SCENE.cycles_seconds_to_relmse_T:
   render seconds to reach relative MSE T; SCENE.speedup_at_relmse_T: their
   ratio cycles / radiant (> 1: radiant is faster; the issue asks >= 2).
-- SCENE.radiant_samples_per_second, SCENE.cycles_samples_per_second: camera
-  samples (pixels x spp) per render second at the top rung.
+  SCENE.radiant_spp_to_relmse_T, SCENE.cycles_spp_to_relmse_T: the spp.
+- SCENE.radiant_fixed_seconds, SCENE.radiant_seconds_per_spp (and cycles_):
+  the fitted time line; SCENE.radiant_samples_per_second,
+  SCENE.cycles_samples_per_second: camera samples (pixels x spp) per render
+  second from its slope.
 - SCENE.relmse_ratio_cycles_over_radiant_at_equal_spp: geometric mean over
   the upper half of the ladder of relMSE_cycles / relMSE_radiant at the
   same spp (the noise per sample; speedup ~ this x the time-per-sample
@@ -215,19 +224,31 @@ def cycles_ladder(scene, out_dir, spps, seed, resolution, repeat=1):
 
 
 # -------------------------------------------------------------- analysis
-def seconds_to_target(spps, errors, seconds, target):
-    """log-log interpolation of time against relMSE at the first crossing."""
+def spp_to_target(spps, errors, target):
+    """spp at which relMSE reaches target: log-log interpolation between the
+    first rung at or below the target and the rung before it."""
     for i, e in enumerate(errors):
         if e <= target:
             if i == 0:
-                return None  # already below at the first rung: not bracketed
+                return None  # below the target at the first rung: not bracketed
             e0, e1 = errors[i - 1], e
-            t0, t1 = seconds[i - 1], seconds[i]
             if e0 <= e1:
-                return t1
+                return float(spps[i])
             f = (math.log(target) - math.log(e0)) / (math.log(e1) - math.log(e0))
-            return math.exp(math.log(t0) + f * (math.log(t1) - math.log(t0)))
+            return math.exp(math.log(spps[i - 1]) + f * (math.log(spps[i]) - math.log(spps[i - 1])))
     return None
+
+
+def fit_time(spps, seconds):
+    """Least-squares seconds = fixed + per_spp * spp over the ladder (fixed >= 0)."""
+    n = len(spps)
+    mx, my = sum(spps) / n, sum(seconds) / n
+    sxx = sum((x - mx) ** 2 for x in spps)
+    per_spp = sum((x - mx) * (y - my) for x, y in zip(spps, seconds)) / sxx
+    fixed = my - per_spp * mx
+    if fixed < 0:
+        fixed, per_spp = 0.0, sum(x * y for x, y in zip(spps, seconds)) / sum(x * x for x in spps)
+    return fixed, per_spp
 
 
 def target_key(t):
@@ -338,17 +359,24 @@ def main():
         figures[f"{name}.cycles_seconds_by_spp"] = cyc_sec
         figures[f"{name}.cycles_path_tracing_seconds_by_spp"] = [min(cyc_path[s]) for s in spps]
         figures[f"{name}.cycles_wall_with_sync_seconds_by_spp"] = [min(cyc_wall[s]) for s in spps]
-        figures[f"{name}.radiant_samples_per_second"] = pixels * spps[-1] / rad_sec[-1]
-        figures[f"{name}.cycles_samples_per_second"] = pixels * spps[-1] / cyc_sec[-1]
+        rad_fit, cyc_fit = fit_time(spps, rad_sec), fit_time(spps, cyc_sec)
+        figures[f"{name}.radiant_fixed_seconds"], figures[f"{name}.radiant_seconds_per_spp"] = rad_fit
+        figures[f"{name}.cycles_fixed_seconds"], figures[f"{name}.cycles_seconds_per_spp"] = cyc_fit
+        figures[f"{name}.radiant_samples_per_second"] = pixels / rad_fit[1]
+        figures[f"{name}.cycles_samples_per_second"] = pixels / cyc_fit[1]
         figures[f"{name}.relmse_ratio_cycles_over_radiant_at_equal_spp"] = ratio
         for t in targets:
             k = target_key(t)
-            tr = seconds_to_target(spps, rad_err, rad_sec, t)
-            tc = seconds_to_target(spps, cyc_err, cyc_sec, t)
+            nr = spp_to_target(spps, rad_err, t)
+            nc = spp_to_target(spps, cyc_err, t)
+            tr = rad_fit[0] + rad_fit[1] * nr if nr else None
+            tc = cyc_fit[0] + cyc_fit[1] * nc if nc else None
+            figures[f"{name}.radiant_spp_to_relmse_{k}"] = nr
+            figures[f"{name}.cycles_spp_to_relmse_{k}"] = nc
             figures[f"{name}.radiant_seconds_to_relmse_{k}"] = tr
             figures[f"{name}.cycles_seconds_to_relmse_{k}"] = tc
             figures[f"{name}.speedup_at_relmse_{k}"] = tc / tr if tr and tc else None
-            rows.append((name, k, tr, tc, tc / tr if tr and tc else None))
+            rows.append((name, k, nr, nc, tr, tc, tc / tr if tr and tc else None))
 
         print(f"\n{name} ({width}x{height}), relMSE against radiant {args.reference_spp} spp:")
         print("| spp | radiant s | radiant relMSE | Cycles s | Cycles relMSE |")
@@ -359,14 +387,19 @@ def main():
             print(f"converged ({args.reference_spp} spp) against the reference: Cycles mean bias "
                   f"{conv_bias:+.2e}, relMSE {conv_err:.2e}; radiant with another seed: mean bias "
                   f"{noise_bias:+.2e}, relMSE {noise:.2e} (noise alone)")
-        print(f"samples/s: radiant {figures[name + '.radiant_samples_per_second']:.3g}, "
+        print(f"time fit (seconds = fixed + per_spp * spp): radiant {rad_fit[0]:.4f} + "
+              f"{rad_fit[1]:.3e} spp, Cycles {cyc_fit[0]:.4f} + {cyc_fit[1]:.3e} spp; samples/s: "
+              f"radiant {figures[name + '.radiant_samples_per_second']:.3g}, "
               f"Cycles {figures[name + '.cycles_samples_per_second']:.3g}; "
               f"relMSE ratio Cycles/radiant at equal spp {ratio:.3f}", flush=True)
 
-    print("\n| scene | target relMSE | radiant s | Cycles s | speedup (Cycles/radiant) |")
-    print("|-------|--------------:|----------:|---------:|-------------------------:|")
-    for name, k, tr, tc, sp in rows:
-        print(f"| {name} | {k} | {fmt(tr, '.4f')} | {fmt(tc, '.4f')} | {fmt(sp, '.2f')} |")
+    print("\n| scene | target relMSE | radiant spp | Cycles spp | radiant s | Cycles s "
+          "| speedup (Cycles s / radiant s) |")
+    print("|-------|--------------:|------------:|-----------:|----------:|---------:"
+          "|-------------------------------:|")
+    for name, k, nr, nc, tr, tc, sp in rows:
+        print(f"| {name} | {k} | {fmt(nr, '.1f')} | {fmt(nc, '.1f')} | {fmt(tr, '.4f')} "
+              f"| {fmt(tc, '.4f')} | {fmt(sp, '.2f')} |")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(figures, f, indent=1)
