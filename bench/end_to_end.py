@@ -19,6 +19,10 @@ prints one markdown table row with:
 | wall | `wall_seconds` | the whole process (/usr/bin/time), best run |
 | peak RSS | `peak_rss_bytes`, `peak_rss_megabytes` | maximum resident set size (radiant's getrusage), largest over the runs |
 | | `peak_rss_time_v_bytes` | the same read by `/usr/bin/time -v`, a cross-check (equal up to rounding) |
+| CPU share | `render_cpu_share` | on-CPU seconds of radiant's threads / (threads x elapsed) over the middle 70% of the render (/proc/PID/task/*/schedstat, polled every 5 ms): 1 when radiant had every core to itself |
+| | `render_runqueue_wait_fraction` | the part of the threads' time spent runnable but waiting for a core held by another process |
+| samples/CPU-s | `samples_per_cpu_second` | camera samples per second of CPU time radiant actually got: the throughput per core, robust to other load |
+| rays/CPU-s | `rays_per_cpu_second` | the same for rays |
 
 The rays are counted by radiant itself (`--stats-json`: rays.camera,
 rays.shadow, rays.bsdf, kept as `rays_camera`, `rays_shadow`, `rays_bsdf`,
@@ -129,13 +133,18 @@ def wait_for_quiet(max_seconds, busy_limit=0.25):
     return busy
 
 
-class RssSampler:
-    """Polls the RSS of the child of /usr/bin/time (radiant) every `period` s:
-    a timeline of (seconds since start, resident bytes, file-backed/shared
-    resident bytes); resident minus shared is the anonymous memory."""
+class ProcSampler:
+    """Polls radiant (the child of /usr/bin/time) every `period` seconds while
+    it runs. Each sample is (seconds since start, resident bytes, file-backed
+    resident bytes, on-CPU seconds, run-queue wait seconds): resident minus
+    file-backed is the anonymous memory; the last two are summed over the
+    process's threads (/proc/PID/task/TID/schedstat: time running, time
+    runnable but waiting for a core). `t_stats` is when the --stats-json file
+    appeared: the end of the render plus the image write."""
 
-    def __init__(self, time_pid, period=0.005):
-        self.time_pid, self.period, self.samples = time_pid, period, []
+    def __init__(self, time_pid, stats_path, period=0.005):
+        self.time_pid, self.stats_path, self.period = time_pid, stats_path, period
+        self.samples, self.t_stats = [], None
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, daemon=True)
         self.t0 = time.monotonic()
@@ -150,7 +159,7 @@ class RssSampler:
             return None
 
     def _run(self):
-        pid = None
+        pid, sched, page = None, {}, os.sysconf("SC_PAGE_SIZE")
         while not self._stop.is_set():
             if pid is None:
                 pid = self._child()
@@ -158,19 +167,52 @@ class RssSampler:
                 try:
                     with open(f"/proc/{pid}/statm") as f:
                         fields = f.read().split()
-                    page = os.sysconf("SC_PAGE_SIZE")
-                    self.samples.append((time.monotonic() - self.t0, int(fields[1]) * page, int(fields[2]) * page))
+                    for tid in os.listdir(f"/proc/{pid}/task"):
+                        try:
+                            with open(f"/proc/{pid}/task/{tid}/schedstat") as f:
+                                on, wait = f.read().split()[:2]
+                            sched[tid] = (int(on), int(wait))  # exited threads keep their last values
+                        except (OSError, ValueError):
+                            pass
+                    t = time.monotonic() - self.t0
+                    on = sum(v[0] for v in sched.values()) * 1e-9
+                    wait = sum(v[1] for v in sched.values()) * 1e-9
+                    self.samples.append((t, int(fields[1]) * page, int(fields[2]) * page, on, wait))
                 except (OSError, ValueError, IndexError):
                     pass
+            if self.t_stats is None and self.stats_path and os.path.exists(self.stats_path):
+                self.t_stats = time.monotonic() - self.t0
             time.sleep(self.period)
 
     def stop(self):
         self._stop.set()
         self._thread.join()
-        return self.samples
+        return {"samples": self.samples, "t_stats": self.t_stats}
 
 
-def run_radiant(binary, scene, flags=(), stats=True, sample_rss=False):
+def render_window(timeline, render_seconds, trim=0.15):
+    """The (start, end) of the middle of the render inside a ProcSampler
+    timeline: the render ends at t_stats (or at the last sample), and the
+    first and last `trim` of it are left out (alignment slack)."""
+    if not timeline or not timeline["samples"]:
+        return None
+    end = timeline["t_stats"] if timeline["t_stats"] is not None else timeline["samples"][-1][0]
+    start = end - render_seconds
+    return start + trim * render_seconds, end - trim * render_seconds
+
+
+def sched_over(timeline, window):
+    """(seconds, on-CPU seconds, run-queue wait seconds) between the samples
+    nearest the window's ends."""
+    s = timeline["samples"]
+    a = min(s, key=lambda x: abs(x[0] - window[0]))
+    b = min(s, key=lambda x: abs(x[0] - window[1]))
+    if b[0] - a[0] <= 0:
+        return None
+    return b[0] - a[0], b[3] - a[3], b[4] - a[4]
+
+
+def run_radiant(binary, scene, flags=(), stats=True, sample=False):
     """One `radiant render` under /usr/bin/time -v. Returns a dict of figures."""
     with tempfile.TemporaryDirectory(prefix="radiant_e2e_") as tmp:
         exr = os.path.join(tmp, "out.exr")
@@ -181,7 +223,7 @@ def run_radiant(binary, scene, flags=(), stats=True, sample_rss=False):
         if stats:
             cmd += ["--stats-json", stats_path]
         p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        sampler = RssSampler(p.pid) if sample_rss else None
+        sampler = ProcSampler(p.pid, stats_path if stats else None) if sample else None
         out, err = p.communicate()
         timeline = sampler.stop() if sampler else None
         if p.returncode != 0:
@@ -223,7 +265,17 @@ def run_radiant(binary, scene, flags=(), stats=True, sample_rss=False):
         if r.get("rays_total") and r.get("camera_samples"):
             r["rays_per_sample"] = r["rays_total"] / r["camera_samples"]
         if timeline is not None:
-            r["rss_timeline"] = timeline
+            r["timeline"] = timeline
+            win = render_window(timeline, r["render_seconds"])
+            sc = sched_over(timeline, win) if win else None
+            n = r.get("threads") or os.cpu_count()
+            if sc and sc[1] > 0:
+                elapsed, on, wait = sc
+                r["render_cpu_share"] = on / (n * elapsed)
+                r["render_runqueue_wait_fraction"] = wait / (n * elapsed)
+                r["samples_per_cpu_second"] = r["samples_per_second"] * elapsed / on
+                if r.get("rays_per_second") is not None:
+                    r["rays_per_cpu_second"] = r["rays_per_second"] * elapsed / on
         return r
 
 
@@ -241,15 +293,14 @@ def best_of(runs):
         best["peak_rss_megabytes"] = best["peak_rss_bytes"] / 2**20
     best["render_seconds_all"] = [r["render_seconds"] for r in runs]
     best["repeats"] = len(runs)
-    best.pop("rss_timeline", None)
+    best.pop("timeline", None)
     return best
 
 
-def measure(binary, scene, flags, repeats, stats=True, sample_rss=False):
-    runs = [run_radiant(binary, scene, flags, stats, sample_rss) for _ in range(repeats)]
-    timelines = [r.get("rss_timeline") for r in runs]
+def measure(binary, scene, flags, repeats, stats=True, sample=False):
+    runs = [run_radiant(binary, scene, flags, stats, sample) for _ in range(repeats)]
     b = best_of(runs)
-    return (b, timelines) if sample_rss else b
+    return (b, runs) if sample else b
 
 
 def fmt(v, spec=".3g", none="-"):
@@ -300,7 +351,7 @@ def main():
         path, res, spp = scene_path(key, a.work)
         if a.quick:
             spp = max(1, spp // 4)
-        r = measure(a.radiant, path, ["--resolution", res, res, "--spp", spp], repeats, stats)
+        r = measure(a.radiant, path, ["--resolution", res, res, "--spp", spp], repeats, stats, sample=True)[0]
         r["file"] = os.path.relpath(path, ROOT)
         result["scenes"][key] = r
         print(f"{key}: {r['render_seconds']:.3f} s", file=sys.stderr)
@@ -316,9 +367,12 @@ def main():
         rows.append([key, f"{r['width']}x{r['height']}", str(r["spp"]), fmt(r["triangles"]), fmt(r["threads"]),
                      f"{r['render_seconds']:.3f}", fmt(mega(r["samples_per_second"])), fmt(mega(r["rays_per_second"])),
                      fmt(r.get("rays_per_sample")), fmt(r["load_seconds"]), fmt(r["bvh_build_seconds"]),
-                     fmt(r["wall_seconds"]), fmt(r.get("peak_rss_megabytes"), ".1f")])
+                     fmt(r["wall_seconds"]), fmt(r.get("peak_rss_megabytes"), ".1f"),
+                     fmt(r.get("render_cpu_share"), ".2f"), fmt(mega(r.get("samples_per_cpu_second"))),
+                     fmt(mega(r.get("rays_per_cpu_second")))])
     print_table(["scene", "size", "spp", "triangles", "threads", "render s", "Msamples/s", "Mrays/s",
-                 "rays/sample", "load s", "BVH s", "wall s", "peak RSS MiB"], rows)
+                 "rays/sample", "load s", "BVH s", "wall s", "peak RSS MiB", "CPU share",
+                 "Msamples/CPU-s", "Mrays/CPU-s"], rows)
     if a.json:
         with open(a.json, "w") as f:
             json.dump(result, f, indent=1)

@@ -25,9 +25,18 @@ about a minute.
      (the whole process, loading included): well below 1 with a low
      efficiency means the cores were not free (other processes), not that
      radiant idles
-   - `cpu_work_ratio` = CPU seconds (user + system) of the 1-thread run /
-     those of the N-thread run: below 1 when threading adds work (spinning,
-     contention); independent of the other load, unlike the efficiency
+   - from /proc/PID/task/TID/schedstat sampled every 5 ms over the middle
+     70% of the render (the render ends when the --stats-json file appears):
+     `tn_runnable_fraction` = (on-CPU + run-queue wait) / (N x elapsed) of the
+     N-thread run: the share of the N threads' time they had work (1 = no
+     thread ever idled or blocked; below 1 is radiant's own imbalance or
+     serial work); `tn_runqueue_wait_fraction` = the part of it spent waiting
+     for a core that other processes held; `render_cpu_work_ratio` = CPU
+     seconds the render took on 1 thread / on N threads (below 1 when
+     threading adds work: contention, spinning, false sharing);
+     `efficiency_idle_estimate` = render_cpu_work_ratio x tn_runnable_fraction,
+     what the efficiency would be on an otherwise idle machine (it equals
+     the measured efficiency when nothing else runs)
    - `busy_fraction_before`: the fraction of the cores other processes kept
      busy just before (/proc/stat over 1 s). The efficiency is only
      meaningful when this is near 0; `--wait-quiet SECONDS` waits up to that
@@ -87,8 +96,8 @@ def bench_threads(binary, work, repeats, quick, wait_quiet=0.0):
         flags = ["--resolution", res, res, "--spp", spp]
         one, all_ = [], []
         for _ in range(repeats):
-            one.append(e2e.run_radiant(binary, path, flags + ["--threads", 1]))
-            all_.append(e2e.run_radiant(binary, path, flags + ["--threads", 0]))
+            one.append(e2e.run_radiant(binary, path, flags + ["--threads", 1], sample=True))
+            all_.append(e2e.run_radiant(binary, path, flags + ["--threads", 0], sample=True))
         b1, bn = e2e.best_of(one), e2e.best_of(all_)
         n = bn["threads"] or os.cpu_count()
         t1, tn = b1["render_seconds"], bn["render_seconds"]
@@ -97,11 +106,20 @@ def bench_threads(binary, work, repeats, quick, wait_quiet=0.0):
         cpu = None
         if best_n.get("user_cpu_seconds") is not None and best_n.get("wall_seconds"):
             cpu = best_n["user_cpu_seconds"] / (n * best_n["wall_seconds"])
-        c1, cn = cpu_seconds(best_1), cpu_seconds(best_n)
-        work_eff = c1 / cn if c1 and cn else None
+        # What the threads did during the render (schedstat, middle of the render).
+        runnable = wait_frac = work_ratio = estimate = None
+        s1 = e2e.sched_over(best_1["timeline"], e2e.render_window(best_1["timeline"], t1) or (0, 0))
+        sn = e2e.sched_over(best_n["timeline"], e2e.render_window(best_n["timeline"], tn) or (0, 0))
+        if s1 and sn and s1[1] > 0 and sn[1] > 0:
+            runnable = (sn[1] + sn[2]) / (n * sn[0])
+            wait_frac = sn[2] / (n * sn[0])
+            work_ratio = (s1[1] / s1[0] * t1) / (sn[1] / sn[0] * tn)
+            estimate = work_ratio * runnable
         out[key] = {"file": os.path.relpath(path, ROOT), "width": res, "height": res, "spp": spp, "threads": n,
                     "t1_render_seconds": t1, "tn_render_seconds": tn, "speedup": t1 / tn,
-                    "efficiency": t1 / (n * tn), "cpu_utilisation": cpu, "cpu_work_ratio": work_eff,
+                    "efficiency": t1 / (n * tn), "cpu_utilisation": cpu,
+                    "tn_runnable_fraction": runnable, "tn_runqueue_wait_fraction": wait_frac,
+                    "render_cpu_work_ratio": work_ratio, "efficiency_idle_estimate": estimate,
                     "busy_fraction_before": busy,
                     "t1_samples_per_second": b1["samples_per_second"],
                     "tn_samples_per_second": bn["samples_per_second"],
@@ -111,17 +129,18 @@ def bench_threads(binary, work, repeats, quick, wait_quiet=0.0):
     return out
 
 
-def timeline_figures(timeline, render_s, bvh_s):
-    """Anonymous memory before the BVH build and during the render, from
-    (t, rss, shared) samples; the render is the last render_s of the run."""
-    if not timeline:
+def memory_figures(run):
+    """Anonymous memory before the BVH build starts (its maximum) and during
+    the render (median over the middle of the render) of one sampled run."""
+    tl = run.get("timeline")
+    win = e2e.render_window(tl, run["render_seconds"])
+    if win is None:
         return None, None
-    t = np.array([s[0] for s in timeline])
-    anon = np.array([s[1] - s[2] for s in timeline], dtype=np.float64)
-    t_end = t[-1]
-    render_start = t_end - render_s
-    mid = (t >= render_start + 0.2 * render_s) & (t <= t_end - 0.2 * render_s)
-    before = t <= render_start - bvh_s
+    t = np.array([x[0] for x in tl["samples"]])
+    anon = np.array([x[1] - x[2] for x in tl["samples"]], dtype=np.float64)
+    mid = (t >= win[0]) & (t <= win[1])
+    render_start = win[0] - 0.15 * run["render_seconds"]  # render_window's trim
+    before = t <= render_start - (run["bvh_build_seconds"] or 0.0)
     render = float(np.median(anon[mid])) if mid.any() else None
     load = float(anon[before].max()) if before.any() else None
     return load, render
@@ -141,11 +160,10 @@ def bench_triangles(binary, work, repeats, quick):
     runs = []
     for n in counts:
         path, exact = e2e.ensure_mesh(work, n)
-        best, timelines = e2e.measure(binary, path, ["--resolution", 256, 256, "--spp", 4], repeats,
-                                      sample_rss=True)
+        best, all_runs = e2e.measure(binary, path, ["--resolution", 256, 256, "--spp", 4], repeats, sample=True)
         loads, renders = [], []
-        for tl in timelines:
-            lo, re_ = timeline_figures(tl, best["render_seconds"], best["bvh_build_seconds"] or 0.0)
+        for run in all_runs:
+            lo, re_ = memory_figures(run)
             if lo is not None:
                 loads.append(lo)
             if re_ is not None:
@@ -196,10 +214,12 @@ def print_results(res):
         print("\nThreads (render loop, best of runs; efficiency = T1 / (N TN))\n")
         rows = [[k, f"{r['width']}x{r['height']}", str(r["spp"]), f"{r['t1_render_seconds']:.3f}",
                  f"{r['tn_render_seconds']:.3f}", str(r["threads"]), f"{r['speedup']:.2f}",
-                 f"{r['efficiency']:.2f}", f(r["cpu_utilisation"], ".2f"), f(r["cpu_work_ratio"], ".2f"),
-                 f(r["busy_fraction_before"], ".0%")] for k, r in res["threads"].items()]
+                 f"{r['efficiency']:.2f}", f(r["busy_fraction_before"], ".0%"), f(r["tn_runnable_fraction"], ".2f"),
+                 f(r["tn_runqueue_wait_fraction"], ".2f"), f(r["render_cpu_work_ratio"], ".2f"),
+                 f(r["efficiency_idle_estimate"], ".2f")] for k, r in res["threads"].items()]
         e2e.print_table(["scene", "size", "spp", "T1 s", "TN s", "N", "speedup", "efficiency",
-                         "CPU use (TN run)", "CPU work T1/TN", "busy before"], rows)
+                         "busy before", "TN runnable", "TN run-queue wait", "CPU work T1/TN",
+                         "efficiency (idle estimate)"], rows)
     if "triangles" in res:
         t = res["triangles"]
         print(f"\nTriangle count (bumpy object, {t['width']}x{t['height']}, {t['spp']} spp)\n")
