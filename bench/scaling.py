@@ -62,6 +62,35 @@ about a minute.
    depend on the image size; the smallest images show thread start-up and
    tile-imbalance overhead: 64^2 is only 16 tiles of 16x16 for 2 threads).
 
+Memory per triangle: what the figures are made of
+-------------------------------------------------
+Measured on the bumpy mesh (V = T/2 vertices: every vertex in ~6 triangles),
+radiant as of commit d2db8d9, Embree 3.13.5, glibc malloc:
+
+| part | bytes/triangle | where |
+|------|---------------:|-------|
+| positions (12 B/vertex, + 1 padding vertex) | 6.0 | TriangleMesh::positions, shared with Embree (rtcSetSharedGeometryBuffer) |
+| normals (12 B/vertex) | 6.0 | TriangleMesh::normals (radiant interpolates them; Embree never sees them) |
+| indices (3 x 4 B) | 12.0 | TriangleMesh::indices, shared with Embree |
+| uvs | 0 (4.2 allocated) | none in the file: filled with (0, 0) while loading, then clear()ed, which keeps the capacity |
+| vector growth slack (push_back doubling) | ~0 .. 24 (5.3 at 1M) | capacity above size; depends on where the size falls between powers of 2 |
+| per-face material | 0 | one entry for the whole mesh when the shape has a `material` key (4 B/triangle per-face with MTL materials) |
+| **mesh data as needed** | **24.0** | |
+| Embree BVH, default flags (BVH4 + Triangle4v leaves, which copy the three vertex positions of every triangle into the leaves) | 62.8 | rtcSetDeviceMemoryMonitorFunction in a stand-alone probe with radiant's flags (quality HIGH + ROBUST); 96.3 while building |
+| Embree BVH with RTC_SCENE_FLAG_COMPACT (Triangle4i leaves: indices into the shared vertex buffer) | 37.3 | same probe (not what radiant uses) |
+| freed load-time heap still resident while rendering | ~48 | tinyobjloader's arrays and the std::map vertex remap of io/obj_mesh.cpp, freed but kept by malloc: `malloc_trim(0)` called from gdb during a 1M render returned 48.6 MB |
+
+Sum while rendering: ~24 + 9.5 (slack, dead uv capacity) + 62.8 + ~48 =
+~145 bytes/triangle, as `render_bytes_per_triangle` measures (145-149). The
+peak (`peak_rss_bytes_per_triangle`, ~182-185) is reached while loading,
+when tinyobjloader's copy (positions, normals, 12-byte index triples per
+corner, per-face ids), the remap map (~64 B per vertex node) and radiant's
+arrays coexist. Mesh data is not copied after loading: TriangleMesh is moved
+into the scene and its positions and indices are handed to Embree as shared
+buffers. The intercept (~130 MiB) is the process with an empty scene: ~85 MB
+of mapped shared libraries (radiant links ~260 of them through OpenImageIO)
+and ~45 MB of anonymous memory.
+
 `--json OUT` writes {"machine", "threads": {scene: {...}}, "triangles":
 {"runs": [...], "fit": {...}}, "image": [...]} with the keys above.
 """
