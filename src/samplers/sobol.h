@@ -54,6 +54,7 @@ class SobolSampler final : public Sampler {
   bool m_has_key = false;
   Pixel m_pixel{0, 0};
   uint32_t m_index = 0;
+  uint32_t m_index_reversed = 0;  // reverse_bits(m_index)
   uint32_t m_dimension = 0;
 };
 
