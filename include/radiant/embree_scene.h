@@ -32,6 +32,14 @@ struct RayHit {
   static constexpr unsigned kNoHit = ~0u;
 };
 
+// How a batch of rays is handed to Embree: one call per ray
+// (rtcIntersect1 / rtcOccluded1), packets of 8 or 16 consecutive rays
+// (rtcIntersect8/16, rtcOccluded8/16), or the whole batch as one stream
+// (rtcIntersect1M / rtcOccluded1M). The results are the same; the speed is
+// not (bench/ceiling_bench.cpp measures each).
+enum class TraceMode { Single, Packet8, Packet16, Stream };
+const char* to_string(TraceMode mode);
+
 class EmbreeScene {
  public:
   EmbreeScene();
@@ -54,8 +62,12 @@ class EmbreeScene {
   // per-thread slots, so counting costs no shared write per ray.
   RayCounts ray_counts() const;
 
-  // Closest hits for a batch of rays (a tile of camera rays).
-  void intersect(std::span<const Ray> rays, std::span<RayHit> hits) const;
+  // Closest hits for a batch of rays. `coherent`: the rays are a tile's
+  // camera rays (a hint for Embree's stream and packet traversal).
+  void intersect(std::span<const Ray> rays, std::span<RayHit> hits, TraceMode mode = TraceMode::Single,
+                 bool coherent = false) const;
+  // blocked[i] = 1 when something lies on rays[i] within (tnear, tfar).
+  void occluded(std::span<const Ray> rays, std::span<uint8_t> blocked, TraceMode mode = TraceMode::Single) const;
   RayHit intersect(const Ray& ray) const;
   // True when anything lies on the ray within (tnear, tfar).
   bool occluded(const Ray& ray) const;

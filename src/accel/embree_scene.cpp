@@ -152,12 +152,7 @@ static RTCRayHit to_embree(const Ray& ray) {
   return rh;
 }
 
-RayHit EmbreeScene::intersect(const Ray& ray) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  RTCRayHit rh = to_embree(ray);
-  rtcIntersect1(m_impl->scene, &context, &rh);
-  bump(m_impl->slot().closest);
+static RayHit from_embree(const RTCRayHit& rh) {
   RayHit hit;
   if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
     hit.t = rh.ray.tfar;
@@ -169,9 +164,150 @@ RayHit EmbreeScene::intersect(const Ray& ray) const {
   return hit;
 }
 
-void EmbreeScene::intersect(std::span<const Ray> rays, std::span<RayHit> hits) const {
-  // One ray at a time for now; the batch interface is where packets go.
-  for (size_t i = 0; i < rays.size(); ++i) hits[i] = intersect(rays[i]);
+RayHit EmbreeScene::intersect(const Ray& ray) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh = to_embree(ray);
+  rtcIntersect1(m_impl->scene, &context, &rh);
+  bump(m_impl->slot().closest);
+  return from_embree(rh);
+}
+
+const char* to_string(TraceMode mode) {
+  switch (mode) {
+    case TraceMode::Single: return "single";
+    case TraceMode::Packet8: return "packet8";
+    case TraceMode::Packet16: return "packet16";
+    case TraceMode::Stream: return "stream";
+  }
+  return "?";
+}
+
+namespace {
+
+// Packets of W rays in Embree's structure-of-arrays layout; lanes past the
+// end of the batch are switched off in `valid`.
+template <int W, typename RayHitW>
+void load_packet(std::span<const Ray> rays, size_t first, RayHitW& p, int* valid) {
+  for (int k = 0; k < W; ++k) {
+    const size_t i = first + k;
+    valid[k] = i < rays.size() ? -1 : 0;
+    const Ray& r = rays[i < rays.size() ? i : first];
+    p.ray.org_x[k] = r.o.x;
+    p.ray.org_y[k] = r.o.y;
+    p.ray.org_z[k] = r.o.z;
+    p.ray.dir_x[k] = r.d.x;
+    p.ray.dir_y[k] = r.d.y;
+    p.ray.dir_z[k] = r.d.z;
+    p.ray.tnear[k] = r.tnear;
+    p.ray.tfar[k] = r.tfar;
+    p.ray.time[k] = 0.0f;
+    p.ray.mask[k] = r.mask;
+    p.ray.id[k] = unsigned(k);
+    p.ray.flags[k] = 0;
+    p.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+    p.hit.primID[k] = RTC_INVALID_GEOMETRY_ID;
+    p.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+  }
+}
+
+template <int W, typename RayHitW>
+void store_packet(const RayHitW& p, size_t first, std::span<RayHit> hits) {
+  for (int k = 0; k < W && first + k < hits.size(); ++k) {
+    RayHit& h = hits[first + k];
+    h = RayHit{};
+    if (p.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
+    h.t = p.ray.tfar[k];
+    h.geom_id = p.hit.geomID[k];
+    h.prim_id = p.hit.primID[k];
+    h.uv = {p.hit.u[k], p.hit.v[k]};
+    h.ng = {p.hit.Ng_x[k], p.hit.Ng_y[k], p.hit.Ng_z[k]};
+  }
+}
+
+}  // namespace
+
+void EmbreeScene::intersect(std::span<const Ray> rays, std::span<RayHit> hits, TraceMode mode,
+                            bool coherent) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  switch (mode) {
+    case TraceMode::Single:
+      for (size_t i = 0; i < rays.size(); ++i) {
+        RTCRayHit rh = to_embree(rays[i]);
+        rtcIntersect1(m_impl->scene, &context, &rh);
+        hits[i] = from_embree(rh);
+      }
+      break;
+    case TraceMode::Packet8:
+      for (size_t i = 0; i < rays.size(); i += 8) {
+        alignas(32) int valid[8];
+        alignas(32) RTCRayHit8 p;
+        load_packet<8>(rays, i, p, valid);
+        rtcIntersect8(valid, m_impl->scene, &context, &p);
+        store_packet<8>(p, i, hits);
+      }
+      break;
+    case TraceMode::Packet16:
+      for (size_t i = 0; i < rays.size(); i += 16) {
+        alignas(64) int valid[16];
+        alignas(64) RTCRayHit16 p;
+        load_packet<16>(rays, i, p, valid);
+        rtcIntersect16(valid, m_impl->scene, &context, &p);
+        store_packet<16>(p, i, hits);
+      }
+      break;
+    case TraceMode::Stream: {
+      std::vector<RTCRayHit> batch(rays.size());
+      for (size_t i = 0; i < rays.size(); ++i) batch[i] = to_embree(rays[i]);
+      rtcIntersect1M(m_impl->scene, &context, batch.data(), unsigned(batch.size()), sizeof(RTCRayHit));
+      for (size_t i = 0; i < rays.size(); ++i) hits[i] = from_embree(batch[i]);
+      break;
+    }
+  }
+  bump(m_impl->slot().closest, rays.size());
+}
+
+void EmbreeScene::occluded(std::span<const Ray> rays, std::span<uint8_t> blocked, TraceMode mode) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  switch (mode) {
+    case TraceMode::Single:
+      for (size_t i = 0; i < rays.size(); ++i) {
+        RTCRayHit rh = to_embree(rays[i]);
+        rtcOccluded1(m_impl->scene, &context, &rh.ray);
+        blocked[i] = rh.ray.tfar == -kInfinity;
+      }
+      break;
+    case TraceMode::Packet8:
+      for (size_t i = 0; i < rays.size(); i += 8) {
+        alignas(32) int valid[8];
+        alignas(32) RTCRayHit8 p;
+        load_packet<8>(rays, i, p, valid);
+        rtcOccluded8(valid, m_impl->scene, &context, &p.ray);
+        for (size_t k = 0; k < 8 && i + k < rays.size(); ++k) blocked[i + k] = p.ray.tfar[k] == -kInfinity;
+      }
+      break;
+    case TraceMode::Packet16:
+      for (size_t i = 0; i < rays.size(); i += 16) {
+        alignas(64) int valid[16];
+        alignas(64) RTCRayHit16 p;
+        load_packet<16>(rays, i, p, valid);
+        rtcOccluded16(valid, m_impl->scene, &context, &p.ray);
+        for (size_t k = 0; k < 16 && i + k < rays.size(); ++k) blocked[i + k] = p.ray.tfar[k] == -kInfinity;
+      }
+      break;
+    case TraceMode::Stream: {
+      std::vector<RTCRay> batch(rays.size());
+      for (size_t i = 0; i < rays.size(); ++i) batch[i] = to_embree(rays[i]).ray;
+      rtcOccluded1M(m_impl->scene, &context, batch.data(), unsigned(batch.size()), sizeof(RTCRay));
+      for (size_t i = 0; i < rays.size(); ++i) blocked[i] = batch[i].tfar == -kInfinity;
+      break;
+    }
+  }
+  bump(m_impl->slot().occluded, rays.size());
 }
 
 bool EmbreeScene::occluded(const Ray& ray) const {

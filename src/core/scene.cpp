@@ -133,14 +133,19 @@ Ray Scene::spawn_ray(const ShadingPoint& sp, Vec3 wi) const {
 }
 
 bool Scene::occluded(const ShadingPoint& sp, Vec3 wi, float dist) const {
+  const Ray r = shadow_ray(sp, wi, dist);
+  if (!(r.tfar > r.tnear)) return false;
+  return m_accel->occluded(r);
+}
+
+Ray Scene::shadow_ray(const ShadingPoint& sp, Vec3 wi, float dist) const {
   Ray r = spawn_ray(sp, wi);
   // Stop short of the sampled point so the light's own surface does not
   // shadow it. t is measured from the offset origin, which sits up to the
   // offset closer to the point than sp.p does.
   const float t_point = dist - glm::dot(r.o - sp.p, wi);
-  r.tfar = std::isinf(dist) ? kInfinity : t_point * (1.0f - 1e-4f) - 1e-5f;
-  if (!(r.tfar > r.tnear)) return false;
-  return m_accel->occluded(r);
+  r.tfar = std::isinf(dist) ? kInfinity : std::max(t_point * (1.0f - 1e-4f) - 1e-5f, 0.0f);
+  return r;
 }
 
 }  // namespace radiant

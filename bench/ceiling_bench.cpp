@@ -1,0 +1,188 @@
+// The ceiling: how fast Embree alone traces the rays a render traces, against
+// radiant's own rays per second, in one run.
+//
+// For each scene the bench first builds the ray mix of a `mis` render
+// (light_selection all): in 16x16 tiles and spp passes, the camera rays of the
+// tile; at each surface hit one shadow ray per delta light facing the point,
+// one shadow ray to a sample of each extended light and one BSDF ray
+// (cosine-distributed, a closest-hit query). The rays are generated before any
+// clock starts ("trivial shading": nothing is evaluated at the hits), then the
+// same batches are traced with each of Embree's interfaces (TraceMode:
+// rtcIntersect1/rtcOccluded1, 8- and 16-wide packets, 1M streams). The best
+// variant is the ceiling; radiant's figure is the rays it counted in a real
+// render (RenderStats) over its render time, on the same thread count.
+//   radiant_bench --benchmark_filter=Ceiling
+// Extra scenes (e.g. the generated 1M-triangle mesh): RADIANT_CEILING_SCENES
+// = "path.json[,path.json...]"; RADIANT_CEILING_THREADS = N (default 1).
+#include <radiant/hash.h>
+#include <radiant/render.h>
+#include <radiant/sampling.h>
+#include <radiant/scene_file.h>
+
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace radiant {
+namespace {
+
+constexpr int kTile = 16;
+constexpr int kSpp = 8;
+
+// One tile pass: its camera rays, then the secondary rays they lead to.
+struct Batch {
+  std::vector<Ray> camera, shadow, bsdf;
+};
+
+float unit(uint64_t h, int k) { return bits_to_unit_float(uint32_t(h >> (k * 16))); }
+
+std::vector<Batch> make_ray_mix(const Scene& scene) {
+  const int w = scene.camera.width(), h = scene.camera.height();
+  std::vector<Batch> batches;
+  std::vector<RayHit> raw;
+  for (int y0 = 0; y0 < h; y0 += kTile)
+    for (int x0 = 0; x0 < w; x0 += kTile)
+      for (int s = 0; s < kSpp; ++s) {
+        Batch b;
+        for (int y = y0; y < std::min(y0 + kTile, h); ++y)
+          for (int x = x0; x < std::min(x0 + kTile, w); ++x) {
+            const uint64_t r = hash_values(uint32_t(x), uint32_t(y), uint32_t(s));
+            b.camera.push_back(scene.camera.generate_ray(Vec2(float(x) + unit(r, 0), float(y) + unit(r, 1))));
+          }
+        std::vector<std::optional<SurfaceHit>> hits(b.camera.size());
+        scene.intersect(b.camera, hits);
+        for (size_t i = 0; i < hits.size(); ++i) {
+          if (!hits[i] || !hits[i]->bsdf) continue;
+          const ShadingPoint sp = hits[i]->shading_point();
+          const uint64_t r = hash_values(uint64_t(i), uint32_t(s), uint32_t(batches.size()));
+          int k = 0;
+          for (const auto& light : scene.lights) {
+            const auto ls = light->sample_li(sp, Vec2(unit(r, k % 4), unit(r, (k + 1) % 4)), LightStrategy::Best);
+            ++k;
+            if (!ls || !(ls->pdf > 0.0f) || glm::dot(ls->wi, sp.ng) <= 0.0f) continue;
+            b.shadow.push_back(scene.shadow_ray(sp, ls->wi, ls->dist));
+          }
+          const Frame frame = Frame::from_normal(sp.n);
+          const Vec3 wi = frame.to_world(square_to_cosine_hemisphere(Vec2(unit(r, 2), unit(r, 3))));
+          if (glm::dot(wi, sp.ng) > 0.0f) b.bsdf.push_back(scene.spawn_ray(sp, wi));
+        }
+        batches.push_back(std::move(b));
+      }
+  return batches;
+}
+
+struct MixCount {
+  uint64_t camera = 0, shadow = 0, bsdf = 0;
+  uint64_t total() const { return camera + shadow + bsdf; }
+};
+
+MixCount count(const std::vector<Batch>& batches) {
+  MixCount c;
+  for (const Batch& b : batches) {
+    c.camera += b.camera.size();
+    c.shadow += b.shadow.size();
+    c.bsdf += b.bsdf.size();
+  }
+  return c;
+}
+
+// Seconds to trace every batch with one interface, tiles spread over the
+// threads like the renderer's.
+double trace_mix(const EmbreeScene& accel, const std::vector<Batch>& batches, TraceMode mode) {
+  const auto start = std::chrono::steady_clock::now();
+  tbb::parallel_for(size_t(0), batches.size(), [&](size_t t) {
+    thread_local std::vector<RayHit> hits;
+    thread_local std::vector<uint8_t> blocked;
+    const Batch& b = batches[t];
+    hits.resize(std::max(b.camera.size(), b.bsdf.size()));
+    blocked.resize(b.shadow.size());
+    accel.intersect(b.camera, std::span<RayHit>(hits.data(), b.camera.size()), mode, true);
+    accel.occluded(b.shadow, blocked, mode);
+    accel.intersect(b.bsdf, std::span<RayHit>(hits.data(), b.bsdf.size()), mode, false);
+    benchmark::DoNotOptimize(hits.data());
+    benchmark::DoNotOptimize(blocked.data());
+  });
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::vector<std::string> ceiling_scenes() {
+  const std::string root = std::string(RADIANT_SOURCE_DIR) + "/scenes/";
+  std::vector<std::string> scenes = {root + "default.json", root + "bench/quad_occlusion.json",
+                                     root + "bench/hdr_environment.json", root + "bench/glossy_phong.json"};
+  if (const char* extra = std::getenv("RADIANT_CEILING_SCENES")) {
+    std::stringstream ss(extra);
+    std::string item;
+    while (std::getline(ss, item, ','))
+      if (!item.empty()) scenes.push_back(item);
+  }
+  return scenes;
+}
+
+std::string short_name(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  return name.substr(0, name.rfind('.'));
+}
+
+void BM_Ceiling(benchmark::State& state) {
+  const char* env_threads = std::getenv("RADIANT_CEILING_THREADS");
+  const int threads = env_threads ? std::max(1, std::atoi(env_threads)) : 1;
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  const TraceMode modes[] = {TraceMode::Single, TraceMode::Packet8, TraceMode::Packet16, TraceMode::Stream};
+  for (auto _ : state) {
+    std::printf("\n  ceiling: %d thread(s), %d spp, rays per second (millions)\n", threads, kSpp);
+    std::printf("  %-18s %7s %7s %7s %7s %7s | %7s %9s  %s\n", "scene", "single", "pack8", "pack16", "stream",
+                "best", "radiant", "fraction", "mix c/s/b (bench | radiant), M");
+    for (const std::string& path : ceiling_scenes()) {
+      Scene scene = load_scene(path);
+      if (scene.camera.width() * scene.camera.height() < 256 * 256) {
+        // The standard bench scenes are 80x80; trace a bigger image of them.
+        CameraDesc c = scene.camera.desc();
+        c.width_px = 256;
+        c.height_px = 256;
+        scene.camera = Camera(c);
+      }
+      const std::vector<Batch> batches = make_ray_mix(scene);
+      const MixCount mix = count(batches);
+      const std::string name = short_name(path);
+      double best = 0.0;
+      std::vector<double> rps;
+      for (TraceMode m : modes) {
+        double t = 1e30;
+        for (int r = 0; r < 3; ++r) t = std::min(t, trace_mix(scene.accel(), batches, m));
+        rps.push_back(double(mix.total()) / t);
+        best = std::max(best, rps.back());
+        state.counters[name + "_" + to_string(m) + "_rays_per_s"] = rps.back();
+      }
+      // radiant itself, on the same scene, spp and threads.
+      RenderOptions o;
+      o.spp = kSpp;
+      o.threads = threads;
+      o.quiet = true;
+      double radiant_rps = 0.0;
+      RenderStats stats;
+      for (int r = 0; r < 3; ++r) {
+        render(scene, o, {}, &stats);
+        radiant_rps = std::max(radiant_rps, double(stats.rays()) / stats.seconds);
+      }
+      state.counters[name + "_best_rays_per_s"] = best;
+      state.counters[name + "_radiant_rays_per_s"] = radiant_rps;
+      state.counters[name + "_fraction"] = radiant_rps / best;
+      std::printf("  %-18s %7.2f %7.2f %7.2f %7.2f %7.2f | %7.2f %8.1f%%  %.2f/%.2f/%.2f | %.2f/%.2f/%.2f\n",
+                  name.c_str(), rps[0] * 1e-6, rps[1] * 1e-6, rps[2] * 1e-6, rps[3] * 1e-6, best * 1e-6,
+                  radiant_rps * 1e-6, 100.0 * radiant_rps / best, mix.camera * 1e-6, mix.shadow * 1e-6,
+                  mix.bsdf * 1e-6, stats.camera_rays * 1e-6, stats.shadow_rays * 1e-6, stats.bsdf_rays * 1e-6);
+    }
+  }
+}
+BENCHMARK(BM_Ceiling)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace radiant
