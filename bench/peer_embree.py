@@ -62,7 +62,7 @@ What each renderer traces per sample
 ------------------------------------
 - Tutorial: Debian builds the tutorials' scalar C++ path (no ISPC, no AVX
   in the tutorial code): single rays only (rtcIntersect1, rtcOccluded1),
-  one pixel sample at a time in 4x4-pixel tiles over TBB.
+  one pixel sample after another, in small pixel tiles spread over TBB.
   With --max-path-length 1 it traces one camera ray, then at
   the hit one shadow ray (rtcOccluded1, through its transparency filter
   callback) to each light, here the one point light, whatever the sign of
