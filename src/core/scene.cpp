@@ -1,5 +1,7 @@
 #include <radiant/scene.h>
 
+#include <array>
+
 namespace radiant {
 
 Vec3 TriangleMesh::face_normal(size_t tri) const {
@@ -118,10 +120,18 @@ std::optional<SurfaceHit> Scene::intersect(const Ray& ray) const {
 }
 
 void Scene::intersect(std::span<const Ray> rays, std::span<std::optional<SurfaceHit>> hits) const {
-  std::vector<RayHit> raw(rays.size());
-  m_accel->intersect(rays, raw);
-  for (size_t i = 0; i < rays.size(); ++i) {
-    hits[i] = raw[i].hit() ? std::optional<SurfaceHit>(make_hit(rays[i], raw[i])) : std::nullopt;
+  // Coherent rays (a tile's camera rays) in 16-wide packets, the fastest of
+  // Embree's interfaces for them (bench/ceiling_bench.cpp), through a small
+  // buffer on the stack.
+  constexpr size_t kChunk = 64;
+  std::array<RayHit, kChunk> raw;
+  for (size_t first = 0; first < rays.size(); first += kChunk) {
+    const size_t n = std::min(kChunk, rays.size() - first);
+    m_accel->intersect(rays.subspan(first, n), std::span<RayHit>(raw.data(), n), TraceMode::Packet16, true);
+    for (size_t i = 0; i < n; ++i) {
+      const Ray& ray = rays[first + i];
+      hits[first + i] = raw[i].hit() ? std::optional<SurfaceHit>(make_hit(ray, raw[i])) : std::nullopt;
+    }
   }
 }
 
