@@ -3,15 +3,18 @@ sample counts, each to a linear float EXR. Runs inside Blender:
 
     blender -b --factory-startup -P bench/cycles_scene.py -- \\
         --scene SCENE.json --out-dir DIR [--spp 1,2,4] [--resolution W H] \\
-        [--seed N] [--threads N] [--pattern pmj|sobol] [--repeat R]
+        [--seed N] [--threads N] [--pattern pmj|sobol] [--repeat R] [--serve]
 
 For every spp of the list (repeated R times, each a fresh render of the
-same scene, same seed) it writes DIR/cycles_<spp>spp_<rep>.exr and prints
-one line `PEER_CYCLES_RENDER spp=<spp> rep=<r> file=<path> wall=<s>`
-before the render's own Cycles log; bench/peer_cycles.py reads Cycles'
-"Render time (without synchronization)" that follows (run Blender with
---debug-cycles). `wall` is the Python-side time of bpy.ops.render.render,
-which includes the scene sync (BVH build, image load, light distribution).
+same scene, same seed) it writes DIR/cycles_<spp>spp_<rep>.exr. Around each
+render it prints `PEER_CYCLES_BEGIN spp=<spp> rep=<r> file=<path>` and
+`PEER_CYCLES_END spp=<spp> rep=<r> wall=<s>`; bench/peer_cycles.py reads
+Cycles' "Render time (without synchronization)" in between (run Blender
+with --debug-cycles). `wall` is the Python-side time of
+bpy.ops.render.render, which includes the scene sync (BVH build, image
+load, light distribution). With --serve it builds the scene once, prints
+PEER_CYCLES_READY and then renders one request per stdin line, "SPP REP",
+until "quit": the driver interleaves these with radiant's renders.
 
 The correspondence with radiant, item by item (bench/peer_cycles.py's
 docstring has the full table and the measurements that check it):
@@ -58,7 +61,8 @@ import bpy
 # ---------------------------------------------------------------- arguments
 def parse_args(argv):
     args = {"spp": [16], "resolution": None, "seed": 0, "threads": 0,
-            "pattern": "pmj", "repeat": 1, "scene": None, "out_dir": None}
+            "pattern": "pmj", "repeat": 1, "scene": None, "out_dir": None,
+            "serve": False}
     i = 0
     while i < len(argv):
         a = argv[i]
@@ -78,6 +82,8 @@ def parse_args(argv):
             args["pattern"] = argv[i + 1]; i += 2
         elif a == "--repeat":
             args["repeat"] = int(argv[i + 1]); i += 2
+        elif a == "--serve":
+            args["serve"] = True; i += 1
         else:
             sys.exit(f"cycles_scene.py: unknown argument {a!r}")
     if not args["scene"] or not args["out_dir"]:
@@ -377,17 +383,30 @@ def main():
     build(desc, os.path.dirname(os.path.abspath(args["scene"])), args["resolution"])
     configure(args)
     os.makedirs(args["out_dir"], exist_ok=True)
-    scene = bpy.context.scene
+    if args["serve"]:
+        # One request per stdin line, "SPP REP"; "quit" or EOF ends.
+        print("PEER_CYCLES_READY", flush=True)
+        for line in sys.stdin:
+            words = line.split()
+            if not words or words[0] == "quit":
+                break
+            render_one(args["out_dir"], int(words[0]), int(words[1]))
+        return
     for rep in range(args["repeat"]):
         for spp in args["spp"]:
-            path = os.path.join(args["out_dir"], f"cycles_{spp}spp_{rep}.exr")
-            scene.cycles.samples = spp
-            scene.render.filepath = path
-            print(f"PEER_CYCLES_BEGIN spp={spp} rep={rep} file={path}", flush=True)
-            t0 = time.perf_counter()
-            bpy.ops.render.render(write_still=True)
-            wall = time.perf_counter() - t0
-            print(f"PEER_CYCLES_END spp={spp} rep={rep} wall={wall:.6f}", flush=True)
+            render_one(args["out_dir"], spp, rep)
+
+
+def render_one(out_dir, spp, rep):
+    scene = bpy.context.scene
+    path = os.path.join(out_dir, f"cycles_{spp}spp_{rep}.exr")
+    scene.cycles.samples = spp
+    scene.render.filepath = path
+    print(f"PEER_CYCLES_BEGIN spp={spp} rep={rep} file={path}", flush=True)
+    t0 = time.perf_counter()
+    bpy.ops.render.render(write_still=True)
+    wall = time.perf_counter() - t0
+    print(f"PEER_CYCLES_END spp={spp} rep={rep} wall={wall:.6f}", flush=True)
 
 
 main()

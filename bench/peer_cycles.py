@@ -30,9 +30,12 @@ Per scene (80x80, the scenes' own resolution, unless --resolution):
    systematic difference is visible above the noise), so the one reference
    serves both ladders.
 3. Ladders: spp 1, 2, 4, ..., --max-spp (256), seed 0, for both, repeated
-   --repeat (3) times, interleaved (Cycles ladder, radiant ladder, Cycles,
-   ...). Time per rung = the minimum over the repeats. Images are
-   deterministic in both, so the error is computed once per rung.
+   --repeat (3) times and interleaved rung by rung: one Blender process
+   holds the built scene and renders on request, between radiant's renders
+   (Cycles first on even repeats, radiant first on odd ones), so both see
+   the same machine load. Time per rung = the minimum over the repeats.
+   Images are deterministic in both, so the error is computed once per
+   rung.
 4. Error: `radiant compare --json` overall relative MSE, mean over pixels and
    channels of (a - b)^2 / (b^2 + 1e-2) (docs/convergence.md).
 5. Time to a target relMSE: first the spp each renderer needs, by linear
@@ -187,40 +190,52 @@ class Radiant:
 
 
 # ----------------------------------------------------------------- Cycles
-def cycles_ladder(scene, out_dir, spps, seed, resolution, repeat=1):
-    """Runs Blender once for the whole list; returns {spp: [(render_s, path_s, wall_s, file)]}."""
-    cmd = ["blender", "-b", "--factory-startup", "--debug-cycles", "-P", CYCLES_SCRIPT, "--",
-           "--scene", scene, "--out-dir", out_dir, "--spp", ",".join(map(str, spps)),
-           "--seed", seed, "--repeat", repeat]
-    if resolution:
-        cmd += ["--resolution", resolution, resolution]
-    p = subprocess.run([str(c) for c in cmd], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                       text=True)
-    results, current = {}, None
-    for line in p.stdout.splitlines():
-        m = re.match(r"PEER_CYCLES_BEGIN spp=(\d+) rep=(\d+) file=(.*)$", line)
-        if m:
-            current = {"spp": int(m.group(1)), "file": m.group(3), "render": None, "path": None}
-            continue
-        if current is None:
-            continue
-        m = re.search(r"Render time \(without synchronization\): ([0-9.eE+-]+)", line)
-        if m:
-            current["render"] = float(m.group(1))
-        m = re.match(r"\s+Path Tracing\s+([0-9.eE+-]+)", line)
-        if m:
-            current["path"] = float(m.group(1))
-        m = re.match(r"PEER_CYCLES_END spp=(\d+) rep=(\d+) wall=([0-9.eE+-]+)", line)
-        if m:
-            if current["render"] is None or not os.path.exists(current["file"]):
-                sys.exit(f"peer_cycles: no Cycles render time or image for spp {current['spp']}:\n"
-                         + p.stdout[-3000:])
-            results.setdefault(current["spp"], []).append(
-                (current["render"], current["path"], float(m.group(3)), current["file"]))
-            current = None
-    if p.returncode != 0 or len(results) != len(set(spps)):
-        sys.exit(f"peer_cycles: Blender failed ({p.returncode}):\n{p.stdout[-3000:]}")
-    return results
+class Cycles:
+    """One Blender process that builds the scene once and renders on request
+    (bench/cycles_scene.py --serve), so Cycles' renders can be interleaved
+    with radiant's rung by rung."""
+
+    def __init__(self, scene, out_dir, seed, resolution):
+        cmd = ["blender", "-b", "--factory-startup", "--debug-cycles", "-P", CYCLES_SCRIPT, "--",
+               "--scene", scene, "--out-dir", out_dir, "--seed", seed, "--serve"]
+        if resolution:
+            cmd += ["--resolution", resolution, resolution]
+        self.log = []
+        self.proc = subprocess.Popen([str(c) for c in cmd], stdin=subprocess.PIPE,
+                                     stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                     text=True, bufsize=1)
+        self._read_until(lambda line: line.startswith("PEER_CYCLES_READY"))
+
+    def _read_until(self, done):
+        for line in self.proc.stdout:
+            self.log.append(line)
+            if done(line):
+                return line
+        sys.exit("peer_cycles: Blender ended early:\n" + "".join(self.log[-60:]))
+
+    def render(self, spp, rep):
+        """Returns (render seconds without sync, path tracing seconds, wall seconds, file)."""
+        self.proc.stdin.write(f"{spp} {rep}\n")
+        self.proc.stdin.flush()
+        start = len(self.log)
+        end = self._read_until(lambda line: line.startswith("PEER_CYCLES_END"))
+        text = "".join(self.log[start:])
+        m_file = re.search(r"PEER_CYCLES_BEGIN spp=\d+ rep=\d+ file=(.*)", text)
+        m_render = re.search(r"Render time \(without synchronization\): ([0-9.eE+-]+)", text)
+        m_path = re.search(r"\n\s+Path Tracing\s+([0-9.eE+-]+)", text)
+        m_wall = re.search(r"wall=([0-9.eE+-]+)", end)
+        if not (m_file and m_render and os.path.exists(m_file.group(1))):
+            sys.exit(f"peer_cycles: no Cycles render time or image for spp {spp}:\n{text[-3000:]}")
+        self.log = self.log[-200:]
+        return (float(m_render.group(1)), float(m_path.group(1)) if m_path else None,
+                float(m_wall.group(1)), m_file.group(1))
+
+    def close(self):
+        self.proc.stdin.write("quit\n")
+        self.proc.stdin.close()
+        for line in self.proc.stdout:
+            pass
+        self.proc.wait()
 
 
 # -------------------------------------------------------------- analysis
@@ -309,25 +324,29 @@ def main():
         figures[f"{name}.resolution"] = [width, height]
         figures[f"{name}.reference_render_seconds"] = ref_seconds
 
-        # Ladders, interleaved repeats; the minimum time per rung.
+        # Ladders, interleaved rung by rung (the order alternates with the
+        # repeat); the minimum time per rung.
         cyc_times = {s: [] for s in spps}
         cyc_path = {s: [] for s in spps}
         cyc_wall = {s: [] for s in spps}
         rad_times = {s: [] for s in spps}
         cyc_files, rad_files = {}, {}
+        cycles = Cycles(scene, os.path.join(out_dir, "cycles"), 0, res)
         for rep in range(args.repeat):
             print(f"peer_cycles: {name}: ladders, repeat {rep + 1}/{args.repeat}", flush=True)
-            got = cycles_ladder(scene, os.path.join(out_dir, "cycles"), spps, 0, res)
             for s in spps:
-                render_s, path_s, wall_s, f = got[s][0]
-                cyc_times[s].append(render_s)
-                cyc_path[s].append(path_s)
-                cyc_wall[s].append(wall_s)
-                cyc_files[s] = f
-            for s in spps:
-                f = os.path.join(out_dir, f"radiant_{s}spp.exr")
-                rad_times[s].append(radiant.render(scene, f, s, 0, res))
-                rad_files[s] = f
+                for who in (("cycles", "radiant") if rep % 2 == 0 else ("radiant", "cycles")):
+                    if who == "cycles":
+                        render_s, path_s, wall_s, f = cycles.render(s, rep)
+                        cyc_times[s].append(render_s)
+                        cyc_path[s].append(path_s)
+                        cyc_wall[s].append(wall_s)
+                        cyc_files[s] = f
+                    else:
+                        f = os.path.join(out_dir, f"radiant_{s}spp.exr")
+                        rad_times[s].append(radiant.render(scene, f, s, 0, res))
+                        rad_files[s] = f
+        cycles.close()
         cyc_sec = [min(cyc_times[s]) for s in spps]
         rad_sec = [min(rad_times[s]) for s in spps]
         cyc_err = [radiant.rel_mse(cyc_files[s], reference)[0] for s in spps]
@@ -336,9 +355,10 @@ def main():
         # Agreement of the converged images.
         if not args.no_agreement:
             print(f"peer_cycles: {name}: converged Cycles ({args.reference_spp} spp)", flush=True)
-            got = cycles_ladder(scene, os.path.join(out_dir, "cycles_converged"),
-                                [args.reference_spp], 0, res)
-            conv_err, conv_bias = radiant.rel_mse(got[args.reference_spp][0][3], reference)
+            cycles = Cycles(scene, os.path.join(out_dir, "cycles_converged"), 0, res)
+            got = cycles.render(args.reference_spp, 0)
+            cycles.close()
+            conv_err, conv_bias = radiant.rel_mse(got[3], reference)
             # The yardstick: two radiant renders that differ only in the seed.
             second = os.path.join(out_dir, "reference_seed2.exr")
             radiant.render(scene, second, args.reference_spp, 2, res)
@@ -347,7 +367,7 @@ def main():
             figures[f"{name}.converged_relmse_cycles_vs_radiant"] = conv_err
             figures[f"{name}.converged_mean_bias_relative_radiant_seed2_vs_seed1"] = noise_bias
             figures[f"{name}.converged_relmse_radiant_seed2_vs_seed1"] = noise
-            figures[f"{name}.cycles_converged_render_seconds"] = got[args.reference_spp][0][0]
+            figures[f"{name}.cycles_converged_render_seconds"] = got[0]
 
         half = len(spps) // 2
         ratio = math.exp(sum(math.log(c / r) for c, r in zip(cyc_err[half:], rad_err[half:]))
