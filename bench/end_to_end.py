@@ -17,7 +17,7 @@ prints one markdown table row with:
 | load | `load_seconds` | scene parse + OBJ meshes + lights (incl. environment-map tables), best run |
 | BVH | `bvh_build_seconds` | rtcCommitScene (Embree build, quality HIGH), best run |
 | wall | `wall_seconds` | the whole process (/usr/bin/time), best run |
-| peak RSS | `peak_rss_bytes`, `peak_rss_megabytes` | maximum resident set size (radiant's getrusage), largest over the runs |
+| peak RSS | `peak_rss_bytes`, `peak_rss_mebibytes` | maximum resident set size (radiant's getrusage), largest over the runs (MiB = 2^20 bytes) |
 | | `peak_rss_time_v_bytes` | the same read by `/usr/bin/time -v`, a cross-check (equal up to rounding) |
 | CPU share | `render_cpu_share` | on-CPU seconds of radiant's threads / (threads x elapsed) over the middle 70% of the render (/proc/PID/task/*/schedstat, polled every 5 ms): 1 when radiant had every core to itself |
 | | `render_runqueue_wait_fraction` | the part of the threads' time spent runnable but waiting for a core held by another process |
@@ -44,7 +44,7 @@ seed 0; only resolution and spp are set on the command line):
 | `mesh_1m` | build/perf/meshes/bumpy_1002252.json (bench/make_mesh.py, 1 002 252 triangles + a 2-triangle floor) | HDR environment scenes/bench/sky.hdr | 256 x 256 | 16 |
 | `glossy` | scenes/bench/glossy_phong.json | two quad lights (its render block turns shadows off) | 256 x 256 | 32 |
 
-`--quick` runs each scene once at a quarter of the samples (~30 s in all).
+`--quick` runs each scene once at a quarter of the samples (~15 s in all, once the mesh exists; the default run takes ~1 minute).
 Without --stats-json support in the binary (older builds) the script falls
 back to the stdout line ("wrote X (WxH, N spp, S s, ...)") and
 /usr/bin/time -v: rays and load/BVH split are then missing (null).
@@ -290,7 +290,7 @@ def best_of(runs):
         vals = [r[k] for r in runs if r.get(k) is not None]
         best[k] = max(vals) if vals else None
     if best.get("peak_rss_bytes") is not None:
-        best["peak_rss_megabytes"] = best["peak_rss_bytes"] / 2**20
+        best["peak_rss_mebibytes"] = best["peak_rss_bytes"] / 2**20
     best["render_seconds_all"] = [r["render_seconds"] for r in runs]
     best["repeats"] = len(runs)
     best.pop("timeline", None)
@@ -367,7 +367,7 @@ def main():
         rows.append([key, f"{r['width']}x{r['height']}", str(r["spp"]), fmt(r["triangles"]), fmt(r["threads"]),
                      f"{r['render_seconds']:.3f}", fmt(mega(r["samples_per_second"])), fmt(mega(r["rays_per_second"])),
                      fmt(r.get("rays_per_sample")), fmt(r["load_seconds"]), fmt(r["bvh_build_seconds"]),
-                     fmt(r["wall_seconds"]), fmt(r.get("peak_rss_megabytes"), ".1f"),
+                     fmt(r["wall_seconds"]), fmt(r.get("peak_rss_mebibytes"), ".1f"),
                      fmt(r.get("render_cpu_share"), ".2f"), fmt(mega(r.get("samples_per_cpu_second"))),
                      fmt(mega(r.get("rays_per_cpu_second")))])
     print_table(["scene", "size", "spp", "triangles", "threads", "render s", "Msamples/s", "Mrays/s",

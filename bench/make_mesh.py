@@ -33,7 +33,7 @@ camera (perspective, fov_y 40, 256 x 256 by default) frames the object. Every
 size uses the same camera and object, so renders differ only in tessellation.
 
 Speed: numpy throughout; the text is formatted with one C-level `%` per
-chunk. 1M triangles take a few seconds to generate (~60 MB of OBJ).
+chunk. 1M triangles take a few seconds to generate (75 MB of OBJ; 2M: 150 MB).
 """
 import argparse
 import json
