@@ -22,18 +22,21 @@ struct RectangleAngles {
 };
 
 RectangleAngles rectangle_angles(double x0, double x1, double y0, double y1, double z0) {
-  // Normals of the four planes through the origin and an edge.
-  const Vec3d n0 = glm::normalize(Vec3d(0.0, z0, -y0));
-  const Vec3d n1 = glm::normalize(Vec3d(-z0, 0.0, x1));
-  const Vec3d n2 = glm::normalize(Vec3d(0.0, -z0, y1));
-  const Vec3d n3 = glm::normalize(Vec3d(z0, 0.0, -x0));
-  const double g0 = std::acos(clamp_unit(-glm::dot(n0, n1)));
-  const double g1 = std::acos(clamp_unit(-glm::dot(n1, n2)));
-  const double g2 = std::acos(clamp_unit(-glm::dot(n2, n3)));
-  const double g3 = std::acos(clamp_unit(-glm::dot(n3, n0)));
+  // The planes through the origin and each edge have the normals
+  //   n0 = (0, z0, -y0) / a0,  n1 = (-z0, 0, x1) / a1,
+  //   n2 = (0, -z0, y1) / a2,  n3 = (z0, 0, -x0) / a3,
+  // a_i their lengths; the interior angles are g_i = acos(-n_i . n_(i+1)),
+  // whose dot products reduce to the products below.
+  const double z2 = z0 * z0;
+  const double a0 = std::sqrt(z2 + y0 * y0), a1 = std::sqrt(z2 + x1 * x1);
+  const double a2 = std::sqrt(z2 + y1 * y1), a3 = std::sqrt(z2 + x0 * x0);
+  const double g0 = std::acos(clamp_unit(y0 * x1 / (a0 * a1)));
+  const double g1 = std::acos(clamp_unit(-x1 * y1 / (a1 * a2)));
+  const double g2 = std::acos(clamp_unit(x0 * y1 / (a2 * a3)));
+  const double g3 = std::acos(clamp_unit(-x0 * y0 / (a3 * a0)));
   RectangleAngles r;
-  r.b0 = n0.z;
-  r.b1 = n2.z;
+  r.b0 = -y0 / a0;
+  r.b1 = y1 / a2;
   r.k = 2.0 * kPiD - g2 - g3;
   r.solid_angle = std::max(0.0, g0 + g1 - r.k);
   return r;
