@@ -5,7 +5,8 @@
                         [--repeats 3] [--work build/perf]
 
 For each scene it runs `radiant render SCENE --stats-json S.json --quiet`
-under `/usr/bin/time -v`, `--repeats` times (default 3, best of 3), and
+under `/usr/bin/time -v` (Debian package `time`; without it the wall time and
+the memory cross-check are null), `--repeats` times (default 3, best of 3), and
 prints one markdown table row with:
 
 | figure | key (JSON) | meaning |
@@ -142,8 +143,8 @@ class ProcSampler:
     runnable but waiting for a core). `t_stats` is when the --stats-json file
     appeared: the end of the render plus the image write."""
 
-    def __init__(self, time_pid, stats_path, period=0.005):
-        self.time_pid, self.stats_path, self.period = time_pid, stats_path, period
+    def __init__(self, time_pid, stats_path, period=0.005, direct=False):
+        self.time_pid, self.stats_path, self.period, self.direct = time_pid, stats_path, period, direct
         self.samples, self.t_stats = [], None
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, daemon=True)
@@ -151,6 +152,8 @@ class ProcSampler:
         self._thread.start()
 
     def _child(self):
+        if self.direct:  # no /usr/bin/time in between
+            return self.time_pid
         try:
             with open(f"/proc/{self.time_pid}/task/{self.time_pid}/children") as f:
                 kids = f.read().split()
@@ -218,18 +221,21 @@ def run_radiant(binary, scene, flags=(), stats=True, sample=False):
         exr = os.path.join(tmp, "out.exr")
         stats_path = os.path.join(tmp, "stats.json")
         timev = os.path.join(tmp, "time.txt")
-        cmd = ["/usr/bin/time", "-v", "-o", timev, binary, "render", scene, "-o", exr, "--quiet"]
+        have_time = os.path.exists("/usr/bin/time")
+        cmd = (["/usr/bin/time", "-v", "-o", timev] if have_time else []) + [binary, "render", scene, "-o", exr, "--quiet"]
         cmd += [str(f) for f in flags]
         if stats:
             cmd += ["--stats-json", stats_path]
         p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        sampler = ProcSampler(p.pid, stats_path if stats else None) if sample else None
+        sampler = ProcSampler(p.pid, stats_path if stats else None, direct=not have_time) if sample else None
         out, err = p.communicate()
         timeline = sampler.stop() if sampler else None
         if p.returncode != 0:
             sys.exit(f"bench: {' '.join(cmd)} failed ({p.returncode}):\n{err}")
-        with open(timev) as f:
-            tv = f.read()
+        tv = ""
+        if have_time:
+            with open(timev) as f:
+                tv = f.read()
         r = {}
         m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", tv)
         r["peak_rss_time_v_bytes"] = int(m.group(1)) * 1024 if m else None

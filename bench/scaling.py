@@ -8,9 +8,9 @@
 Every figure is the best (minimum time) of `--repeats` runs (default 3),
 measured with bench/end_to_end.py's harness (`--stats-json` plus
 `/usr/bin/time -v`); memory is the largest over the runs. The whole default
-run takes ~3 minutes on 2 cores (with others also using them) (the 2M-triangle OBJ is generated once,
-~10 s, and cached under WORK/meshes); `--quick` (one run each, fewer sizes)
-about a minute.
+run takes ~3 minutes on 2 cores shared with other work; the 2M-triangle OBJ
+is generated once (~10 s) and cached under WORK/meshes. `--quick` (one run
+each, fewer sizes) takes about a minute.
 
 1. Threads (`threads`): each of the three end-to-end scenes (cornell =
    scenes/default.json 384x384 4 spp, mesh_1m = the generated 1M-triangle
