@@ -5,7 +5,8 @@
 // (light_selection all): in 16x16 tiles and spp passes, the camera rays of the
 // tile; at each surface hit one shadow ray per delta light facing the point,
 // one shadow ray to a sample of each extended light and one BSDF ray
-// (cosine-distributed, a closest-hit query). The rays are generated before any
+// (cosine-distributed, a closest-hit query); like the renderer, no shadow ray
+// for a light sample that carries no light. The rays are generated before any
 // clock starts ("trivial shading": nothing is evaluated at the hits), then the
 // same batches are traced with each of Embree's interfaces (TraceMode:
 // rtcIntersect1/rtcOccluded1, 8- and 16-wide packets, 1M streams). The best
@@ -66,7 +67,7 @@ std::vector<Batch> make_ray_mix(const Scene& scene) {
           for (const auto& light : scene.lights) {
             const auto ls = light->sample_li(sp, Vec2(unit(r, k % 4), unit(r, (k + 1) % 4)), LightStrategy::Best);
             ++k;
-            if (!ls || !(ls->pdf > 0.0f) || glm::dot(ls->wi, sp.ng) <= 0.0f) continue;
+            if (!ls || !(ls->pdf > 0.0f) || is_black(ls->li) || glm::dot(ls->wi, sp.ng) <= 0.0f) continue;
             b.shadow.push_back(scene.shadow_ray(sp, ls->wi, ls->dist));
           }
           const Frame frame = Frame::from_normal(sp.n);

@@ -67,6 +67,10 @@ class Light {
   virtual Rgb le(Vec3 wi, const LightHit& hit) const { return Rgb(0.0f); }
   virtual bool is_delta() const = 0;
   virtual bool is_environment() const { return false; }
+  // True when the light's own surface can lie between a receiver and a point
+  // sampled on it (a curved emitter seen near its silhouette). Point-like and
+  // planar lights cannot: a segment meets a plane once.
+  virtual bool can_occlude_own_samples() const { return false; }
   // Emitted power (luminance of W) for power-proportional light selection.
   virtual float power() const = 0;
   virtual std::string name() const = 0;

@@ -87,7 +87,7 @@ Rgb DirectIntegrator::sample_lights(const SurfaceHit& hit, const Frame& frame, V
 
 bool DirectIntegrator::visible(const ShadingPoint& sp, const LightSample& ls, int light) const {
   if (!m_scene.occluded(sp, ls.wi, ls.dist)) return true;
-  if (std::isinf(ls.dist)) return false;
+  if (std::isinf(ls.dist) || !m_scene.lights[light]->can_occlude_own_samples()) return false;
   // The any-hit query stops a relative margin short of the sampled point, but
   // a ray grazing the light's own surface (near a sphere's silhouette) can
   // meet it earlier than that: the sample is still visible when the first

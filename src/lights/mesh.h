@@ -39,6 +39,7 @@ class MeshLight final : public Light {
   // L_prim on the front side of triangle hit.prim, 0 from behind.
   Rgb le(Vec3 wi, const LightHit& hit) const override;
   bool is_delta() const override { return false; }
+  bool can_occlude_own_samples() const override { return true; }
   // pi * sum_i area_i * luminance(L_i).
   float power() const override { return m_power; }
   std::string name() const override { return "mesh"; }

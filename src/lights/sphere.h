@@ -31,6 +31,7 @@ class SphereLight final : public Light {
   // L on the outside of the sphere, 0 seen from inside.
   Rgb le(Vec3 wi, const LightHit& hit) const override;
   bool is_delta() const override { return false; }
+  bool can_occlude_own_samples() const override { return true; }
   // pi * area * luminance(L) = 4 pi^2 r^2 luminance(L).
   float power() const override;
   std::string name() const override { return "sphere"; }
