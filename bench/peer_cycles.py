@@ -310,6 +310,8 @@ def main():
         "area_light_watts_per_radiance_times_area": AREA_LIGHT_WATTS_PER_RADIANCE_AREA,
         "radiant_time": "render_seconds (--stats-json)" if radiant.stats_json else "stdout seconds",
         "cycles_time": "Render time (without synchronization)",
+        "cores": os.cpu_count(),
+        "loadavg_start": os.getloadavg()[0],
     }
     rows = []
     for name in args.scenes.split(","):
@@ -420,6 +422,9 @@ def main():
     for name, k, nr, nc, tr, tc, sp in rows:
         print(f"| {name} | {k} | {fmt(nr, '.1f')} | {fmt(nc, '.1f')} | {fmt(tr, '.4f')} "
               f"| {fmt(tc, '.4f')} | {fmt(sp, '.2f')} |")
+    figures["loadavg_end"] = os.getloadavg()[0]
+    print(f"(1-minute load average {figures['loadavg_start']:.1f} -> {figures['loadavg_end']:.1f} "
+          f"on {figures['cores']} cores)")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(figures, f, indent=1)
