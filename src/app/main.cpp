@@ -5,6 +5,7 @@
 #include <radiant/render.h>
 #include <radiant/scene_file.h>
 
+#include <malloc.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -252,6 +253,9 @@ int run_render(Args& args) {
   options.quiet = flags.quiet;
   options.resolution = flags.resolution;
   Scene scene = build_scene(desc);
+  // Loading frees as much as it keeps (the OBJ parser's copy of the file);
+  // hand that back to the system before rendering.
+  malloc_trim(0);
   const double load_and_build =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
   if (options.resolution) {

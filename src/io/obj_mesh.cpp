@@ -35,13 +35,26 @@ ObjData load_obj(const std::filesystem::path& path, const std::string& where) {
     out.materials.push_back(om);
   }
 
-  // One output vertex per distinct (position, normal, texcoord) triple.
-  std::map<std::tuple<int, int, int>, uint32_t> remap;
+  // One output vertex per distinct (position, normal, texcoord) triple, in
+  // the order first seen. Most files give a position one normal and one
+  // texcoord, so the first triple of each position sits in a flat table and
+  // only the others go through a map.
+  constexpr uint32_t kUnseen = ~0u;
+  const size_t position_count = attrib.vertices.size() / 3;
+  std::vector<uint32_t> first_vertex(position_count, kUnseen);
+  std::vector<std::pair<int, int>> first_key(position_count);
+  std::map<std::tuple<int, int, int>, uint32_t> other_vertices;
   TriangleMesh& mesh = out.mesh;
   bool all_normals = true;
+  size_t corner_count = 0;
   for (const auto& shape : shapes) {
     for (const auto& idx : shape.mesh.indices) all_normals = all_normals && idx.normal_index >= 0;
+    corner_count += shape.mesh.indices.size();
   }
+  mesh.indices.reserve(corner_count);
+  mesh.positions.reserve(position_count + 1);
+  if (all_normals) mesh.normals.reserve(position_count);
+  mesh.uvs.reserve(position_count);
   for (const auto& shape : shapes) {
     const auto& ids = shape.mesh.indices;
     for (size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f) {
@@ -53,8 +66,20 @@ ObjData load_obj(const std::filesystem::path& path, const std::string& where) {
         }
         const int ni = all_normals ? id.normal_index : -1;
         const int ti = id.texcoord_index;
-        const auto key = std::make_tuple(id.vertex_index, ni, ti);
-        auto [it, inserted] = remap.try_emplace(key, static_cast<uint32_t>(mesh.positions.size()));
+        const uint32_t next = static_cast<uint32_t>(mesh.positions.size());
+        uint32_t vertex = next;
+        bool inserted = false;
+        if (first_vertex[id.vertex_index] == kUnseen) {
+          first_vertex[id.vertex_index] = next;
+          first_key[id.vertex_index] = {ni, ti};
+          inserted = true;
+        } else if (first_key[id.vertex_index] == std::make_pair(ni, ti)) {
+          vertex = first_vertex[id.vertex_index];
+        } else {
+          const auto [it, added] = other_vertices.try_emplace(std::make_tuple(id.vertex_index, ni, ti), next);
+          vertex = it->second;
+          inserted = added;
+        }
         if (inserted) {
           const float* v = &attrib.vertices[3 * id.vertex_index];
           mesh.positions.emplace_back(v[0], v[1], v[2]);
@@ -71,7 +96,7 @@ ObjData load_obj(const std::filesystem::path& path, const std::string& where) {
             mesh.uvs.emplace_back(0.0f, 0.0f);
           }
         }
-        mesh.indices.push_back(it->second);
+        mesh.indices.push_back(vertex);
       }
       out.face_material.push_back(shape.mesh.material_ids.empty() ? -1 : shape.mesh.material_ids[f]);
     }
@@ -79,7 +104,9 @@ ObjData load_obj(const std::filesystem::path& path, const std::string& where) {
   if (mesh.indices.empty()) throw InputError(where + ": " + path.string() + ": the OBJ has no faces");
   bool any_uv = false;
   for (const Vec2& uv : mesh.uvs) any_uv = any_uv || uv != Vec2(0.0f);
-  if (!any_uv) mesh.uvs.clear();
+  if (!any_uv) mesh.uvs = {};  // release the storage, not only the size
+  mesh.uvs.shrink_to_fit();
+  mesh.normals.shrink_to_fit();
   out.had_normals = all_normals && !mesh.normals.empty();
   // Zero-length file normals fall back to the computed ones.
   bool bad_normal = false;
