@@ -1,0 +1,283 @@
+#!/usr/bin/python3
+"""Turns the JSON files of one `bench/run_perf.sh` run into markdown tables.
+
+    bench/perf_table.py RESULTS_DIR [--out docs/performance_results.md] [--readme README.md]
+
+RESULTS_DIR holds what run_perf.sh wrote: ceiling.json (Google Benchmark
+output of BM_Ceiling), micro_raw.json (BM_Micro*), end_to_end.json,
+scaling.json, peer_embree.json and, when Cycles was run, peer_cycles.json.
+A missing file leaves its section out. The tables go to stdout, to --out
+(the whole set, micro-benchmarks included) and, with --readme, between the
+markers `<!-- perf:begin -->` and `<!-- perf:end -->` of the README (the
+summary and the main tables, without the micro-benchmarks).
+"""
+import argparse
+import datetime
+import json
+import os
+import platform
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def load(results, name):
+    path = os.path.join(results, name)
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return json.load(f)
+
+
+def fmt(v, spec=".2f", none="n/a"):
+    return none if v is None else format(v, spec)
+
+
+def machine_line(results):
+    info = load(results, "machine.json") or {}
+    cpu = info.get("cpu") or platform.processor() or "unknown CPU"
+    parts = [f"{cpu}, {info.get('cores', os.cpu_count())} cores, {info.get('memory_gib', '?')} GiB"]
+    if info.get("embree"):
+        parts.append(f"Embree {info['embree']}")
+    if info.get("date"):
+        parts.append(info["date"])
+    if info.get("loadavg_start") is not None:
+        parts.append(f"1-min load average {info['loadavg_start']:.1f} at the start, "
+                     f"{info.get('loadavg_end', float('nan')):.1f} at the end")
+    return "; ".join(parts)
+
+
+# ---------------------------------------------------------------------------
+# Sections. Each returns (markdown lines, summary rows [(target, measured, met)]).
+
+def ceiling_section(results):
+    data = load(results, "ceiling.json")
+    if not data:
+        return [], []
+    bench = next((b for b in data["benchmarks"] if b["name"].startswith("BM_Ceiling")), None)
+    if not bench:
+        return [], []
+    scenes = sorted({k[: -len("_fraction")] for k in bench if k.endswith("_fraction")},
+                    key=lambda s: list(bench).index(s + "_fraction"))
+    lines = ["### Ceiling: radiant against raw Embree on the same rays",
+             "",
+             "Millions of rays per second, one thread. The ray mix is the one a `mis` render traces "
+             "(camera rays in 16x16 tiles, one shadow ray per light sample, one BSDF ray), traced "
+             "by Embree alone with each interface (bench/ceiling_bench.cpp); radiant's figure is "
+             "the rays it counted over its render time.",
+             "",
+             "| scene | rtcIntersect1/Occluded1 | packets of 8 | packets of 16 | streams (1M) | best | radiant | radiant / best |",
+             "|-------|------:|------:|------:|------:|------:|------:|------:|"]
+    fractions = []
+    for s in scenes:
+        g = lambda k: bench.get(f"{s}_{k}_rays_per_s", 0.0) * 1e-6
+        frac = bench[f"{s}_fraction"]
+        fractions.append(frac)
+        lines.append(f"| {s} | {g('single'):.2f} | {g('packet8'):.2f} | {g('packet16'):.2f} | "
+                     f"{g('stream'):.2f} | {g('best'):.2f} | {g('radiant'):.2f} | {100 * frac:.0f}% |")
+    lines.append("")
+    summary = [("rays/s >= 70% of the best raw-Embree variant",
+                f"{100 * min(fractions):.0f}% .. {100 * max(fractions):.0f}% (mean {100 * sum(fractions) / len(fractions):.0f}%)",
+                min(fractions) >= 0.7)]
+    return lines, summary
+
+
+def end_to_end_section(results):
+    data = load(results, "end_to_end.json")
+    if not data:
+        return [], []
+    lines = ["### End to end: `radiant render` on the standard scenes",
+             "",
+             "All cores, best of the repeats (bench/end_to_end.py); rays are radiant's own count.",
+             "",
+             "| scene | size | spp | triangles | render s | Msamples/s | Mrays/s | rays/sample | load s | BVH s | peak MiB |",
+             "|-------|------|----:|----------:|---------:|-----------:|--------:|------------:|-------:|------:|---------:|"]
+    for name, r in data["scenes"].items():
+        lines.append(
+            f"| {name} | {r['width']}x{r['height']} | {r['spp']} | {r['triangles']} | {r['render_seconds']:.3f} | "
+            f"{r['samples_per_second'] * 1e-6:.2f} | {fmt(r.get('rays_per_second') and r['rays_per_second'] * 1e-6)} | "
+            f"{fmt(r.get('rays_per_sample'))} | {fmt(r.get('load_seconds'), '.3f')} | "
+            f"{fmt(r.get('bvh_build_seconds'), '.3f')} | {r['peak_rss_bytes'] / 2**20:.0f} |")
+    lines.append("")
+    return lines, []
+
+
+def scaling_section(results):
+    data = load(results, "scaling.json")
+    if not data:
+        return [], []
+    lines, summary = [], []
+    threads = data.get("threads")
+    if threads:
+        lines += ["### Scaling with threads",
+                  "",
+                  "Efficiency = T1 / (N x TN). The idle estimate removes the time radiant's threads "
+                  "waited for a core held by another process (from /proc schedstat; bench/scaling.py).",
+                  "",
+                  "| scene | N | T1 s | TN s | efficiency | idle estimate | other load before |",
+                  "|-------|--:|-----:|-----:|-----------:|--------------:|------------------:|"]
+        effs, idle = [], []
+        for name, r in threads.items():
+            effs.append(r["efficiency"])
+            if r.get("efficiency_idle_estimate") is not None:
+                idle.append(r["efficiency_idle_estimate"])
+            lines.append(f"| {name} | {r['threads']} | {r['t1_render_seconds']:.3f} | {r['tn_render_seconds']:.3f} | "
+                         f"{r['efficiency']:.2f} | {fmt(r.get('efficiency_idle_estimate'))} | "
+                         f"{100 * r.get('busy_fraction_before', 0):.0f}% |")
+        lines.append("")
+        measured = f"{min(effs):.2f} .. {max(effs):.2f} measured"
+        if idle:
+            measured += f"; {min(idle):.2f} .. {max(idle):.2f} idle estimate"
+        summary.append(("parallel efficiency >= 90% on all cores", measured, min(effs) >= 0.9))
+    tri = data.get("triangles")
+    if tri:
+        fit = tri.get("fit", {})
+        lines += ["### Scaling with triangle count",
+                  "",
+                  f"The generated bumpy object (bench/make_mesh.py) under the HDR sky, {tri['width']}x{tri['height']}, "
+                  f"{tri['spp']} spp.",
+                  "",
+                  "| triangles | render s | Mrays/s | load s | BVH s | peak MiB |",
+                  "|----------:|---------:|--------:|-------:|------:|---------:|"]
+        for r in tri["runs"]:
+            lines.append(f"| {r['triangles']} | {r['render_seconds']:.3f} | {fmt(r.get('rays_per_second') and r['rays_per_second'] * 1e-6)} | "
+                         f"{fmt(r.get('load_seconds'), '.3f')} | {fmt(r.get('bvh_build_seconds'), '.3f')} | "
+                         f"{r['peak_rss_bytes'] / 2**20:.0f} |")
+        lines.append("")
+        if fit:
+            lines.append(f"Memory: **{fit.get('peak_rss_bytes_per_triangle', 0):.0f} bytes per triangle** at the peak "
+                         f"(slope of peak resident memory against triangles), "
+                         f"{fit.get('render_bytes_per_triangle', 0):.0f} while rendering; load "
+                         f"{fit.get('load_seconds_per_million_triangles', 0):.2f} s and BVH build "
+                         f"{fit.get('bvh_build_seconds_per_million_triangles', 0):.2f} s per million triangles; "
+                         f"render time x{fit.get('render_seconds_ratio_largest_to_smallest', 0):.2f} from the smallest "
+                         f"to the largest mesh.")
+            lines.append("")
+            summary.append(("documented bytes per triangle",
+                            f"{fit.get('peak_rss_bytes_per_triangle', 0):.0f} B peak, "
+                            f"{fit.get('render_bytes_per_triangle', 0):.0f} B while rendering", True))
+    image = data.get("image")
+    if image:
+        lines += ["### Scaling with image size", "",
+                  "| size | spp | render s | ns per pixel sample |", "|-----:|----:|---------:|------:|"]
+        for r in image:
+            ns = r["render_seconds"] * 1e9 / (r["width"] * r["height"] * r["spp"])
+            lines.append(f"| {r['width']}x{r['height']} | {r['spp']} | {r['render_seconds']:.3f} | {ns:.0f} |")
+        lines.append("")
+    return lines, summary
+
+
+def peer_embree_section(results):
+    d = load(results, "peer_embree.json")
+    if not d:
+        return [], []
+    lines = ["### Against Embree's tutorial path tracer",
+             "",
+             f"Its Cornell box (cornell_box.obj and .ecs camera), one point light, {d.get('width', '?')}x{d.get('height', '?')}, "
+             f"`pathtracer --max-path-length 1` against `radiant render scenes/bench/embree_cornell.json` "
+             "(bench/peer_embree.py); samples per second, best of the repeats.",
+             "",
+             "| threads | Embree pathtracer | radiant | radiant / Embree |",
+             "|---------|------------------:|--------:|-----------------:|"]
+    ratios = []
+    for tag in ("all", "1"):
+        e = d.get(f"embree_pathtracer_samples_per_second_threads_{tag}")
+        r = d.get(f"radiant_samples_per_second_threads_{tag}")
+        if e and r:
+            ratios.append(r / e)
+            label = f"all ({d.get('threads_all_count', '?')})" if tag == "all" else tag
+            lines.append(f"| {label} | {e * 1e-6:.2f} M | {r * 1e-6:.2f} M | {r / e:.2f} |")
+    if d.get("embree_pathtracer_samples_per_cpu_second_threads_1"):
+        e = d["embree_pathtracer_samples_per_cpu_second_threads_1"]
+        r = d["radiant_samples_per_cpu_second_threads_1"]
+        lines.append(f"| 1, per CPU second | {e * 1e-6:.2f} M | {r * 1e-6:.2f} M | {r / e:.2f} |")
+    lines.append("")
+    summary = [("faster per sample than Embree's tutorial path tracer",
+                " / ".join(f"{x:.2f}x" for x in ratios) + " (all threads / 1 thread)",
+                bool(ratios) and min(ratios) > 1.0)]
+    return lines, summary
+
+
+def peer_cycles_section(results):
+    d = load(results, "peer_cycles.json")
+    if not d:
+        return [], [("at least 2x faster than Cycles to the same error", "not run (opt-in: --with-cycles)", None)]
+    scenes = sorted({k.split(".")[0] for k in d if "." in k and "speedup_at_relmse" in k})
+    lines = ["### Against Blender Cycles (opt-in)",
+             "",
+             "Time to reach a relative MSE against a converged reference, both with direct light only "
+             "(bench/peer_cycles.py).",
+             "",
+             "| scene | target relMSE | radiant spp | Cycles spp | radiant s | Cycles s | Cycles s / radiant s |",
+             "|-------|--------------:|------------:|-----------:|----------:|---------:|---------------------:|"]
+    speedups = []
+    for s in scenes:
+        for k in sorted({k.split("speedup_at_relmse_")[1] for k in d if k.startswith(s + ".speedup_at_relmse_")}):
+            sp = d.get(f"{s}.speedup_at_relmse_{k}")
+            if sp:
+                speedups.append(sp)
+            lines.append(f"| {s} | {k} | {fmt(d.get(f'{s}.radiant_spp_to_relmse_{k}'), '.1f')} | "
+                         f"{fmt(d.get(f'{s}.cycles_spp_to_relmse_{k}'), '.1f')} | "
+                         f"{fmt(d.get(f'{s}.radiant_seconds_to_relmse_{k}'), '.3f')} | "
+                         f"{fmt(d.get(f'{s}.cycles_seconds_to_relmse_{k}'), '.3f')} | {fmt(sp)} |")
+    lines.append("")
+    summary = [("at least 2x faster than Cycles to the same error",
+                f"{min(speedups):.1f}x .. {max(speedups):.1f}x" if speedups else "n/a",
+                bool(speedups) and min(speedups) >= 2.0)]
+    return lines, summary
+
+
+def micro_section(results):
+    raw = os.path.join(results, "micro_raw.json")
+    if not os.path.exists(raw):
+        return []
+    table = subprocess.run([sys.executable, os.path.join(HERE, "micro_table.py"), raw],
+                           capture_output=True, text=True, check=True).stdout
+    return ["### Micro-benchmarks", "", "CPU time per call (bench/micro_*_bench.cpp, one thread).", "", table.strip(), ""]
+
+
+def build(results):
+    body, summary = [], []
+    for section in (ceiling_section, end_to_end_section, scaling_section, peer_embree_section, peer_cycles_section):
+        lines, rows = section(results)
+        body += lines
+        summary += rows
+    head = [f"Measured {machine_line(results)}.", "",
+            "| target (issue) | measured | met |", "|---|---|---|"]
+    for target, measured, met in summary:
+        head.append(f"| {target} | {measured} | {'yes' if met else ('n/a' if met is None else 'no')} |")
+    head.append("")
+    return head + body
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("results")
+    ap.add_argument("--out")
+    ap.add_argument("--readme")
+    args = ap.parse_args()
+    main_lines = build(args.results)
+    text = "\n".join(main_lines)
+    print(text)
+    if args.out:
+        full = ["# radiant performance: the latest run", "",
+                "Written by `bench/run_perf.sh` (bench/perf_table.py); how each figure is measured is in "
+                "[performance.md](performance.md).", ""] + main_lines + micro_section(args.results)
+        with open(args.out, "w") as f:
+            f.write("\n".join(full) + "\n")
+    if args.readme:
+        with open(args.readme) as f:
+            readme = f.read()
+        begin, end = "<!-- perf:begin -->", "<!-- perf:end -->"
+        if begin not in readme or end not in readme:
+            sys.exit(f"{args.readme}: no {begin} ... {end} markers")
+        pre, rest = readme.split(begin, 1)
+        _, post = rest.split(end, 1)
+        shifted = [("#" + l if l.startswith("### ") else l) for l in main_lines]
+        with open(args.readme, "w") as f:
+            f.write(pre + begin + "\n" + "\n".join(shifted) + "\n" + end + post)
+
+
+if __name__ == "__main__":
+    main()
