@@ -5,7 +5,7 @@ the quad-light scene with occlusion and on the HDR-environment scene. Opt-in
 (Blender is a large install; not run in CI).
 
     /usr/bin/python3 bench/peer_cycles.py [--json OUT.json] [--radiant BIN]
-        [--resolution N] [--reference-spp 4096] [--max-spp 256] [--repeat 3]
+        [--resolution N] [--reference-spp 4096] [--max-spp 256] [--repeat 5]
         [--targets 3e-3,1e-3,3e-4] [--no-agreement] [--scenes a,b]
 
 Installs Debian's `blender` package when it is missing (apt-get, with sudo
@@ -30,7 +30,7 @@ Per scene (80x80, the scenes' own resolution, unless --resolution):
    systematic difference is visible above the noise), so the one reference
    serves both ladders.
 3. Ladders: spp 1, 2, 4, ..., --max-spp (256), seed 0, for both, repeated
-   --repeat (3) times and interleaved rung by rung: one Blender process
+   --repeat (5) times and interleaved rung by rung: one Blender process
    holds the built scene and renders on request, between radiant's renders
    (Cycles first on even repeats, radiant first on odd ones), so both see
    the same machine load. Time per rung = the minimum over the repeats.
@@ -62,7 +62,12 @@ Times
   bpy.ops.render.render (which includes the sync) and Cycles' "Path Tracing"
   line are kept in the JSON for reference.
 - Both on the CPU with all threads (2 here). The machine is shared, so
-  figures are noisy; the ratio inside one run is what counts.
+  figures are noisy; the ratio inside one run is what counts. A second
+  figure is robust to other processes' load: CPU seconds (user + system, all
+  threads) per spp, the least-squares slope over the ladder of the radiant
+  process's rusage and of the Blender process's /proc/PID/stat per request
+  (10 ms ticks); the slope drops the fixed parts (radiant's process start,
+  ~0.3 CPU s; Blender's sync). It counts work, not parallel efficiency.
 
 How the scenes correspond (bench/cycles_scene.py builds the Cycles scene
 from radiant's own JSON file, so both render the same description)
@@ -102,6 +107,9 @@ each target, e.g. 1e-3)
   render seconds to reach relative MSE T; SCENE.speedup_at_relmse_T: their
   ratio cycles / radiant (> 1: radiant is faster; the issue asks >= 2).
   SCENE.radiant_spp_to_relmse_T, SCENE.cycles_spp_to_relmse_T: the spp.
+- SCENE.cpu_speedup_at_relmse_T: the same ratio in CPU seconds
+  (SCENE.radiant_cpu_seconds_per_spp x spp over Cycles'), with
+  SCENE.*_cpu_seconds_by_spp the minimum per rung.
 - SCENE.radiant_fixed_seconds, SCENE.radiant_seconds_per_spp (and cycles_):
   the fitted time line; SCENE.radiant_samples_per_second,
   SCENE.cycles_samples_per_second: camera samples (pixels x spp) per render
@@ -123,7 +131,9 @@ import json
 import math
 import os
 import re
+import resource
 import shutil
+import statistics
 import subprocess
 import sys
 
@@ -171,6 +181,17 @@ class Radiant:
 
     def render(self, scene, out, spp, seed, resolution):
         """Renders with mis/sobol; returns the render-only seconds."""
+        return self.render_timed(scene, out, spp, seed, resolution)[0]
+
+    def render_timed(self, scene, out, spp, seed, resolution):
+        """Returns (render-only seconds, CPU seconds of the whole process)."""
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        seconds = self._render(scene, out, spp, seed, resolution)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
+        return seconds, cpu
+
+    def _render(self, scene, out, spp, seed, resolution):
         args = ["render", scene, "-o", out, "--spp", spp, "--seed", seed, "--estimator", "mis",
                 "--sampler", "sobol", "--quiet"]
         if resolution:
@@ -213,8 +234,16 @@ class Cycles:
                 return line
         sys.exit("peer_cycles: Blender ended early:\n" + "".join(self.log[-60:]))
 
+    def cpu_seconds(self):
+        """utime + stime of the Blender process, all its threads (clock ticks)."""
+        with open(f"/proc/{self.proc.pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
     def render(self, spp, rep):
-        """Returns (render seconds without sync, path tracing seconds, wall seconds, file)."""
+        """Returns (render seconds without sync, path tracing seconds, wall seconds, file,
+        CPU seconds of the request)."""
+        cpu0 = self.cpu_seconds()
         self.proc.stdin.write(f"{spp} {rep}\n")
         self.proc.stdin.flush()
         start = len(self.log)
@@ -228,7 +257,7 @@ class Cycles:
             sys.exit(f"peer_cycles: no Cycles render time or image for spp {spp}:\n{text[-3000:]}")
         self.log = self.log[-200:]
         return (float(m_render.group(1)), float(m_path.group(1)) if m_path else None,
-                float(m_wall.group(1)), m_file.group(1))
+                float(m_wall.group(1)), m_file.group(1), self.cpu_seconds() - cpu0)
 
     def close(self):
         self.proc.stdin.write("quit\n")
@@ -255,15 +284,24 @@ def spp_to_target(spps, errors, target):
 
 
 def fit_time(spps, seconds):
-    """Least-squares seconds = fixed + per_spp * spp over the ladder (fixed >= 0)."""
+    """seconds = fixed + per_spp * spp, robustly: per_spp is the median of
+    seconds / spp over the upper half of the ladder (where the fixed part is
+    negligible), fixed the median of the residuals (at least 0). A rung that
+    lost a core to another process for all its repeats then moves neither."""
+    half = len(spps) // 2
+    per_spp = statistics.median(t / n for n, t in zip(spps[half:], seconds[half:]))
+    fixed = max(0.0, statistics.median(t - per_spp * n for n, t in zip(spps, seconds)))
+    return fixed, per_spp
+
+
+def fit_line(spps, seconds):
+    """Ordinary least squares seconds = fixed + per_spp * spp; returns per_spp.
+    For CPU seconds, which another process's load barely moves, but which
+    carry a large fixed part (radiant's process start, Blender's sync)."""
     n = len(spps)
     mx, my = sum(spps) / n, sum(seconds) / n
-    sxx = sum((x - mx) ** 2 for x in spps)
-    per_spp = sum((x - mx) * (y - my) for x, y in zip(spps, seconds)) / sxx
-    fixed = my - per_spp * mx
-    if fixed < 0:
-        fixed, per_spp = 0.0, sum(x * y for x, y in zip(spps, seconds)) / sum(x * x for x in spps)
-    return fixed, per_spp
+    return (sum((x - mx) * (y - my) for x, y in zip(spps, seconds))
+            / sum((x - mx) ** 2 for x in spps))
 
 
 def target_key(t):
@@ -283,7 +321,7 @@ def main():
     ap.add_argument("--resolution", type=int, default=0, help="square resolution (default: the scene's)")
     ap.add_argument("--reference-spp", type=int, default=4096)
     ap.add_argument("--max-spp", type=int, default=256)
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--targets", default="3e-3,1e-3,3e-4")
     ap.add_argument("--no-agreement", action="store_true", help="skip the converged Cycles render")
     ap.add_argument("--scenes", default=",".join(SCENES))
@@ -332,6 +370,8 @@ def main():
         cyc_path = {s: [] for s in spps}
         cyc_wall = {s: [] for s in spps}
         rad_times = {s: [] for s in spps}
+        cyc_cpu = {s: [] for s in spps}
+        rad_cpu = {s: [] for s in spps}
         cyc_files, rad_files = {}, {}
         cycles = Cycles(scene, os.path.join(out_dir, "cycles"), 0, res)
         for rep in range(args.repeat):
@@ -339,14 +379,17 @@ def main():
             for s in spps:
                 for who in (("cycles", "radiant") if rep % 2 == 0 else ("radiant", "cycles")):
                     if who == "cycles":
-                        render_s, path_s, wall_s, f = cycles.render(s, rep)
+                        render_s, path_s, wall_s, f, cpu_s = cycles.render(s, rep)
                         cyc_times[s].append(render_s)
                         cyc_path[s].append(path_s)
                         cyc_wall[s].append(wall_s)
+                        cyc_cpu[s].append(cpu_s)
                         cyc_files[s] = f
                     else:
                         f = os.path.join(out_dir, f"radiant_{s}spp.exr")
-                        rad_times[s].append(radiant.render(scene, f, s, 0, res))
+                        render_s, cpu_s = radiant.render_timed(scene, f, s, 0, res)
+                        rad_times[s].append(render_s)
+                        rad_cpu[s].append(cpu_s)
                         rad_files[s] = f
         cycles.close()
         cyc_sec = [min(cyc_times[s]) for s in spps]
@@ -382,6 +425,14 @@ def main():
         figures[f"{name}.cycles_path_tracing_seconds_by_spp"] = [min(cyc_path[s]) for s in spps]
         figures[f"{name}.cycles_wall_with_sync_seconds_by_spp"] = [min(cyc_wall[s]) for s in spps]
         rad_fit, cyc_fit = fit_time(spps, rad_sec), fit_time(spps, cyc_sec)
+        rad_cpu_sec = [min(rad_cpu[s]) for s in spps]
+        cyc_cpu_sec = [min(cyc_cpu[s]) for s in spps]
+        rad_cpu_per_spp = fit_line(spps, rad_cpu_sec)
+        cyc_cpu_per_spp = fit_line(spps, cyc_cpu_sec)
+        figures[f"{name}.radiant_cpu_seconds_by_spp"] = rad_cpu_sec
+        figures[f"{name}.cycles_cpu_seconds_by_spp"] = cyc_cpu_sec
+        figures[f"{name}.radiant_cpu_seconds_per_spp"] = rad_cpu_per_spp
+        figures[f"{name}.cycles_cpu_seconds_per_spp"] = cyc_cpu_per_spp
         figures[f"{name}.radiant_fixed_seconds"], figures[f"{name}.radiant_seconds_per_spp"] = rad_fit
         figures[f"{name}.cycles_fixed_seconds"], figures[f"{name}.cycles_seconds_per_spp"] = cyc_fit
         figures[f"{name}.radiant_samples_per_second"] = pixels / rad_fit[1]
@@ -398,7 +449,9 @@ def main():
             figures[f"{name}.radiant_seconds_to_relmse_{k}"] = tr
             figures[f"{name}.cycles_seconds_to_relmse_{k}"] = tc
             figures[f"{name}.speedup_at_relmse_{k}"] = tc / tr if tr and tc else None
-            rows.append((name, k, nr, nc, tr, tc, tc / tr if tr and tc else None))
+            cpu = (cyc_cpu_per_spp * nc) / (rad_cpu_per_spp * nr) if nr and nc else None
+            figures[f"{name}.cpu_speedup_at_relmse_{k}"] = cpu
+            rows.append((name, k, nr, nc, tr, tc, tc / tr if tr and tc else None, cpu))
 
         print(f"\n{name} ({width}x{height}), relMSE against radiant {args.reference_spp} spp:")
         print("| spp | radiant s | radiant relMSE | Cycles s | Cycles relMSE |")
@@ -409,6 +462,7 @@ def main():
             print(f"converged ({args.reference_spp} spp) against the reference: Cycles mean bias "
                   f"{conv_bias:+.2e}, relMSE {conv_err:.2e}; radiant with another seed: mean bias "
                   f"{noise_bias:+.2e}, relMSE {noise:.2e} (noise alone)")
+        print(f"CPU seconds per spp: radiant {rad_cpu_per_spp:.3e}, Cycles {cyc_cpu_per_spp:.3e}")
         print(f"time fit (seconds = fixed + per_spp * spp): radiant {rad_fit[0]:.4f} + "
               f"{rad_fit[1]:.3e} spp, Cycles {cyc_fit[0]:.4f} + {cyc_fit[1]:.3e} spp; samples/s: "
               f"radiant {figures[name + '.radiant_samples_per_second']:.3g}, "
@@ -416,12 +470,12 @@ def main():
               f"relMSE ratio Cycles/radiant at equal spp {ratio:.3f}", flush=True)
 
     print("\n| scene | target relMSE | radiant spp | Cycles spp | radiant s | Cycles s "
-          "| speedup (Cycles s / radiant s) |")
+          "| speedup (Cycles s / radiant s) | speedup in CPU seconds |")
     print("|-------|--------------:|------------:|-----------:|----------:|---------:"
-          "|-------------------------------:|")
-    for name, k, nr, nc, tr, tc, sp in rows:
+          "|-------------------------------:|-----------------------:|")
+    for name, k, nr, nc, tr, tc, sp, cpu in rows:
         print(f"| {name} | {k} | {fmt(nr, '.1f')} | {fmt(nc, '.1f')} | {fmt(tr, '.4f')} "
-              f"| {fmt(tc, '.4f')} | {fmt(sp, '.2f')} |")
+              f"| {fmt(tc, '.4f')} | {fmt(sp, '.2f')} | {fmt(cpu, '.2f')} |")
     figures["loadavg_end"] = os.getloadavg()[0]
     print(f"(1-minute load average {figures['loadavg_start']:.1f} -> {figures['loadavg_end']:.1f} "
           f"on {figures['cores']} cores)")
