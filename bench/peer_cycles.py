@@ -12,7 +12,8 @@ Installs Debian's `blender` package when it is missing (apt-get, with sudo
 when not root). The radiant binary is --radiant, else $RADIANT, else the
 first of build/, build-release/, build-tools/. Work files go to
 $RADIANT_BENCH_OUT (default build-bench-out/)/peer_cycles/. Takes about
-5 minutes with the defaults on 2 cores.
+3 minutes with the defaults on 2 idle cores (most of it the three 4096-spp
+renders per scene), longer under load.
 
 Method
 ------
@@ -42,9 +43,12 @@ Per scene (80x80, the scenes' own resolution, unless --resolution):
    interpolation of log(spp) against log(relMSE) between the two rungs that
    bracket the target (the first rung at or below it and the one before;
    deterministic, since the images are). Then the time of that spp from a
-   least-squares line seconds = fixed + per_spp * spp through the ladder's
-   (minimum) times, which averages out the timing noise of single rungs on
-   a shared machine. Targets outside a ladder give null. Speedup = Cycles
+   line seconds = fixed + per_spp * spp through the ladder's (minimum)
+   times: per_spp is the median of seconds / spp over the upper half of the
+   ladder, fixed the median residual (at least 0). This averages out the
+   timing noise of single rungs on a shared machine (a rung that lost a
+   core for all its repeats moves neither). Targets outside a ladder give
+   null. Speedup = Cycles
    seconds / radiant seconds at the same target; it factors into
    (Cycles per_spp / radiant per_spp) x (Cycles spp / radiant spp), i.e.
    time per sample x noise per sample.
@@ -93,8 +97,9 @@ times the texture value is the radiance directly. An area light of Power P
 watts and area A has radiance P / (4 A) in Blender 3.4 (its kernel weights an
 area-light sample by 1/(4 A); not P / (pi A), which is what a Lambertian
 emitter of true radiant power P would have), so P = 4 A L. The run checks it:
-the image means of converged Cycles and radiant agree to ~1e-4 (a factor pi/4
-would show as -21%).
+the image means of converged Cycles and radiant agree to 1e-4 or better (a
+factor pi/4 would show as -21%), and the relMSE between them equals that of
+two radiant renders with different seeds.
 
 The HDR scene is scenes/bench/hdr_environment_lambert.json:
 hdr_environment.json with its normalized-Phong sphere made Lambert (albedo
