@@ -56,6 +56,27 @@ struct SampleAovs {
   float depth = 0.0f;
 };
 
+// Shadow rays handed back to the caller instead of traced one by one: the
+// render loop traces a tile's worth together (as packets) and adds each
+// contribution to its pixel sample where the ray is not blocked.
+struct DeferredShadows {
+  std::vector<Ray> rays;
+  std::vector<Rgb> contributions;
+  std::vector<uint32_t> samples;  // which sample of the batch each belongs to
+  uint32_t current = 0;           // the sample being shaded now
+
+  void add(const Ray& ray, Rgb contribution) {
+    rays.push_back(ray);
+    contributions.push_back(contribution);
+    samples.push_back(current);
+  }
+  void clear() {
+    rays.clear();
+    contributions.clear();
+    samples.clear();
+  }
+};
+
 class Integrator {
  public:
   virtual ~Integrator() = default;
@@ -63,6 +84,13 @@ class Integrator {
   // (nullopt: it escaped). The sampler is positioned after the camera's own
   // dimensions.
   virtual Rgb li(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler& sampler) const = 0;
+  // The same, but shadow rays whose outcome needs nothing but occlusion may
+  // go to `deferred` (their light then is not in the returned value). The
+  // sum of both is li()'s estimate, from the same random numbers.
+  virtual Rgb li_deferred(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler& sampler,
+                          DeferredShadows& deferred) const {
+    return li(ray, hit, sampler);
+  }
 };
 
 // The integrator the options ask for (throws InputError when the scene has
@@ -72,9 +100,10 @@ std::unique_ptr<Integrator> make_integrator(const Scene& scene, const RenderOpti
 
 // Exact direct light from every delta light at sp, seen from wo (world), with
 // shadow rays when `shadows`: sum_k f(wo, wi_k) li_k cos(theta_k).
-// `frame` is the shading frame at sp.
+// `frame` is the shading frame at sp. With `deferred`, the shadow rays and
+// their contributions go there instead of being traced.
 Rgb delta_lights_radiance(const Scene& scene, const ShadingPoint& sp, const Frame& frame, Vec3 wo_world,
-                          const Bsdf& bsdf, bool shadows);
+                          const Bsdf& bsdf, bool shadows, DeferredShadows* deferred = nullptr);
 
 // Radiance of the lights a ray sees directly: the emitter it hit, or every
 // environment when it escaped.

@@ -106,8 +106,9 @@ class Scene {
   // True when something blocks the segment from sp.p along wi up to dist
   // (dist = infinity: the whole ray). The origin is offset off the surface.
   bool occluded(const ShadingPoint& sp, Vec3 wi, float dist) const;
-  // The ray occluded() traces: from sp offset off the surface, ending just
-  // short of the point at dist (tfar = 0 when nothing is left to test).
+  // The ray occluded() traces: from sp offset off the surface towards the
+  // point sp.p + dist wi, ending just short of it (tfar = 0 when nothing is
+  // left to test); for dist = infinity, the ray along wi.
   Ray shadow_ray(const ShadingPoint& sp, Vec3 wi, float dist) const;
   // Ray leaving sp along wi with its origin offset off the surface.
   Ray spawn_ray(const ShadingPoint& sp, Vec3 wi) const;

@@ -150,11 +150,20 @@ bool Scene::occluded(const ShadingPoint& sp, Vec3 wi, float dist) const {
 
 Ray Scene::shadow_ray(const ShadingPoint& sp, Vec3 wi, float dist) const {
   Ray r = spawn_ray(sp, wi);
-  // Stop short of the sampled point so the light's own surface does not
-  // shadow it. t is measured from the offset origin, which sits up to the
-  // offset closer to the point than sp.p does.
-  const float t_point = dist - glm::dot(r.o - sp.p, wi);
-  r.tfar = std::isinf(dist) ? kInfinity : std::max(t_point * (1.0f - 1e-4f) - 1e-5f, 0.0f);
+  if (std::isinf(dist)) return r;
+  // Aim from the offset origin at the sampled point itself: a ray along wi
+  // from the offset origin would run parallel to the segment, off it by the
+  // offset, and meet a planar light's own surface before the point when it
+  // grazes the light. Stop short of the point so that surface does not
+  // shadow it.
+  const Vec3 to_point = (sp.p + dist * wi) - r.o;
+  const float length = glm::length(to_point);
+  if (!(length > 0.0f)) {
+    r.tfar = 0.0f;
+    return r;
+  }
+  r.d = to_point / length;
+  r.tfar = std::max(length * (1.0f - 1e-4f) - 1e-5f, 0.0f);
   return r;
 }
 

@@ -27,19 +27,27 @@ Rgb DirectIntegrator::li(const Ray& ray, const std::optional<SurfaceHit>& hit, S
   return reflected(*hit, -ray.d, sampler);
 }
 
-Rgb DirectIntegrator::reflected(const SurfaceHit& hit, Vec3 wo_world, Sampler& sampler) const {
+Rgb DirectIntegrator::li_deferred(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler& sampler,
+                                  DeferredShadows& deferred) const {
+  if (!hit || !hit->bsdf) return emitted_radiance(m_scene, ray, hit);
+  return reflected(*hit, -ray.d, sampler, &deferred);
+}
+
+Rgb DirectIntegrator::reflected(const SurfaceHit& hit, Vec3 wo_world, Sampler& sampler,
+                                DeferredShadows* deferred) const {
   const Frame frame = Frame::from_normal_tangent(hit.ns, hit.dpdu);
   const Vec3 wo = frame.to_local(wo_world);
-  Rgb sum = delta_lights_radiance(m_scene, hit.shading_point(), frame, wo_world, *hit.bsdf, m_options.shadows);
+  Rgb sum =
+      delta_lights_radiance(m_scene, hit.shading_point(), frame, wo_world, *hit.bsdf, m_options.shadows, deferred);
   if (m_extended.empty() || wo.z <= 0.0f) return sum;
   switch (m_options.estimator) {
     case Estimator::Uniform:
     case Estimator::Cosine:
     case Estimator::Bsdf: sum += sample_directions(hit, frame, wo, sampler, false); break;
     case Estimator::Light:
-    case Estimator::LightArea: sum += sample_lights(hit, frame, wo, sampler, false); break;
+    case Estimator::LightArea: sum += sample_lights(hit, frame, wo, sampler, false, deferred); break;
     case Estimator::Mis:
-      sum += sample_lights(hit, frame, wo, sampler, true);
+      sum += sample_lights(hit, frame, wo, sampler, true, deferred);
       sum += sample_directions(hit, frame, wo, sampler, true);
       break;
     case Estimator::Analytic: break;  // handled by its own integrator
@@ -48,7 +56,7 @@ Rgb DirectIntegrator::reflected(const SurfaceHit& hit, Vec3 wo_world, Sampler& s
 }
 
 Rgb DirectIntegrator::sample_lights(const SurfaceHit& hit, const Frame& frame, Vec3 wo, Sampler& sampler,
-                                    bool weighted) const {
+                                    bool weighted, DeferredShadows* deferred) const {
   const int n = m_options.light_samples;
   if (n <= 0) return Rgb(0.0f);
   const ShadingPoint sp = hit.shading_point();
@@ -73,13 +81,28 @@ Rgb DirectIntegrator::sample_lights(const SurfaceHit& hit, const Frame& frame, V
       const Vec3 wi = frame.to_local(ls->wi);
       const Rgb f = hit.bsdf->eval(wo, wi) * wi.z;
       if (is_black(f)) continue;
-      if (m_options.shadows && !visible(sp, *ls, k)) continue;
+      // The sample's weight.
       const float light_pdf = p_select * ls->pdf;
       float w = 1.0f;
       if (weighted && m_options.bsdf_samples > 0) {
         w = power_heuristic(float(n), light_pdf, float(m_options.bsdf_samples), hit.bsdf->pdf(wo, wi));
       }
-      sum += f * ls->li * (w / (light_pdf * float(n)));
+      const Rgb contribution = f * ls->li * (w / (light_pdf * float(n)));
+      // Its shadow ray: deferred when occlusion alone decides (the light
+      // cannot stand in its own way), else traced here.
+      if (m_options.shadows) {
+        if (deferred && !m_scene.lights[k]->can_occlude_own_samples()) {
+          const Ray ray = m_scene.shadow_ray(sp, ls->wi, ls->dist);
+          // No segment left to test counts as visible, as in occluded().
+          if (ray.tfar > ray.tnear) {
+            deferred->add(ray, contribution);
+            continue;
+          }
+        } else if (!visible(sp, *ls, k)) {
+          continue;
+        }
+      }
+      sum += contribution;
     }
   }
   return sum;

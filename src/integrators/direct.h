@@ -15,15 +15,19 @@ class DirectIntegrator final : public Integrator {
  public:
   DirectIntegrator(const Scene& scene, const RenderOptions& options);
   Rgb li(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler& sampler) const override;
+  Rgb li_deferred(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler& sampler,
+                  DeferredShadows& deferred) const override;
 
-  // The reflected radiance at a hit (no emission), exposed for tests.
-  Rgb reflected(const SurfaceHit& hit, Vec3 wo_world, Sampler& sampler) const;
+  // The reflected radiance at a hit (no emission), exposed for tests. With
+  // `deferred`, shadow rays that need no more than an occlusion test go there.
+  Rgb reflected(const SurfaceHit& hit, Vec3 wo_world, Sampler& sampler, DeferredShadows* deferred = nullptr) const;
 
  private:
   // Probability of choosing extended light k in one light sample (1 with
   // LightSelection::All).
   float selection_probability(int k) const;
-  Rgb sample_lights(const SurfaceHit& hit, const Frame& frame, Vec3 wo, Sampler& sampler, bool weighted) const;
+  Rgb sample_lights(const SurfaceHit& hit, const Frame& frame, Vec3 wo, Sampler& sampler, bool weighted,
+                    DeferredShadows* deferred) const;
   Rgb sample_directions(const SurfaceHit& hit, const Frame& frame, Vec3 wo, Sampler& sampler, bool weighted) const;
   // MIS weight of a direction found by the direction technique, which light
   // sampling would have produced with density light_pdf.

@@ -5,7 +5,7 @@
 namespace radiant {
 
 Rgb delta_lights_radiance(const Scene& scene, const ShadingPoint& sp, const Frame& frame, Vec3 wo_world,
-                          const Bsdf& bsdf, bool shadows) {
+                          const Bsdf& bsdf, bool shadows, DeferredShadows* deferred) {
   Rgb sum(0.0f);
   const Vec3 wo = frame.to_local(wo_world);
   for (const auto& light : scene.lights) {
@@ -17,7 +17,16 @@ Rgb delta_lights_radiance(const Scene& scene, const ShadingPoint& sp, const Fram
     const Vec3 wi = frame.to_local(ls->wi);
     const Rgb f = bsdf.eval(wo, wi);
     if (is_black(f)) continue;
-    if (shadows && scene.occluded(sp, ls->wi, ls->dist)) continue;
+    if (shadows && deferred) {
+      // No segment left to test counts as visible, as in occluded().
+      const Ray ray = scene.shadow_ray(sp, ls->wi, ls->dist);
+      if (ray.tfar > ray.tnear) {
+        deferred->add(ray, f * ls->li * wi.z);
+        continue;
+      }
+    } else if (shadows && scene.occluded(sp, ls->wi, ls->dist)) {
+      continue;
+    }
     sum += f * ls->li * wi.z;
   }
   return sum;

@@ -83,6 +83,9 @@ Image render(const Scene& scene, const RenderOptions& options, const std::vector
     std::vector<std::optional<SurfaceHit>> hits;
     std::vector<PixelStats> pixel_stats;
     std::vector<AovAccumulator> pixel_aovs;
+    std::vector<Rgb> values;  // this pass's sample of each pixel
+    std::vector<uint8_t> blocked;
+    DeferredShadows deferred;
     for (int tile = range.begin(); tile != range.end(); ++tile) {
       const int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
       const int x1 = std::min(x0 + kTileSize, width), y1 = std::min(y0 + kTileSize, height);
@@ -101,12 +104,31 @@ Image render(const Scene& scene, const RenderOptions& options, const std::vector
           }
         }
         scene.intersect(rays, hits);
-        // Shading, resuming each pixel's sample after its two camera dimensions.
+        // Shading, resuming each pixel's sample after its two camera
+        // dimensions; shadow rays that only need an occlusion test are
+        // collected for the whole tile.
+        values.resize(rays.size());
+        deferred.clear();
         for (int y = y0; y < y1; ++y) {
           for (int x = x0; x < x1; ++x) {
             const size_t i = size_t(y - y0) * tw + (x - x0);
             sampler->start_pixel_sample(Pixel(x, y), static_cast<uint32_t>(s), 2);
-            Rgb L = integrator->li(rays[i], hits[i], *sampler);
+            deferred.current = static_cast<uint32_t>(i);
+            values[i] = integrator->li_deferred(rays[i], hits[i], *sampler, deferred);
+          }
+        }
+        // The tile's shadow rays, coherent (one light, neighbouring pixels),
+        // as 16-wide packets; unblocked ones add their light.
+        blocked.resize(deferred.rays.size());
+        scene.accel().occluded(deferred.rays, blocked, TraceMode::Packet16);
+        for (size_t k = 0; k < deferred.rays.size(); ++k) {
+          if (!blocked[k]) values[deferred.samples[k]] += deferred.contributions[k];
+        }
+        // The samples into the pixels' statistics.
+        for (int y = y0; y < y1; ++y) {
+          for (int x = x0; x < x1; ++x) {
+            const size_t i = size_t(y - y0) * tw + (x - x0);
+            Rgb L = values[i];
             if (!is_finite(L)) {
               nonfinite.fetch_add(1, std::memory_order_relaxed);
               L = Rgb(0.0f);
