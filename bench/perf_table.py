@@ -6,7 +6,9 @@
 RESULTS_DIR holds what run_perf.sh wrote: ceiling.json (Google Benchmark
 output of BM_Ceiling), micro_raw.json (BM_Micro*), end_to_end.json,
 scaling.json, peer_embree.json and, when Cycles was run, peer_cycles.json.
-A missing file leaves its section out. The tables go to stdout, to --out
+A missing file leaves its section out; steps.json (bench/steps.py, run
+separately because it builds radiant at several commits) adds the table of
+what each optimisation step bought. The tables go to stdout, to --out
 (the whole set, micro-benchmarks included) and, with --readme, between the
 markers `<!-- perf:begin -->` and `<!-- perf:end -->` of the README (the
 summary and the main tables, without the micro-benchmarks).
@@ -228,6 +230,25 @@ def peer_cycles_section(results):
     return lines, summary
 
 
+def steps_section(results):
+    d = load(results, "steps.json")
+    if not d:
+        return [], []
+    scenes = d["scenes"]
+    lines = ["### What each step bought",
+             "",
+             "radiant built at each commit, one thread, best of the repeats, all in one run "
+             "(bench/steps.py); speed-up over the first row.",
+             "",
+             "| step | commit | " + " | ".join(f"{s} s" for s in scenes) + " |",
+             "|---|---|" + "---:|" * len(scenes)]
+    for v in d["versions"]:
+        lines.append(f"| {v['label']} | {v['commit']} | " + " | ".join(
+            f"{v[s + '_render_seconds']:.3f} (x{v[s + '_speedup_over_first']:.2f})" for s in scenes) + " |")
+    lines.append("")
+    return lines, []
+
+
 def micro_section(results):
     raw = os.path.join(results, "micro_raw.json")
     if not os.path.exists(raw):
@@ -239,7 +260,8 @@ def micro_section(results):
 
 def build(results):
     body, summary = [], []
-    for section in (ceiling_section, end_to_end_section, scaling_section, peer_embree_section, peer_cycles_section):
+    for section in (ceiling_section, end_to_end_section, scaling_section, peer_embree_section, peer_cycles_section,
+                    steps_section):
         lines, rows = section(results)
         body += lines
         summary += rows

@@ -225,6 +225,54 @@ void store_packet(const RayHitW& p, size_t first, std::span<RayHit> hits) {
   }
 }
 
+// Packets of 8 or 16: the widths differ only in their Embree types and calls.
+template <int W>
+struct PacketTypes;
+template <>
+struct PacketTypes<8> {
+  using RayHitW = RTCRayHit8;
+  static void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit8* p) {
+    rtcIntersect8(valid, s, c, p);
+  }
+  static void occluded(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit8* p) {
+    rtcOccluded8(valid, s, c, &p->ray);
+  }
+};
+template <>
+struct PacketTypes<16> {
+  using RayHitW = RTCRayHit16;
+  static void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit16* p) {
+    rtcIntersect16(valid, s, c, p);
+  }
+  static void occluded(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit16* p) {
+    rtcOccluded16(valid, s, c, &p->ray);
+  }
+};
+
+template <int W>
+void intersect_packets(RTCScene scene, RTCIntersectContext* context, std::span<const Ray> rays,
+                       std::span<RayHit> hits) {
+  for (size_t i = 0; i < rays.size(); i += W) {
+    alignas(4 * W) int valid[W];
+    alignas(4 * W) typename PacketTypes<W>::RayHitW p;
+    load_packet<W>(rays, i, p, valid);
+    PacketTypes<W>::intersect(valid, scene, context, &p);
+    store_packet<W>(p, i, hits);
+  }
+}
+
+template <int W>
+void occluded_packets(RTCScene scene, RTCIntersectContext* context, std::span<const Ray> rays,
+                      std::span<uint8_t> blocked) {
+  for (size_t i = 0; i < rays.size(); i += W) {
+    alignas(4 * W) int valid[W];
+    alignas(4 * W) typename PacketTypes<W>::RayHitW p;
+    load_packet<W>(rays, i, p, valid);
+    PacketTypes<W>::occluded(valid, scene, context, &p);
+    for (size_t k = 0; k < W && i + k < rays.size(); ++k) blocked[i + k] = p.ray.tfar[k] == -kInfinity;
+  }
+}
+
 }  // namespace
 
 void EmbreeScene::intersect(std::span<const Ray> rays, std::span<RayHit> hits, TraceMode mode,
@@ -240,24 +288,8 @@ void EmbreeScene::intersect(std::span<const Ray> rays, std::span<RayHit> hits, T
         hits[i] = from_embree(rh);
       }
       break;
-    case TraceMode::Packet8:
-      for (size_t i = 0; i < rays.size(); i += 8) {
-        alignas(32) int valid[8];
-        alignas(32) RTCRayHit8 p;
-        load_packet<8>(rays, i, p, valid);
-        rtcIntersect8(valid, m_impl->scene, &context, &p);
-        store_packet<8>(p, i, hits);
-      }
-      break;
-    case TraceMode::Packet16:
-      for (size_t i = 0; i < rays.size(); i += 16) {
-        alignas(64) int valid[16];
-        alignas(64) RTCRayHit16 p;
-        load_packet<16>(rays, i, p, valid);
-        rtcIntersect16(valid, m_impl->scene, &context, &p);
-        store_packet<16>(p, i, hits);
-      }
-      break;
+    case TraceMode::Packet8: intersect_packets<8>(m_impl->scene, &context, rays, hits); break;
+    case TraceMode::Packet16: intersect_packets<16>(m_impl->scene, &context, rays, hits); break;
     case TraceMode::Stream: {
       std::vector<RTCRayHit> batch(rays.size());
       for (size_t i = 0; i < rays.size(); ++i) batch[i] = to_embree(rays[i]);
@@ -281,24 +313,8 @@ void EmbreeScene::occluded(std::span<const Ray> rays, std::span<uint8_t> blocked
         blocked[i] = rh.ray.tfar == -kInfinity;
       }
       break;
-    case TraceMode::Packet8:
-      for (size_t i = 0; i < rays.size(); i += 8) {
-        alignas(32) int valid[8];
-        alignas(32) RTCRayHit8 p;
-        load_packet<8>(rays, i, p, valid);
-        rtcOccluded8(valid, m_impl->scene, &context, &p.ray);
-        for (size_t k = 0; k < 8 && i + k < rays.size(); ++k) blocked[i + k] = p.ray.tfar[k] == -kInfinity;
-      }
-      break;
-    case TraceMode::Packet16:
-      for (size_t i = 0; i < rays.size(); i += 16) {
-        alignas(64) int valid[16];
-        alignas(64) RTCRayHit16 p;
-        load_packet<16>(rays, i, p, valid);
-        rtcOccluded16(valid, m_impl->scene, &context, &p.ray);
-        for (size_t k = 0; k < 16 && i + k < rays.size(); ++k) blocked[i + k] = p.ray.tfar[k] == -kInfinity;
-      }
-      break;
+    case TraceMode::Packet8: occluded_packets<8>(m_impl->scene, &context, rays, blocked); break;
+    case TraceMode::Packet16: occluded_packets<16>(m_impl->scene, &context, rays, blocked); break;
     case TraceMode::Stream: {
       std::vector<RTCRay> batch(rays.size());
       for (size_t i = 0; i < rays.size(); ++i) batch[i] = to_embree(rays[i]).ray;

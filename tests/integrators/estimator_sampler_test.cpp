@@ -23,12 +23,7 @@ double rms_difference(const Image& a, const Image& b) {
 }
 
 TEST(EstimatorSamplers, QmcSamplersLowerTheImageErrorAtEqualSpp) {
-  const Scene scene = scene_from_json(R"({
-    "camera": {"position": [0, 1.5, 2.5], "look_at": [0, 0, 0], "fov_y": 40, "resolution": [16, 16]},
-    "materials": {"m": {"type": "lambert", "albedo": 0.8}},
-    "shapes": [{"type": "quad", "corner": [-2, 0, 2], "edge_u": [4, 0, 0], "edge_v": [0, 0, -4], "material": "m"}],
-    "lights": [{"type": "quad", "corner": [-0.4, 1.2, -0.3], "edge_u": [0.8, 0, 0], "edge_v": [0, 0.3, 0.6],
-                "radiance": 4}]})");
+  const Scene scene = scene_from_json(kTiltedQuadLightFloor);
   // The reference: the closed form at every camera sample, 1024 sobol
   // samples per pixel (only the pixel footprint is sampled).
   const Image reference = render(scene, estimator_options(Estimator::Analytic, 1024, SamplerType::Sobol, 7), {});

@@ -88,4 +88,14 @@ inline std::filesystem::path test_temp_dir(const std::string& name) {
   return dir;
 }
 
+// A 4 m Lambert floor (albedo 0.8) seen from above at 16x16 pixels, lit
+// only by a tilted 0.8 x 0.67 m quad light of radiance 4 that many floor
+// points see at grazing angles; nothing occludes it.
+inline const char* kTiltedQuadLightFloor = R"({
+    "camera": {"position": [0, 1.5, 2.5], "look_at": [0, 0, 0], "fov_y": 40, "resolution": [16, 16]},
+    "materials": {"m": {"type": "lambert", "albedo": 0.8}},
+    "shapes": [{"type": "quad", "corner": [-2, 0, 2], "edge_u": [4, 0, 0], "edge_v": [0, 0, -4], "material": "m"}],
+    "lights": [{"type": "quad", "corner": [-0.4, 1.2, -0.3], "edge_u": [0.8, 0, 0], "edge_v": [0, 0.3, 0.6],
+                "radiance": 4}]})";
+
 }  // namespace radiant::test

@@ -15,12 +15,7 @@ namespace radiant::test {
 namespace {
 
 TEST(ShadowRays, GrazingQuadLightDoesNotShadowItself) {
-  const Scene scene = scene_from_json(R"({
-    "camera": {"position": [0, 1.5, 2.5], "look_at": [0, 0, 0], "fov_y": 40, "resolution": [16, 16]},
-    "materials": {"m": {"type": "lambert", "albedo": 0.8}},
-    "shapes": [{"type": "quad", "corner": [-2, 0, 2], "edge_u": [4, 0, 0], "edge_v": [0, 0, -4], "material": "m"}],
-    "lights": [{"type": "quad", "corner": [-0.4, 1.2, -0.3], "edge_u": [0.8, 0, 0], "edge_v": [0, 0.3, 0.6],
-                "radiance": 4}]})");
+  const Scene scene = scene_from_json(kTiltedQuadLightFloor);
   // The same camera samples in both (same sampler and seed): the difference is
   // the light estimate's noise alone, which the stderr AOV bounds.
   const Image reference = render(scene, estimator_options(Estimator::Analytic, 1024, SamplerType::Independent, 5), {});
