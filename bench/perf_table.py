@@ -76,7 +76,8 @@ def ceiling_section(results):
         g = lambda k: bench.get(f"{s}_{k}_rays_per_s", 0.0) * 1e-6
         frac = bench[f"{s}_fraction"]
         fractions.append(frac)
-        lines.append(f"| {s} | {g('single'):.2f} | {g('packet8'):.2f} | {g('packet16'):.2f} | "
+        label = f"mesh_1m ({s})" if s.startswith("bumpy_") else s
+        lines.append(f"| {label} | {g('single'):.2f} | {g('packet8'):.2f} | {g('packet16'):.2f} | "
                      f"{g('stream'):.2f} | {g('best'):.2f} | {g('radiant'):.2f} | {100 * frac:.0f}% |")
     lines.append("")
     summary = [("rays/s >= 70% of the best raw-Embree variant",
@@ -215,7 +216,8 @@ def peer_cycles_section(results):
              "|-------|--------------:|------------:|-----------:|----------:|---------:|---------------------:|"]
     speedups = []
     for s in scenes:
-        for k in sorted({k.split("speedup_at_relmse_")[1] for k in d if k.startswith(s + ".speedup_at_relmse_")}):
+        targets = {k.split("speedup_at_relmse_")[1] for k in d if k.startswith(s + ".speedup_at_relmse_")}
+        for k in sorted(targets, key=float, reverse=True):
             sp = d.get(f"{s}.speedup_at_relmse_{k}")
             if sp:
                 speedups.append(sp)
@@ -237,8 +239,8 @@ def steps_section(results):
     scenes = d["scenes"]
     lines = ["### What each step bought",
              "",
-             "radiant built at each commit, one thread, best of the repeats, all in one run "
-             "(bench/steps.py); speed-up over the first row.",
+             "radiant built at each commit, one thread, best of the repeats; bench/steps.py times "
+             "all versions in one run of its own (before the run above); speed-up over the first row.",
              "",
              "| step | commit | " + " | ".join(f"{s} s" for s in scenes) + " |",
              "|---|---|" + "---:|" * len(scenes)]

@@ -11,7 +11,7 @@
 # when missing: a large package, so it is opt-in). The JSON of every part goes
 # to build/perf/results/, the tables to docs/performance_results.md and into
 # the README (between <!-- perf:begin --> and <!-- perf:end -->, unless
-# --no-readme). About 10 minutes on 2 cores, 20 with Cycles; --quick is a
+# --no-readme). About 3 minutes on 2 idle cores, 4 with Cycles; --quick is a
 # few minutes with fewer repeats (for checking the pipeline, not for figures).
 #
 # Environment: RADIANT_BUILD_DIR (default: build).
