@@ -6,7 +6,8 @@ same renders timed in one run.
                    [--work build/steps]
 
 Each commit is checked out into its own git worktree under --work and only
-its `radiant` binary is built (Release). Then every binary renders each
+its `radiant` binary is built (Release); the worktrees are removed at the
+end unless --keep. Then every binary renders each
 scene below with one thread; the binaries take turns scene by scene and
 repeat by repeat, so other load on the machine hits all alike. A render's
 time is the seconds of radiant's stdout line ("wrote ... (WxH, N spp, S s"):
@@ -57,6 +58,7 @@ def main():
     ap.add_argument("--json")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--work", default=os.path.join(ROOT, "build", "steps"))
+    ap.add_argument("--keep", action="store_true", help="keep the worktrees and their builds")
     args = ap.parse_args()
     os.makedirs(args.work, exist_ok=True)
     mesh = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "bench", "make_mesh.py"), "--triangles", "1000000",
@@ -100,6 +102,10 @@ def main():
     if args.json:
         with open(args.json, "w") as f:
             json.dump(result, f, indent=1)
+    if not args.keep:
+        for v in versions:
+            subprocess.run(["git", "-C", ROOT, "worktree", "remove", "--force", os.path.join(args.work, v["commit"])],
+                           check=False)
 
 
 if __name__ == "__main__":
