@@ -98,6 +98,13 @@ class Integrator {
 // without a closed form).
 std::unique_ptr<Integrator> make_integrator(const Scene& scene, const RenderOptions& options);
 
+// The shadow test of a light sample at sp + dist wi carrying `contribution`:
+// true when the caller should add the contribution now (the segment is
+// clear). With `deferred` the ray goes there with its contribution and the
+// answer is false (the render loop adds it if the ray is not blocked).
+bool visible_now(const Scene& scene, const ShadingPoint& sp, Vec3 wi, float dist, Rgb contribution,
+                 DeferredShadows* deferred);
+
 // Exact direct light from every delta light at sp, seen from wo (world), with
 // shadow rays when `shadows`: sum_k f(wo, wi_k) li_k cos(theta_k).
 // `frame` is the shading frame at sp. With `deferred`, the shadow rays and

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <mutex>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace radiant {
@@ -227,36 +228,20 @@ void store_packet(const RayHitW& p, size_t first, std::span<RayHit> hits) {
 
 // Packets of 8 or 16: the widths differ only in their Embree types and calls.
 template <int W>
-struct PacketTypes;
-template <>
-struct PacketTypes<8> {
-  using RayHitW = RTCRayHit8;
-  static void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit8* p) {
-    rtcIntersect8(valid, s, c, p);
-  }
-  static void occluded(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit8* p) {
-    rtcOccluded8(valid, s, c, &p->ray);
-  }
-};
-template <>
-struct PacketTypes<16> {
-  using RayHitW = RTCRayHit16;
-  static void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit16* p) {
-    rtcIntersect16(valid, s, c, p);
-  }
-  static void occluded(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit16* p) {
-    rtcOccluded16(valid, s, c, &p->ray);
-  }
-};
+using RayHitPacket = std::conditional_t<W == 8, RTCRayHit8, RTCRayHit16>;
 
 template <int W>
 void intersect_packets(RTCScene scene, RTCIntersectContext* context, std::span<const Ray> rays,
                        std::span<RayHit> hits) {
   for (size_t i = 0; i < rays.size(); i += W) {
     alignas(4 * W) int valid[W];
-    alignas(4 * W) typename PacketTypes<W>::RayHitW p;
+    alignas(4 * W) RayHitPacket<W> p;
     load_packet<W>(rays, i, p, valid);
-    PacketTypes<W>::intersect(valid, scene, context, &p);
+    if constexpr (W == 8) {
+      rtcIntersect8(valid, scene, context, &p);
+    } else {
+      rtcIntersect16(valid, scene, context, &p);
+    }
     store_packet<W>(p, i, hits);
   }
 }
@@ -266,9 +251,13 @@ void occluded_packets(RTCScene scene, RTCIntersectContext* context, std::span<co
                       std::span<uint8_t> blocked) {
   for (size_t i = 0; i < rays.size(); i += W) {
     alignas(4 * W) int valid[W];
-    alignas(4 * W) typename PacketTypes<W>::RayHitW p;
+    alignas(4 * W) RayHitPacket<W> p;
     load_packet<W>(rays, i, p, valid);
-    PacketTypes<W>::occluded(valid, scene, context, &p);
+    if constexpr (W == 8) {
+      rtcOccluded8(valid, scene, context, &p.ray);
+    } else {
+      rtcOccluded16(valid, scene, context, &p.ray);
+    }
     for (size_t k = 0; k < W && i + k < rays.size(); ++k) blocked[i + k] = p.ray.tfar[k] == -kInfinity;
   }
 }

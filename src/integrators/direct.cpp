@@ -91,16 +91,10 @@ Rgb DirectIntegrator::sample_lights(const SurfaceHit& hit, const Frame& frame, V
       // Its shadow ray: deferred when occlusion alone decides (the light
       // cannot stand in its own way), else traced here.
       if (m_options.shadows) {
-        if (deferred && !m_scene.lights[k]->can_occlude_own_samples()) {
-          const Ray ray = m_scene.shadow_ray(sp, ls->wi, ls->dist);
-          // No segment left to test counts as visible, as in occluded().
-          if (ray.tfar > ray.tnear) {
-            deferred->add(ray, contribution);
-            continue;
-          }
-        } else if (!visible(sp, *ls, k)) {
-          continue;
-        }
+        const bool now = deferred && !m_scene.lights[k]->can_occlude_own_samples()
+                             ? visible_now(m_scene, sp, ls->wi, ls->dist, contribution, deferred)
+                             : visible(sp, *ls, k);
+        if (!now) continue;
       }
       sum += contribution;
     }

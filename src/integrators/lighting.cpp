@@ -4,6 +4,16 @@
 
 namespace radiant {
 
+bool visible_now(const Scene& scene, const ShadingPoint& sp, Vec3 wi, float dist, Rgb contribution,
+                 DeferredShadows* deferred) {
+  if (!deferred) return !scene.occluded(sp, wi, dist);
+  const Ray ray = scene.shadow_ray(sp, wi, dist);
+  // No segment left to test counts as visible, as in occluded().
+  if (!(ray.tfar > ray.tnear)) return true;
+  deferred->add(ray, contribution);
+  return false;
+}
+
 Rgb delta_lights_radiance(const Scene& scene, const ShadingPoint& sp, const Frame& frame, Vec3 wo_world,
                           const Bsdf& bsdf, bool shadows, DeferredShadows* deferred) {
   Rgb sum(0.0f);
@@ -17,17 +27,9 @@ Rgb delta_lights_radiance(const Scene& scene, const ShadingPoint& sp, const Fram
     const Vec3 wi = frame.to_local(ls->wi);
     const Rgb f = bsdf.eval(wo, wi);
     if (is_black(f)) continue;
-    if (shadows && deferred) {
-      // No segment left to test counts as visible, as in occluded().
-      const Ray ray = scene.shadow_ray(sp, ls->wi, ls->dist);
-      if (ray.tfar > ray.tnear) {
-        deferred->add(ray, f * ls->li * wi.z);
-        continue;
-      }
-    } else if (shadows && scene.occluded(sp, ls->wi, ls->dist)) {
-      continue;
-    }
-    sum += f * ls->li * wi.z;
+    const Rgb contribution = f * ls->li * wi.z;
+    if (shadows && !visible_now(scene, sp, ls->wi, ls->dist, contribution, deferred)) continue;
+    sum += contribution;
   }
   return sum;
 }
