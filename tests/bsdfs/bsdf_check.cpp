@@ -97,6 +97,29 @@ Chi2Result chi2_bsdf(const Bsdf& bsdf, Vec3 wo, const Chi2Options& options) {
   return chi2_bsdf_zoomed(bsdf, wo, Vec3(0.0f, 0.0f, 1.0f), M_PI, options);
 }
 
+void expect_phong_lobe_chi2(const std::function<std::unique_ptr<Bsdf>(PhongVariant, float)>& make) {
+  struct Case {
+    PhongVariant variant;
+    float p;
+    double angle;
+  };
+  std::vector<Case> cases;
+  for (float p : {1.0f, 10.0f, 100.0f}) {
+    for (double a : {0.0, 30.0, 60.0, 85.0}) cases.push_back({PhongVariant::Normalized, p, a});
+  }
+  for (PhongVariant v : {PhongVariant::Classic, PhongVariant::Modified}) {
+    for (double a : {30.0, 85.0}) cases.push_back({v, 10.0f, a});
+  }
+  Chi2Options o;
+  o.tests = int(cases.size());
+  for (const Case& c : cases) {
+    const std::unique_ptr<Bsdf> bsdf = make(c.variant, c.p);
+    o.sub = c.angle >= 80.0 ? 64 : 24;
+    const auto r = chi2_bsdf(*bsdf, direction_deg(c.angle, 20.0), o);
+    EXPECT_TRUE(r.passed) << bsdf->name() << " p " << c.p << " at " << c.angle << " deg: " << r.report;
+  }
+}
+
 void expect_sample_consistent(const Bsdf& bsdf, Vec3 wo, int count) {
   int valid = 0;
   for (int i = 0; i < count; ++i) {

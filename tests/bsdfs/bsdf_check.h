@@ -6,9 +6,14 @@
 
 #include <radiant/bsdf.h>
 
+#include "bsdfs/diffuse_lobe.h"
+
 #include "support/stats.h"
 
 #include <gtest/gtest.h>
+
+#include <functional>
+#include <memory>
 
 namespace radiant::test {
 
@@ -34,6 +39,12 @@ Chi2Result chi2_bsdf(const Bsdf& bsdf, Vec3 wo, const Chi2Options& options);
 // failed. A sharp lobe then spreads over the whole grid and the test keeps
 // its power. cap_angle >= pi means no zoom.
 Chi2Result chi2_bsdf_zoomed(const Bsdf& bsdf, Vec3 wo, Vec3 axis, double cap_angle, const Chi2Options& options);
+
+// Chi-square of sample() against pdf() for a diffuse + lobe BSDF (Phong,
+// Blinn-Phong) built by `make(variant, exponent)`: the normalized variant
+// over exponents 1, 10, 100 at 0, 30, 60 and 85 degrees, the other variants
+// (which differ only in the lobe's weight) at exponent 10, 30 and 85 degrees.
+void expect_phong_lobe_chi2(const std::function<std::unique_ptr<Bsdf>(PhongVariant, float)>& make);
 
 // Every sample's pdf and f equal pdf() and eval() queried afterwards
 // (relative 1e-4), its direction is above the horizon and unit length.

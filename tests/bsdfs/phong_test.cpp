@@ -58,28 +58,9 @@ class MismatchedPdf final : public Bsdf {
 };
 
 TEST(Phong, Chi2SamplingMatchesPdf) {
-  // Normalized over exponents and angles; the other variants differ only in
-  // the lobe's weight, so fewer cases.
-  struct Case {
-    PhongVariant variant;
-    float p;
-    double angle;
-  };
-  std::vector<Case> cases;
-  for (float p : {1.0f, 10.0f, 100.0f}) {
-    for (double a : {0.0, 30.0, 60.0, 85.0}) cases.push_back({PhongVariant::Normalized, p, a});
-  }
-  for (PhongVariant v : {PhongVariant::Classic, PhongVariant::Modified}) {
-    for (double a : {30.0, 85.0}) cases.push_back({v, 10.0f, a});
-  }
-  test::Chi2Options o;
-  o.tests = int(cases.size());
-  for (const Case& c : cases) {
-    const Phong bsdf(Rgb(0.3f, 0.2f, 0.1f), Rgb(0.15f), c.p, c.variant);
-    o.sub = c.angle >= 80.0 ? 64 : 24;
-    const auto r = test::chi2_bsdf(bsdf, direction_deg(c.angle, 20.0), o);
-    EXPECT_TRUE(r.passed) << bsdf.name() << " p " << c.p << " at " << c.angle << " deg: " << r.report;
-  }
+  test::expect_phong_lobe_chi2([](PhongVariant v, float p) {
+    return std::make_unique<Phong>(Rgb(0.3f, 0.2f, 0.1f), Rgb(0.15f), p, v);
+  });
 }
 
 TEST(Phong, Chi2SharpLobeZoomedOnMirror) {
