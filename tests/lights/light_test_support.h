@@ -11,6 +11,7 @@
 
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace radiant::test {
@@ -59,6 +60,23 @@ DirectionMap parallelogram_map(Vec3 corner, Vec3 eu, Vec3 ev, Vec3 p);
 // A latitude-longitude environment's (u, v), linearly: z' = 1 - 2 v,
 // phi' = 2 pi u.
 DirectionMap latlong_map();
+
+// A light whose samples are another light's Area samples but whose pdf is
+// that light's Best pdf: chi-square tests must reject it (they can tell the
+// two densities apart).
+struct AreaSamplesBestPdf final : Light {
+  const Light& light;
+  explicit AreaSamplesBestPdf(const Light& l) : light(l) {}
+  std::optional<LightSample> sample_li(const ShadingPoint& sp, Vec2 u, LightStrategy) const override {
+    return light.sample_li(sp, u, LightStrategy::Area);
+  }
+  float pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit& h, LightStrategy) const override {
+    return light.pdf_li(sp, wi, h, LightStrategy::Best);
+  }
+  bool is_delta() const override { return false; }
+  float power() const override { return 1.0f; }
+  std::string name() const override { return "area samples, best pdf"; }
+};
 
 // Chi-square test of light.sample_li(sp, ., strategy) against its pdf_li
 // (at the hit that `hit` reports; 0 on a miss), in the mapped directions.

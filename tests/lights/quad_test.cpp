@@ -69,19 +69,7 @@ TEST(QuadLight, Chi2RejectsAWrongPdf) {
   // Area samples judged by the solid-angle pdf must fail.
   const Case c = cases()[0];
   const QuadLight light(c.corner, c.eu, c.ev, Rgb(1.0f));
-  struct Mixed final : Light {
-    const QuadLight& l;
-    explicit Mixed(const QuadLight& q) : l(q) {}
-    std::optional<LightSample> sample_li(const ShadingPoint& sp, Vec2 u, LightStrategy) const override {
-      return l.sample_li(sp, u, LightStrategy::Area);
-    }
-    float pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit& h, LightStrategy) const override {
-      return l.pdf_li(sp, wi, h, LightStrategy::Best);
-    }
-    bool is_delta() const override { return false; }
-    float power() const override { return 1.0f; }
-    std::string name() const override { return "mixed"; }
-  } mixed(light);
+  const test::AreaSamplesBestPdf mixed(light);
   const auto map = test::parallelogram_map(c.corner, c.eu, c.ev, c.sp.p);
   EXPECT_FALSE(test::light_chi2(mixed, c.sp, LightStrategy::Best, hit_of(c), map, {}).passed);
 }

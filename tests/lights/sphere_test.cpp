@@ -70,19 +70,7 @@ TEST(SphereLight, Chi2RejectsAWrongPdf) {
   // must fail: the test can tell the two densities apart.
   const Case c = cases()[0];
   const SphereLight light(c.center, c.radius, Rgb(1.0f));
-  struct Mixed final : Light {
-    const SphereLight& l;
-    explicit Mixed(const SphereLight& light) : l(light) {}
-    std::optional<LightSample> sample_li(const ShadingPoint& sp, Vec2 u, LightStrategy) const override {
-      return l.sample_li(sp, u, LightStrategy::Area);
-    }
-    float pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit& h, LightStrategy) const override {
-      return l.pdf_li(sp, wi, h, LightStrategy::Best);
-    }
-    bool is_delta() const override { return false; }
-    float power() const override { return 1.0f; }
-    std::string name() const override { return "mixed"; }
-  } mixed(light);
+  const test::AreaSamplesBestPdf mixed(light);
   test::Chi2Options options;
   options.sub = 32;
   const auto map = test::sphere_cap_map(c.center, c.radius, c.sp.p);
