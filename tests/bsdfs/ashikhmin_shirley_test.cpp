@@ -72,13 +72,7 @@ TEST(AshikhminShirley, SamplePdfAndValueMatchQueries) {
 
 TEST(AshikhminShirley, Reciprocal) {
   const AshikhminShirley as(Rgb(0.6f), Rgb(0.1f, 0.4f, 0.9f), 30.0f, 300.0f);
-  for (int i = 0; i < 500; ++i) {
-    const uint64_t h = hash_values(uint64_t(i), 51u), k = hash_values(uint64_t(i), 52u);
-    const Vec3 wo = direction_deg(89.0 * bits_to_unit_float(uint32_t(h)), 360.0 * bits_to_unit_float(uint32_t(h >> 32)));
-    const Vec3 wi = direction_deg(89.0 * bits_to_unit_float(uint32_t(k)), 360.0 * bits_to_unit_float(uint32_t(k >> 32)));
-    const Rgb a = as.eval(wo, wi), b = as.eval(wi, wo);
-    for (int c = 0; c < 3; ++c) ASSERT_NEAR(a[c], b[c], 1e-5f * a[c]);
-  }
+  test::expect_reciprocal(as, 51);
 }
 
 TEST(AshikhminShirley, DirectionalAlbedoAtMostOneUpTo89Degrees) {

@@ -97,6 +97,16 @@ Chi2Result chi2_bsdf(const Bsdf& bsdf, Vec3 wo, const Chi2Options& options) {
   return chi2_bsdf_zoomed(bsdf, wo, Vec3(0.0f, 0.0f, 1.0f), M_PI, options);
 }
 
+void expect_reciprocal(const Bsdf& bsdf, uint32_t salt) {
+  for (int i = 0; i < 500; ++i) {
+    const uint64_t h = hash_values(uint64_t(i), salt), k = hash_values(uint64_t(i), salt + 1);
+    const Vec3 wo = direction_deg(89.0 * bits_to_unit_float(uint32_t(h)), 360.0 * bits_to_unit_float(uint32_t(h >> 32)));
+    const Vec3 wi = direction_deg(89.0 * bits_to_unit_float(uint32_t(k)), 360.0 * bits_to_unit_float(uint32_t(k >> 32)));
+    const Rgb a = bsdf.eval(wo, wi), b = bsdf.eval(wi, wo);
+    for (int c = 0; c < 3; ++c) ASSERT_NEAR(a[c], b[c], 1e-5f * a[c]) << bsdf.name() << " pair " << i;
+  }
+}
+
 void expect_phong_lobe_chi2(const std::function<std::unique_ptr<Bsdf>(PhongVariant, float)>& make) {
   struct Case {
     PhongVariant variant;

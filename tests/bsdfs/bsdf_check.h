@@ -46,6 +46,10 @@ Chi2Result chi2_bsdf_zoomed(const Bsdf& bsdf, Vec3 wo, Vec3 axis, double cap_ang
 // (which differ only in the lobe's weight) at exponent 10, 30 and 85 degrees.
 void expect_phong_lobe_chi2(const std::function<std::unique_ptr<Bsdf>(PhongVariant, float)>& make);
 
+// f(wo, wi) == f(wi, wo) (relative 1e-5) for 500 hashed pairs of
+// directions up to 89 degrees; `salt` and salt + 1 seed the two directions.
+void expect_reciprocal(const Bsdf& bsdf, uint32_t salt);
+
 // Every sample's pdf and f equal pdf() and eval() queried afterwards
 // (relative 1e-4), its direction is above the horizon and unit length.
 void expect_sample_consistent(const Bsdf& bsdf, Vec3 wo, int count = 20000);

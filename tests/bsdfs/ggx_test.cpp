@@ -93,13 +93,7 @@ TEST(Ggx, SamplePdfAndValueMatchQueries) {
 
 TEST(Ggx, Reciprocal) {
   const Ggx g(Rgb(0.6f), Rgb(0.1f, 0.4f, 0.9f), 0.2f, 0.5f);
-  for (int i = 0; i < 500; ++i) {
-    const uint64_t h = hash_values(uint64_t(i), 41u), k = hash_values(uint64_t(i), 42u);
-    const Vec3 wo = direction_deg(89.0 * bits_to_unit_float(uint32_t(h)), 360.0 * bits_to_unit_float(uint32_t(h >> 32)));
-    const Vec3 wi = direction_deg(89.0 * bits_to_unit_float(uint32_t(k)), 360.0 * bits_to_unit_float(uint32_t(k >> 32)));
-    const Rgb a = g.eval(wo, wi), b = g.eval(wi, wo);
-    for (int c = 0; c < 3; ++c) ASSERT_NEAR(a[c], b[c], 1e-5f * a[c]);
-  }
+  test::expect_reciprocal(g, 41);
 }
 
 TEST(Ggx, DirectionalAlbedoAtMostOneUpTo89Degrees) {
