@@ -26,6 +26,23 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(glm QUIET)
 
+# Sanitizers and fuzzing (docs/fuzzing.md). RADIANT_SANITIZE is a list of
+# -fsanitize= names ("address;undefined" or "address,undefined"); every target
+# is compiled and linked with them, and a UB report stops the process.
+# RADIANT_FUZZ=ON (clang only) builds one libFuzzer executable per fuzz/*.cpp.
+set(RADIANT_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
+option(RADIANT_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only)" OFF)
+if(RADIANT_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "RADIANT_FUZZ=ON needs clang (libFuzzer); the C++ compiler is "
+                      "${CMAKE_CXX_COMPILER_ID}. Configure with -DCMAKE_C_COMPILER=clang "
+                      "-DCMAKE_CXX_COMPILER=clang++ in a fresh build directory.")
+endif()
+if(RADIANT_SANITIZE)
+  string(REPLACE ";" "," _radiant_sanitize "${RADIANT_SANITIZE}")
+  add_compile_options(-fsanitize=${_radiant_sanitize} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${_radiant_sanitize} -fno-sanitize-recover=all)
+endif()
+
 # One library holds all of radiant; the executable and the tests are thin.
 file(GLOB_RECURSE RADIANT_LIB_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/src/core/*.cpp ${CMAKE_SOURCE_DIR}/src/accel/*.cpp
@@ -40,6 +57,11 @@ target_compile_definitions(radiant_lib PUBLIC RADIANT_VERSION="${PROJECT_VERSION
 target_compile_options(radiant_lib PRIVATE -Wall -Wextra -Wno-unused-parameter)
 target_link_libraries(radiant_lib PUBLIC embree OpenImageIO::OpenImageIO TBB::tbb
                                          nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader)
+if(RADIANT_FUZZ)
+  # The library gets libFuzzer's coverage instrumentation; only the harnesses
+  # link libFuzzer's main.
+  target_compile_options(radiant_lib PRIVATE -fsanitize=fuzzer-no-link)
+endif()
 
 add_executable(radiant src/app/main.cpp)
 target_include_directories(radiant PRIVATE ${CMAKE_SOURCE_DIR}/src)
@@ -80,4 +102,16 @@ if(RADIANT_BUILD_BENCH)
   target_include_directories(radiant_bench PRIVATE ${CMAKE_SOURCE_DIR}/src)
   target_link_libraries(radiant_bench PRIVATE radiant_lib benchmark::benchmark)
   target_compile_definitions(radiant_bench PRIVATE RADIANT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()
+
+if(RADIANT_FUZZ)
+  file(GLOB RADIANT_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fuzz/*.cpp)
+  foreach(_fuzz_src IN LISTS RADIANT_FUZZ_SOURCES)
+    get_filename_component(_fuzz_name "${_fuzz_src}" NAME_WE)
+    add_executable(${_fuzz_name} ${_fuzz_src})
+    target_include_directories(${_fuzz_name} PRIVATE ${CMAKE_SOURCE_DIR}/src)
+    target_compile_options(${_fuzz_name} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${_fuzz_name} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(${_fuzz_name} PRIVATE radiant_lib)
+  endforeach()
 endif()

@@ -26,11 +26,15 @@ for arg in "$@"; do
 done
 
 # --- Dependencies: Debian packages, installed only when missing -------------
+# clang, libclang-rt-14-dev (the sanitizer and libFuzzer runtimes) and llvm
+# (llvm-symbolizer, for readable sanitizer stacks) serve tools/test.sh's
+# sanitizer and fuzzing stage (docs/fuzzing.md).
 packages=(
   build-essential cmake pkg-config
   libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev
   libglm-dev libtinyobjloader-dev libtbb-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
+  clang libclang-rt-14-dev llvm
   python3-matplotlib python3-numpy
   chromium
   blender-data

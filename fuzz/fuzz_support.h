@@ -1,0 +1,61 @@
+// Shared pieces of the libFuzzer harnesses (docs/fuzzing.md): a private
+// temporary directory made once per process and removed at exit, and the
+// rule for which exceptions count as the expected answer to bad input.
+#pragma once
+
+#include <radiant/error.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <string_view>
+
+namespace radiant::fuzz {
+
+// Inputs larger than this are skipped: the harnesses look for wrong
+// behaviour, not for the (linear) cost of reading a long file.
+constexpr size_t kMaxInputBytes = 64 * 1024;
+
+// The per-process scratch directory, /tmp/radiant-fuzz-XXXXXX.
+inline const std::filesystem::path& scratch_dir() {
+  static const std::filesystem::path dir = [] {
+    std::string templ = (std::filesystem::temp_directory_path() / "radiant-fuzz-XXXXXX").string();
+    if (!mkdtemp(templ.data())) {
+      std::perror("radiant fuzz: mkdtemp");
+      std::abort();
+    }
+    std::atexit([] {
+      std::error_code ec;
+      std::filesystem::remove_all(scratch_dir(), ec);
+    });
+    return std::filesystem::path(templ);
+  }();
+  return dir;
+}
+
+inline void write_file(const std::filesystem::path& path, std::string_view bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (!out) {
+    std::perror(("radiant fuzz: cannot write " + path.string()).c_str());
+    std::abort();
+  }
+}
+
+// Runs `body`; InputError and nlohmann::json's exceptions are radiant's
+// answer to bad input and pass. Any other exception escapes to libFuzzer,
+// which reports it (uncaught exception -> abort) as a finding.
+template <class Body>
+void expect_input_errors_only(Body&& body) {
+  try {
+    body();
+  } catch (const InputError&) {
+  } catch (const nlohmann::json::exception&) {
+  }
+}
+
+}  // namespace radiant::fuzz
