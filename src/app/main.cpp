@@ -1,17 +1,23 @@
 // radiant's command line (SPEC.md): argument parsing, the top-level catch and
 // the exit codes (0 success, 1 render failure, 2 bad input or usage).
+#include <radiant/checkpoint.h>
 #include <radiant/error.h>
 #include <radiant/image_io.h>
+#include <radiant/memory_budget.h>
 #include <radiant/render.h>
 #include <radiant/scene_file.h>
 
 #include <malloc.h>
+#include <pthread.h>
+#include <signal.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <chrono>
+#include <optional>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -30,7 +36,9 @@ const char* kUsage =
     "                      [--sampler S] [--seed N] [--threads N] [--no-shadows] [--shading M]\n"
     "                      [--light-selection all|uniform|power] [--light-samples N] [--bsdf-samples N]\n"
     "                      [--resolution W H] [--aov LIST] [--exposure STOPS] [--stats-json FILE]\n"
-    "                      [--quiet]\n"
+    "                      [--time-limit S] [--target-error E] [--min-spp N] [--checkpoint S]\n"
+    "                      [--keep-state] [--quiet]\n"
+    "       radiant render --resume OUT.exr [-o OUT] [--spp N] [--time-limit S] [--target-error E] ...\n"
     "       radiant compare|converge|lobe ...   (see docs/)\n"
     "       radiant --help | --version\n";
 
@@ -87,9 +95,9 @@ class Args {
 // A one-line progress bar with samples/s and time left, on a terminal only.
 class ProgressBar {
  public:
-  ProgressBar(bool enabled, uint64_t total_samples)
-      : m_enabled(enabled && ::isatty(STDERR_FILENO)), m_total(total_samples), m_start(clock::now()) {}
-  void update(double fraction) {
+  explicit ProgressBar(bool enabled) : m_enabled(enabled && ::isatty(STDERR_FILENO)), m_start(clock::now()) {}
+  // `fraction` done, `samples` drawn so far by this run.
+  void update(double fraction, uint64_t samples) {
     if (!m_enabled) return;
     const double elapsed = std::chrono::duration<double>(clock::now() - m_start).count();
     // Only renders longer than half a second get a bar; redraw at most 10
@@ -98,7 +106,7 @@ class ProgressBar {
     if (m_drawn && fraction < 1.0 && elapsed - m_last_draw < 0.1) return;
     m_last_draw = elapsed;
     const int width = 30, filled = static_cast<int>(fraction * width);
-    const double rate = elapsed > 0 ? fraction * double(m_total) / elapsed : 0.0;
+    const double rate = elapsed > 0 ? double(samples) / elapsed : 0.0;
     const double left = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
     std::fprintf(stderr, "\r[%s%s] %5.1f%%  %.3g samples/s  %.0fs left ", std::string(filled, '#').c_str(),
                  std::string(width - filled, '.').c_str(), 100.0 * fraction, rate, left);
@@ -114,7 +122,6 @@ class ProgressBar {
  private:
   using clock = std::chrono::steady_clock;
   bool m_enabled;
-  uint64_t m_total;
   clock::time_point m_start;
   bool m_drawn = false;
   double m_last_draw = 0.0;
@@ -159,13 +166,66 @@ void write_stats(const std::string& path, const nlohmann::json& stats) {
   }
 }
 
+// SIGINT and SIGTERM, turned into a flag the render polls. The signals are
+// blocked in every thread (the render's threads inherit the mask of the
+// thread that starts them) and received by one watching thread, so no
+// signal handler and no global state are involved.
+class SignalWatcher {
+ public:
+  SignalWatcher() {
+    sigemptyset(&m_set);
+    sigaddset(&m_set, SIGINT);
+    sigaddset(&m_set, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &m_set, &m_old);
+    m_thread = std::thread([this] {
+      const timespec tick{0, 50'000'000};
+      while (!m_done.load()) {
+        const int sig = sigtimedwait(&m_set, nullptr, &tick);
+        if (sig > 0 && m_signal.load() == 0) {
+          m_signal.store(sig);
+          m_interrupt.store(true);
+        }
+      }
+    });
+  }
+  ~SignalWatcher() {
+    m_done.store(true);
+    m_thread.join();
+    // Signals that arrived after the first are dropped, not delivered late.
+    const timespec now{0, 0};
+    while (sigtimedwait(&m_set, nullptr, &now) > 0) {
+    }
+    pthread_sigmask(SIG_SETMASK, &m_old, nullptr);
+  }
+  const std::atomic<bool>& interrupt() const { return m_interrupt; }
+  int signal() const { return m_signal.load(); }
+
+ private:
+  sigset_t m_set{}, m_old{};
+  std::atomic<bool> m_interrupt{false}, m_done{false};
+  std::atomic<int> m_signal{0};
+  std::thread m_thread;
+};
+
+bool is_exr(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".exr";
+}
+
+constexpr int kMaxSpp = 1 << 24;
+
 int run_render(Args& args) {
-  std::string scene_path, out_path, preview_path, stats_path;
+  std::string scene_path, out_path, preview_path, stats_path, resume_path;
   RenderOptions flags;
+  RenderControl control;
+  double checkpoint_seconds = 60.0;
+  bool keep_state = false;
   // Flags override the scene's render block, so remember which were given.
   struct Given {
     bool spp = false, estimator = false, sampler = false, seed = false, shadows = false, shading = false,
-         selection = false, light_samples = false, bsdf_samples = false, exposure = false;
+         selection = false, light_samples = false, bsdf_samples = false, exposure = false, aovs = false,
+         resolution = false, target_error = false, min_spp = false;
   } given;
   std::vector<std::string> aovs;
   while (!args.done()) {
@@ -177,7 +237,7 @@ int run_render(Args& args) {
     } else if (a == "--stats-json") {
       stats_path = args.value(a);
     } else if (a == "--spp") {
-      flags.spp = args.integer(a, 1, 1 << 24);
+      flags.spp = args.integer(a, 1, kMaxSpp);
       given.spp = true;
     } else if (a == "--estimator") {
       flags.estimator = args.named(a, parse_estimator);
@@ -208,11 +268,31 @@ int run_render(Args& args) {
     } else if (a == "--resolution") {
       const int w = args.integer(a, 1, 32768), h = args.integer(a, 1, 32768);
       flags.resolution = std::make_pair(w, h);
+      given.resolution = true;
     } else if (a == "--aov") {
       aovs = parse_aov_list(args.value(a));
+      given.aovs = true;
     } else if (a == "--exposure") {
       flags.exposure = args.number(a);
       given.exposure = true;
+    } else if (a == "--time-limit") {
+      control.time_limit_seconds = args.number(a);
+      if (!(control.time_limit_seconds > 0.0)) throw InputError(a + ": must be a positive number of seconds");
+    } else if (a == "--target-error") {
+      control.target_error = args.number(a);
+      if (!(control.target_error > 0.0 && control.target_error < 1.0))
+        throw InputError(a + ": expected a relative standard error in (0, 1), e.g. 0.01");
+      given.target_error = true;
+    } else if (a == "--min-spp") {
+      control.min_spp = args.integer(a, 1, kMaxSpp);
+      given.min_spp = true;
+    } else if (a == "--checkpoint") {
+      checkpoint_seconds = args.number(a);
+      if (checkpoint_seconds < 0.0) throw InputError(a + ": must be a number of seconds (0: no checkpoints)");
+    } else if (a == "--keep-state") {
+      keep_state = true;
+    } else if (a == "--resume") {
+      resume_path = args.value(a);
     } else if (a == "--help" || a == "-h") {
       std::printf("%s", kUsage);
       return 0;
@@ -226,6 +306,23 @@ int run_render(Args& args) {
       throw InputError("unexpected argument '" + a + "'");
     }
   }
+
+  // A resumed render takes its scene and settings from the checkpoint; only
+  // how long it runs and where it writes can change.
+  std::optional<Checkpoint> resumed;
+  if (!resume_path.empty()) {
+    if (!scene_path.empty()) throw InputError("--resume: the scene comes from the checkpoint; give no SCENE.json");
+    const std::pair<bool, const char*> fixed[] = {
+        {given.estimator, "--estimator"}, {given.sampler, "--sampler"}, {given.seed, "--seed"},
+        {given.shadows, "--no-shadows"}, {given.shading, "--shading"}, {given.selection, "--light-selection"},
+        {given.light_samples, "--light-samples"}, {given.bsdf_samples, "--bsdf-samples"},
+        {given.resolution, "--resolution"}, {given.aovs, "--aov"}, {given.min_spp, "--min-spp"}};
+    for (const auto& [set, flag] : fixed)
+      if (set) throw InputError(std::string(flag) + ": cannot change when resuming (the checkpoint fixes it)");
+    resumed = read_checkpoint(resume_path);
+    scene_path = resumed->settings.scene_path;
+    if (out_path.empty()) out_path = resume_path;
+  }
   if (scene_path.empty()) throw InputError("render: missing SCENE.json (see radiant --help)");
   if (out_path.empty()) out_path = replace_extension(scene_path, ".exr");
   if (!preview_path.empty() && preview_path == out_path) throw InputError("--preview: same file as -o");
@@ -238,20 +335,34 @@ int run_render(Args& args) {
   if (!preview_path.empty()) check_output_path(preview_path, "--preview");
   if (!stats_path.empty()) check_stats_path(stats_path);
   RenderOptions options;
-  apply_render_block(desc.render, options);
-  if (given.spp) options.spp = flags.spp;
-  if (given.estimator) options.estimator = flags.estimator;
-  if (given.sampler) options.sampler = flags.sampler;
-  if (given.seed) options.seed = flags.seed;
-  if (given.shadows) options.shadows = flags.shadows;
-  if (given.shading) options.shading = flags.shading;
-  if (given.selection) options.light_selection = flags.light_selection;
-  if (given.light_samples) options.light_samples = flags.light_samples;
-  if (given.bsdf_samples) options.bsdf_samples = flags.bsdf_samples;
+  const bool progressive = control.time_limit_seconds > 0.0 || control.target_error > 0.0;
+  if (resumed) {
+    options = resumed->settings.options;
+    if (!given.target_error) control.target_error = resumed->settings.target_error;
+    control.min_spp = resumed->settings.min_spp;
+    if (given.spp && flags.spp != options.spp && options.sampler == SamplerType::Stratified)
+      throw InputError("--spp: the stratified sampler's strata are fixed by the checkpoint's spp (" +
+                       std::to_string(options.spp) + ")");
+    if (given.spp) options.spp = flags.spp;
+  } else {
+    apply_render_block(desc.render, options);
+    // A time limit or a target error renders as long as it takes: the spp
+    // cap is --spp when given, not the scene's fixed count.
+    if (progressive) options.spp = given.spp ? flags.spp : kMaxSpp;
+    if (given.spp) options.spp = flags.spp;
+    if (given.estimator) options.estimator = flags.estimator;
+    if (given.sampler) options.sampler = flags.sampler;
+    if (given.seed) options.seed = flags.seed;
+    if (given.shadows) options.shadows = flags.shadows;
+    if (given.shading) options.shading = flags.shading;
+    if (given.selection) options.light_selection = flags.light_selection;
+    if (given.light_samples) options.light_samples = flags.light_samples;
+    if (given.bsdf_samples) options.bsdf_samples = flags.bsdf_samples;
+    options.resolution = flags.resolution;
+  }
   if (given.exposure) options.exposure = flags.exposure;
   options.threads = flags.threads;
   options.quiet = flags.quiet;
-  options.resolution = flags.resolution;
   Scene scene = build_scene(desc);
   // Loading frees as much as it keeps (the OBJ parser's copy of the file);
   // hand that back to the system before rendering.
@@ -264,17 +375,86 @@ int run_render(Args& args) {
     c.height_px = options.resolution->second;
     scene.camera = Camera(c);
   }
+  const std::vector<std::string>& film_aovs = resumed ? resumed->settings.aovs : aovs;
+  int aov_channels = 0;
+  for (const std::string& aov : film_aovs) aov_channels += aov == "depth" ? 1 : 3;
+  check_render_memory(scene.camera.width(), scene.camera.height(), aov_channels,
+                      resumed ? resume_path : flags.resolution ? "--resolution" : desc.file + ": camera.resolution");
 
-  ProgressBar bar(!options.quiet, uint64_t(scene.camera.width()) * scene.camera.height() * options.spp);
-  RenderStats stats;
-  Image image = render(scene, options, aovs, &stats, [&bar](double f) { bar.update(f); });
-  bar.finish();
+  RenderSettings settings;
+  if (resumed) {
+    settings = resumed->settings;
+    settings.options = options;
+  } else {
+    settings.scene_path = std::filesystem::absolute(scene_path).lexically_normal().string();
+    settings.scene_digest = file_digest(scene_path);
+    settings.options = options;
+    settings.aovs = aovs;
+  }
+  settings.target_error = control.target_error;
+  settings.min_spp = control.min_spp;
+  Film film = resumed ? std::move(resumed->film) : Film(scene.camera.width(), scene.camera.height(), settings.aovs);
+  resumed.reset();
+
   std::vector<std::string> outputs = {out_path};
   if (!preview_path.empty()) outputs.push_back(preview_path);
-  write_images(image, outputs, options.exposure);
-  std::printf("wrote %s%s%s (%dx%d, %d spp, %.3f s, mean relative stderr %.4g)\n", out_path.c_str(),
+  const bool can_checkpoint = is_exr(out_path);
+  // The image of a film with its header; with the state when it may continue.
+  const auto image_of = [&](const RenderResult& r, bool with_state) {
+    Image image = r.film.to_image(with_state);
+    image.metadata = render_metadata(scene, options, r);
+    RenderSettings totals = settings;
+    totals.render_seconds += r.stats.seconds;
+    totals.nonfinite_samples += r.stats.nonfinite_samples;
+    image.metadata["nonfinite_samples"] = std::to_string(totals.nonfinite_samples);
+    if (with_state)
+      for (auto& [k, v] : settings_metadata(totals)) image.metadata[k] = v;
+    return image;
+  };
+
+  ProgressBar bar(!options.quiet);
+  SignalWatcher signals;
+  control.interrupt = &signals.interrupt();
+  control.progress = [&bar](double f, uint64_t samples) { bar.update(f, samples); };
+  const auto render_start = std::chrono::steady_clock::now();
+  if (can_checkpoint && checkpoint_seconds > 0.0) {
+    control.checkpoint_seconds = checkpoint_seconds;
+    control.checkpoint = [&](const Film& f) {
+      RenderResult partial{f, RenderEnd::Interrupted, {}};
+      partial.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - render_start).count();
+      write_images(image_of(partial, true), outputs, options.exposure);
+    };
+  }
+  RenderResult result = render_film(scene, options, std::move(film), control);
+  bar.finish();
+
+  if (result.end == RenderEnd::Interrupted) {
+    const int sig = signals.signal();
+    const char* name = sig == SIGTERM ? "SIGTERM" : "SIGINT";
+    if (!can_checkpoint) {
+      std::fprintf(stderr, "radiant: interrupted by %s: nothing written (%s is not an EXR, so it cannot hold a checkpoint)\n",
+                   name, out_path.c_str());
+    } else {
+      write_images(image_of(result, true), outputs, options.exposure);
+      std::fprintf(stderr,
+                   "radiant: interrupted by %s: wrote the checkpoint %s (%llu of %llu samples); continue with: radiant render --resume %s\n",
+                   name, out_path.c_str(), static_cast<unsigned long long>(result.film.total_samples()),
+                   static_cast<unsigned long long>(uint64_t(scene.camera.width()) * scene.camera.height() * options.spp),
+                   out_path.c_str());
+    }
+    return 128 + sig;
+  }
+  write_images(image_of(result, keep_state && can_checkpoint), outputs, options.exposure);
+  const RenderStats& stats = result.stats;
+  const uint32_t lo = result.film.min_samples(), hi = result.film.max_samples();
+  const std::string spp_text = lo == hi ? std::to_string(lo) : std::to_string(lo) + "-" + std::to_string(hi);
+  std::printf("wrote %s%s%s (%dx%d, %s spp, %.3f s, mean relative stderr %.4g%s)\n", out_path.c_str(),
               preview_path.empty() ? "" : " and ", preview_path.c_str(), scene.camera.width(),
-              scene.camera.height(), options.spp, stats.seconds, stats.mean_relative_stderr);
+              scene.camera.height(), spp_text.c_str(), stats.seconds, stats.mean_relative_stderr,
+              result.end == RenderEnd::TimeLimit ? ", stopped by --time-limit" : "");
+  if (stats.nonfinite_samples > 0)
+    std::fprintf(stderr, "radiant: warning: %llu non-finite samples were replaced by 0 (header: nonfinite_samples)\n",
+                 static_cast<unsigned long long>(stats.nonfinite_samples));
   if (!stats_path.empty()) {
     // What the performance benchmarks read (docs/performance.md).
     size_t triangles = 0;
@@ -295,12 +475,16 @@ int run_render(Args& args) {
         {"load_seconds", std::max(0.0, load_and_build - bvh)},
         {"bvh_build_seconds", bvh},
         {"render_seconds", stats.seconds},
+        {"render_end", to_string(result.end)},
         {"camera_samples", stats.camera_samples},
         {"samples_per_second", double(stats.camera_samples) * per_s},
+        {"samples_per_pixel_min", lo},
+        {"samples_per_pixel_max", hi},
         {"rays", {{"camera", stats.camera_rays}, {"shadow", stats.shadow_rays}, {"bsdf", stats.bsdf_rays},
                   {"total", stats.rays()}}},
         {"rays_per_second", double(stats.rays()) * per_s},
         {"mean_relative_stderr", stats.mean_relative_stderr},
+        {"nonfinite_samples", stats.nonfinite_samples},
         {"peak_rss_bytes", peak_rss_bytes()},
     };
     write_stats(stats_path, j);

@@ -1,6 +1,18 @@
+#include <radiant/error.h>
 #include <radiant/film.h>
 
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <functional>
+
 namespace radiant {
+
+double PixelStats::relative_error() const {
+  const double mean_lum = luminance(Rgb(mean));
+  if (!(mean_lum > 1e-6)) return -1.0;
+  return luminance(Rgb(standard_error())) / mean_lum;
+}
 
 Image::Image(int w, int h, std::vector<std::string> names) : width(w), height(h), channels(std::move(names)) {
   planes.assign(channels.size(), std::vector<float>(size_t(w) * h, 0.0f));
@@ -12,9 +24,155 @@ int Image::channel(const std::string& name) const {
   return -1;
 }
 
+int Image::uint_channel(const std::string& name) const {
+  for (size_t i = 0; i < uint_channels.size(); ++i)
+    if (uint_channels[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
 Rgb Image::rgb(int x, int y) const {
   const int r = channel("R"), g = channel("G"), b = channel("B");
   return {r >= 0 ? at(r, x, y) : 0.0f, g >= 0 ? at(g, x, y) : 0.0f, b >= 0 ? at(b, x, y) : 0.0f};
+}
+
+Film::Film(int width, int height, std::vector<std::string> aovs)
+    : m_width(width), m_height(height), m_aovs(std::move(aovs)), m_pixels(size_t(width) * height) {}
+
+bool Film::has_aov(const std::string& name) const {
+  return std::find(m_aovs.begin(), m_aovs.end(), name) != m_aovs.end();
+}
+
+double Film::mean_relative_error() const {
+  double sum = 0.0;
+  size_t n = 0;
+  for (const PixelState& p : m_pixels) {
+    const double r = p.radiance.relative_error();
+    if (r >= 0.0) {
+      sum += r;
+      ++n;
+    }
+  }
+  return n ? sum / double(n) : 0.0;
+}
+
+uint64_t Film::total_samples() const {
+  uint64_t n = 0;
+  for (const PixelState& p : m_pixels) n += p.radiance.n;
+  return n;
+}
+
+uint32_t Film::min_samples() const {
+  uint32_t n = m_pixels.empty() ? 0 : UINT32_MAX;
+  for (const PixelState& p : m_pixels) n = std::min(n, p.radiance.n);
+  return n;
+}
+
+uint32_t Film::max_samples() const {
+  uint32_t n = 0;
+  for (const PixelState& p : m_pixels) n = std::max(n, p.radiance.n);
+  return n;
+}
+
+namespace {
+
+// The doubles of a pixel's state, named as their EXR channels (each saved as
+// "<name>.hi" and "<name>.lo", the two halves of its bit pattern).
+using Field = std::function<double&(PixelState&)>;
+std::vector<std::pair<std::string, Field>> state_fields(const Film& film) {
+  std::vector<std::pair<std::string, Field>> f;
+  const char* rgb[3] = {"R", "G", "B"};
+  const char* xyz[3] = {"X", "Y", "Z"};
+  for (int c = 0; c < 3; ++c)
+    f.emplace_back(std::string("state.mean.") + rgb[c], [c](PixelState& p) -> double& { return p.radiance.mean[c]; });
+  for (int c = 0; c < 3; ++c)
+    f.emplace_back(std::string("state.m2.") + rgb[c], [c](PixelState& p) -> double& { return p.radiance.m2[c]; });
+  if (film.has_aov("albedo"))
+    for (int c = 0; c < 3; ++c)
+      f.emplace_back(std::string("state.albedo.") + rgb[c], [c](PixelState& p) -> double& { return p.albedo[c]; });
+  if (film.has_aov("normal"))
+    for (int c = 0; c < 3; ++c)
+      f.emplace_back(std::string("state.normal.") + xyz[c], [c](PixelState& p) -> double& { return p.normal[c]; });
+  if (film.has_aov("depth")) f.emplace_back("state.depth.Z", [](PixelState& p) -> double& { return p.depth; });
+  return f;
+}
+
+constexpr const char* kCountChannel = "state.n";
+constexpr const char* kTargetChannel = "state.target";
+
+}  // namespace
+
+Image Film::to_image(bool with_state) const {
+  std::vector<std::string> names = {"R", "G", "B"};
+  if (has_aov("albedo")) names.insert(names.end(), {"albedo.R", "albedo.G", "albedo.B"});
+  if (has_aov("normal")) names.insert(names.end(), {"normal.X", "normal.Y", "normal.Z"});
+  if (has_aov("depth")) names.push_back("depth.Z");
+  if (has_aov("stderr")) names.insert(names.end(), {"stderr.R", "stderr.G", "stderr.B"});
+  Image image(m_width, m_height, names);
+  const int c_albedo = image.channel("albedo.R"), c_normal = image.channel("normal.X"),
+            c_depth = image.channel("depth.Z"), c_stderr = image.channel("stderr.R");
+  for (size_t i = 0; i < m_pixels.size(); ++i) {
+    const PixelState& p = m_pixels[i];
+    for (int c = 0; c < 3; ++c) image.planes[c][i] = static_cast<float>(p.radiance.mean[c]);
+    if (c_stderr >= 0) {
+      const Vec3d se = p.radiance.standard_error();
+      for (int c = 0; c < 3; ++c) image.planes[c_stderr + c][i] = static_cast<float>(se[c]);
+    }
+    const double inv = p.radiance.n ? 1.0 / p.radiance.n : 0.0;
+    if (c_albedo >= 0)
+      for (int c = 0; c < 3; ++c) image.planes[c_albedo + c][i] = static_cast<float>(p.albedo[c] * inv);
+    if (c_normal >= 0)
+      for (int c = 0; c < 3; ++c) image.planes[c_normal + c][i] = static_cast<float>(p.normal[c] * inv);
+    if (c_depth >= 0) image.planes[c_depth][i] = static_cast<float>(p.depth * inv);
+  }
+  if (with_state) {
+    const size_t count = m_pixels.size();
+    image.uint_channels.push_back(kCountChannel);
+    image.uint_planes.emplace_back(count);
+    for (size_t i = 0; i < count; ++i) image.uint_planes.back()[i] = m_pixels[i].radiance.n;
+    image.uint_channels.push_back(kTargetChannel);
+    image.uint_planes.emplace_back(count);
+    for (size_t i = 0; i < count; ++i) image.uint_planes.back()[i] = m_pixels[i].pass_target;
+    for (const auto& [name, field] : state_fields(*this)) {
+      std::vector<uint32_t> hi(count), lo(count);
+      for (size_t i = 0; i < count; ++i) {
+        PixelState p = m_pixels[i];
+        const uint64_t bits = std::bit_cast<uint64_t>(field(p));
+        hi[i] = static_cast<uint32_t>(bits >> 32);
+        lo[i] = static_cast<uint32_t>(bits);
+      }
+      image.uint_channels.push_back(name + ".hi");
+      image.uint_planes.push_back(std::move(hi));
+      image.uint_channels.push_back(name + ".lo");
+      image.uint_planes.push_back(std::move(lo));
+    }
+  }
+  return image;
+}
+
+Film Film::from_image(const Image& image, const std::vector<std::string>& aovs, const std::string& file) {
+  Film film(image.width, image.height, aovs);
+  const int count = image.uint_channel(kCountChannel);
+  if (count < 0) throw InputError(file + ": no channel " + kCountChannel + " (not a checkpoint written by radiant render)");
+  const int target = image.uint_channel(kTargetChannel);
+  if (target < 0) throw InputError(file + ": channel " + kTargetChannel + ": missing from the checkpoint");
+  for (size_t i = 0; i < film.m_pixels.size(); ++i) {
+    film.m_pixels[i].radiance.n = image.uint_planes[count][i];
+    film.m_pixels[i].pass_target = image.uint_planes[target][i];
+  }
+  for (const auto& [name, field] : state_fields(film)) {
+    const int hi = image.uint_channel(name + ".hi"), lo = image.uint_channel(name + ".lo");
+    if (hi < 0 || lo < 0) throw InputError(file + ": channel " + name + ": missing from the checkpoint");
+    const bool non_negative = name.find(".m2.") != std::string::npos || name == "state.depth.Z";
+    for (size_t i = 0; i < film.m_pixels.size(); ++i) {
+      const uint64_t bits = (uint64_t(image.uint_planes[hi][i]) << 32) | image.uint_planes[lo][i];
+      const double v = std::bit_cast<double>(bits);
+      if (!std::isfinite(v) || (non_negative && v < 0.0))
+        throw InputError(file + ": channel " + name + ": invalid value at pixel (" +
+                         std::to_string(i % image.width) + ", " + std::to_string(i / image.width) + ")");
+      field(film.m_pixels[i]) = v;
+    }
+  }
+  return film;
 }
 
 }  // namespace radiant

@@ -5,8 +5,10 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <mutex>
 #include <sstream>
 
@@ -26,14 +28,19 @@ std::vector<std::string> parse_aov_list(const std::string& list) {
   return out;
 }
 
+std::string to_string(RenderEnd end) {
+  switch (end) {
+    case RenderEnd::Complete: return "complete";
+    case RenderEnd::TimeLimit: return "time_limit";
+    case RenderEnd::Interrupted: return "interrupted";
+  }
+  return "complete";
+}
+
 namespace {
 
 constexpr int kTileSize = 16;
-
-struct AovAccumulator {
-  Vec3d albedo{0.0}, normal{0.0};
-  double depth = 0.0;
-};
+using Clock = std::chrono::steady_clock;
 
 std::string format_double(double v) {
   std::ostringstream os;
@@ -42,32 +49,77 @@ std::string format_double(double v) {
   return os.str();
 }
 
+// Sets every pixel's pass_target for the next pass; false when the render is
+// complete. Plain renders have one pass to options.spp. With a time limit the
+// passes bring every pixel to 1, 2, 4, ... samples (at most 64 more per
+// pass), so that the image is even wherever the clock stops it. Adaptive
+// sampling: see RenderControl::target_error.
+bool plan_next_pass(Film& film, const RenderOptions& options, const RenderControl& control) {
+  const uint32_t cap = static_cast<uint32_t>(options.spp);
+  const size_t count = film.pixel_count();
+  if (control.target_error > 0.0) {
+    const uint32_t first = std::min<uint32_t>(cap, static_cast<uint32_t>(std::max(1, control.min_spp)));
+    bool any = false;
+    if (film.min_samples() < first) {
+      for (size_t i = 0; i < count; ++i) {
+        PixelState& p = film.pixel(i);
+        p.pass_target = std::max(p.radiance.n, first);
+      }
+      return true;
+    }
+    if (film.mean_relative_error() <= control.target_error) return false;
+    for (size_t i = 0; i < count; ++i) {
+      PixelState& p = film.pixel(i);
+      const uint32_t n = p.radiance.n;
+      p.pass_target = n;
+      if (n >= cap || p.radiance.relative_error() <= control.target_error) continue;
+      const uint32_t more = std::max(first, n / 4);
+      p.pass_target = static_cast<uint32_t>(std::min<uint64_t>(cap, uint64_t(n) + more));
+      any = true;
+    }
+    return any;
+  }
+  const uint32_t reached = film.max_samples();
+  uint32_t level = cap;
+  if (control.time_limit_seconds > 0.0) {
+    level = reached == 0 ? 1u : static_cast<uint32_t>(std::min<uint64_t>(cap, uint64_t(reached) + std::min(reached, 64u)));
+    // Pixels a stopped pass left behind first catch up with the others.
+    if (film.min_samples() < reached) level = reached;
+  }
+  bool any = false;
+  for (size_t i = 0; i < count; ++i) {
+    PixelState& p = film.pixel(i);
+    p.pass_target = std::max(p.radiance.n, level);
+    any = any || p.radiance.n < p.pass_target;
+  }
+  return any;
+}
+
+bool pass_pending(const Film& film) {
+  for (size_t i = 0; i < film.pixel_count(); ++i)
+    if (film.pixel(i).radiance.n < film.pixel(i).pass_target) return true;
+  return false;
+}
+
+// Why the tiles stopped early: the first reason seen wins.
+enum class Pause { None = 0, Checkpoint, TimeLimit, Interrupt };
+
 }  // namespace
 
-Image render(const Scene& scene, const RenderOptions& options, const std::vector<std::string>& aovs,
-             RenderStats* stats, const std::function<void(double)>& progress) {
-  const int width = scene.camera.width(), height = scene.camera.height();
-  const auto has_aov = [&](const char* name) { return std::find(aovs.begin(), aovs.end(), name) != aovs.end(); };
-  const bool aov_albedo = has_aov("albedo"), aov_normal = has_aov("normal"), aov_depth = has_aov("depth"),
-             aov_stderr = has_aov("stderr");
-
-  std::vector<std::string> names = {"R", "G", "B"};
-  if (aov_albedo) names.insert(names.end(), {"albedo.R", "albedo.G", "albedo.B"});
-  if (aov_normal) names.insert(names.end(), {"normal.X", "normal.Y", "normal.Z"});
-  if (aov_depth) names.push_back("depth.Z");
-  if (aov_stderr) names.insert(names.end(), {"stderr.R", "stderr.G", "stderr.B"});
-  Image image(width, height, names);
-  const int c_albedo = image.channel("albedo.R"), c_normal = image.channel("normal.X"),
-            c_depth = image.channel("depth.Z"), c_stderr = image.channel("stderr.R");
+RenderResult render_film(const Scene& scene, const RenderOptions& options, Film film, const RenderControl& control) {
+  const int width = film.width(), height = film.height();
+  if (width != scene.camera.width() || height != scene.camera.height())
+    throw RenderError("render: the film is " + std::to_string(width) + "x" + std::to_string(height) +
+                      ", the camera " + std::to_string(scene.camera.width()) + "x" +
+                      std::to_string(scene.camera.height()));
+  const bool aov_albedo = film.has_aov("albedo"), aov_normal = film.has_aov("normal"),
+             aov_depth = film.has_aov("depth");
 
   const std::unique_ptr<Integrator> integrator = make_integrator(scene, options);
   const std::unique_ptr<Sampler> prototype = make_sampler(options.sampler, options.spp, options.seed);
 
   const int tiles_x = (width + kTileSize - 1) / kTileSize, tiles_y = (height + kTileSize - 1) / kTileSize;
-  const int tile_count = tiles_x * tiles_y;
-  std::atomic<int> tiles_done{0};
-  std::atomic<uint64_t> nonfinite{0};
-  std::vector<double> rel_err(size_t(width) * height, -1.0);
+  std::atomic<uint64_t> nonfinite{0}, samples_drawn{0};
   std::mutex progress_mutex;
 
   std::unique_ptr<tbb::global_control> limit;
@@ -75,119 +127,162 @@ Image render(const Scene& scene, const RenderOptions& options, const std::vector
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, options.threads);
   }
   const RayCounts rays_before = scene.accel().ray_counts();
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = Clock::now();
+  const auto elapsed = [&start] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  double next_checkpoint = control.checkpoint_seconds > 0.0 ? control.checkpoint_seconds : -1.0;
+  const uint64_t planned_samples = uint64_t(width) * height * uint64_t(options.spp);
+  const uint64_t samples_at_start = film.total_samples();
+  double error_progress = 0.0;  // adaptive: (target / error)^2, the share of the samples still to come
 
-  tbb::parallel_for(tbb::blocked_range<int>(0, tile_count, 1), [&](const tbb::blocked_range<int>& range) {
-    std::unique_ptr<Sampler> sampler = prototype->clone();
-    std::vector<Ray> rays;
-    std::vector<std::optional<SurfaceHit>> hits;
-    std::vector<PixelStats> pixel_stats;
-    std::vector<AovAccumulator> pixel_aovs;
-    std::vector<Rgb> values;  // this pass's sample of each pixel
-    std::vector<uint8_t> blocked;
-    DeferredShadows deferred;
-    for (int tile = range.begin(); tile != range.end(); ++tile) {
-      const int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
-      const int x1 = std::min(x0 + kTileSize, width), y1 = std::min(y0 + kTileSize, height);
-      const int tw = x1 - x0, th = y1 - y0;
-      rays.resize(size_t(tw) * th);
-      hits.resize(rays.size());
-      pixel_stats.assign(rays.size(), PixelStats{});
-      pixel_aovs.assign(rays.size(), AovAccumulator{});
-      for (int s = 0; s < options.spp; ++s) {
-        // Camera rays for the whole tile, traced together.
-        for (int y = y0; y < y1; ++y) {
-          for (int x = x0; x < x1; ++x) {
-            sampler->start_pixel_sample(Pixel(x, y), static_cast<uint32_t>(s));
+  RenderEnd end = RenderEnd::Complete;
+  for (;;) {
+    if (!pass_pending(film) && !plan_next_pass(film, options, control)) break;
+    if (control.target_error > 0.0) {
+      const double e = film.mean_relative_error();
+      error_progress = e > 0.0 ? std::min(1.0, std::pow(control.target_error / e, 2.0)) : 0.0;
+    }
+    std::vector<int> tiles;
+    for (int t = 0; t < tiles_x * tiles_y; ++t) {
+      const int x0 = (t % tiles_x) * kTileSize, y0 = (t / tiles_x) * kTileSize;
+      bool pending = false;
+      for (int y = y0; y < std::min(y0 + kTileSize, height) && !pending; ++y)
+        for (int x = x0; x < std::min(x0 + kTileSize, width) && !pending; ++x)
+          pending = film.pixel(x, y).radiance.n < film.pixel(x, y).pass_target;
+      if (pending) tiles.push_back(t);
+    }
+    std::atomic<int> pause{int(Pause::None)};
+    // Checked before every sample pass of a tile: one clock read per
+    // (tile, sample), a few hundred pixel samples apart.
+    const auto should_stop = [&]() -> bool {
+      if (pause.load(std::memory_order_relaxed) != int(Pause::None)) return true;
+      Pause why = Pause::None;
+      if (control.interrupt && control.interrupt->load(std::memory_order_relaxed)) {
+        why = Pause::Interrupt;
+      } else if (control.time_limit_seconds > 0.0 || next_checkpoint > 0.0) {
+        const double t = elapsed();
+        if (control.time_limit_seconds > 0.0 && t >= control.time_limit_seconds)
+          why = Pause::TimeLimit;
+        else if (next_checkpoint > 0.0 && t >= next_checkpoint)
+          why = Pause::Checkpoint;
+      }
+      if (why == Pause::None) return false;
+      int expected = int(Pause::None);
+      pause.compare_exchange_strong(expected, int(why));
+      return true;
+    };
+
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, tiles.size(), 1), [&](const tbb::blocked_range<size_t>& range) {
+      std::unique_ptr<Sampler> sampler = prototype->clone();
+      std::vector<Ray> rays;
+      std::vector<std::optional<SurfaceHit>> hits;
+      std::vector<Pixel> active;  // the tile's pixels that take a sample in this round
+      std::vector<Rgb> values;    // this round's sample of each active pixel
+      std::vector<uint8_t> blocked;
+      DeferredShadows deferred;
+      for (size_t k = range.begin(); k != range.end(); ++k) {
+        const int tile = tiles[k];
+        const int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
+        const int x1 = std::min(x0 + kTileSize, width), y1 = std::min(y0 + kTileSize, height);
+        uint64_t drawn = 0;
+        for (;;) {
+          if (should_stop()) break;
+          active.clear();
+          for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x)
+              if (film.pixel(x, y).radiance.n < film.pixel(x, y).pass_target) active.emplace_back(x, y);
+          if (active.empty()) break;
+          // Camera rays for the tile, traced together. Each pixel draws
+          // sample number n (its count so far).
+          rays.resize(active.size());
+          hits.resize(active.size());
+          for (size_t i = 0; i < active.size(); ++i) {
+            const Pixel px = active[i];
+            sampler->start_pixel_sample(px, film.pixel(px.x, px.y).radiance.n);
             const Vec2 jitter = sampler->get_2d();
-            rays[size_t(y - y0) * tw + (x - x0)] = scene.camera.generate_ray(Vec2(float(x), float(y)) + jitter);
+            rays[i] = scene.camera.generate_ray(Vec2(float(px.x), float(px.y)) + jitter);
           }
-        }
-        scene.intersect(rays, hits);
-        // Shading, resuming each pixel's sample after its two camera
-        // dimensions; shadow rays that only need an occlusion test are
-        // collected for the whole tile.
-        values.resize(rays.size());
-        deferred.clear();
-        for (int y = y0; y < y1; ++y) {
-          for (int x = x0; x < x1; ++x) {
-            const size_t i = size_t(y - y0) * tw + (x - x0);
-            sampler->start_pixel_sample(Pixel(x, y), static_cast<uint32_t>(s), 2);
+          scene.intersect(rays, hits);
+          // Shading, resuming each pixel's sample after its two camera
+          // dimensions; shadow rays that only need an occlusion test are
+          // collected for the whole tile.
+          values.resize(active.size());
+          deferred.clear();
+          for (size_t i = 0; i < active.size(); ++i) {
+            const Pixel px = active[i];
+            sampler->start_pixel_sample(px, film.pixel(px.x, px.y).radiance.n, 2);
             deferred.current = static_cast<uint32_t>(i);
             values[i] = integrator->li_deferred(rays[i], hits[i], *sampler, deferred);
           }
-        }
-        // The tile's shadow rays, coherent (one light, neighbouring pixels),
-        // as 16-wide packets; unblocked ones add their light.
-        blocked.resize(deferred.rays.size());
-        scene.accel().occluded(deferred.rays, blocked, TraceMode::Packet16);
-        for (size_t k = 0; k < deferred.rays.size(); ++k) {
-          if (!blocked[k]) values[deferred.samples[k]] += deferred.contributions[k];
-        }
-        // The samples into the pixels' statistics.
-        for (int y = y0; y < y1; ++y) {
-          for (int x = x0; x < x1; ++x) {
-            const size_t i = size_t(y - y0) * tw + (x - x0);
+          // The tile's shadow rays, coherent (one light, neighbouring
+          // pixels), as 16-wide packets; unblocked ones add their light.
+          blocked.resize(deferred.rays.size());
+          scene.accel().occluded(deferred.rays, blocked, TraceMode::Packet16);
+          for (size_t j = 0; j < deferred.rays.size(); ++j) {
+            if (!blocked[j]) values[deferred.samples[j]] += deferred.contributions[j];
+          }
+          // The samples into the pixels' statistics; a non-finite sample is
+          // counted and replaced by 0, never written.
+          for (size_t i = 0; i < active.size(); ++i) {
+            PixelState& p = film.pixel(active[i].x, active[i].y);
             Rgb L = values[i];
             if (!is_finite(L)) {
               nonfinite.fetch_add(1, std::memory_order_relaxed);
               L = Rgb(0.0f);
             }
-            pixel_stats[i].add(L);
+            p.radiance.add(L);
             if (hits[i]) {
-              AovAccumulator& a = pixel_aovs[i];
-              if (hits[i]->bsdf) a.albedo += Vec3d(hits[i]->bsdf->diffuse_albedo());
-              a.normal += Vec3d(hits[i]->ns);
-              a.depth += hits[i]->t;
+              if (aov_albedo && hits[i]->bsdf) p.albedo += Vec3d(hits[i]->bsdf->diffuse_albedo());
+              if (aov_normal) p.normal += Vec3d(hits[i]->ns);
+              if (aov_depth) p.depth += hits[i]->t;
             }
           }
+          drawn += active.size();
+        }
+        const uint64_t done = samples_drawn.fetch_add(drawn) + drawn;
+        if (control.progress) {
+          double fraction = planned_samples ? double(samples_at_start + done) / double(planned_samples) : 1.0;
+          if (control.time_limit_seconds > 0.0) fraction = std::max(fraction, elapsed() / control.time_limit_seconds);
+          fraction = std::min(1.0, std::max(fraction, error_progress));
+          std::lock_guard lock(progress_mutex);
+          control.progress(fraction, done);
         }
       }
-      // Write the tile.
-      for (int y = y0; y < y1; ++y) {
-        for (int x = x0; x < x1; ++x) {
-          const size_t i = size_t(y - y0) * tw + (x - x0);
-          const PixelStats& ps = pixel_stats[i];
-          for (int c = 0; c < 3; ++c) image.at(c, x, y) = static_cast<float>(ps.mean[c]);
-          const Vec3d se = ps.standard_error();
-          if (c_stderr >= 0)
-            for (int c = 0; c < 3; ++c) image.at(c_stderr + c, x, y) = static_cast<float>(se[c]);
-          const double mean_lum = luminance(Rgb(ps.mean));
-          if (mean_lum > 1e-6) rel_err[size_t(y) * width + x] = luminance(Rgb(se)) / mean_lum;
-          const double inv = 1.0 / options.spp;
-          const AovAccumulator& a = pixel_aovs[i];
-          if (c_albedo >= 0)
-            for (int c = 0; c < 3; ++c) image.at(c_albedo + c, x, y) = static_cast<float>(a.albedo[c] * inv);
-          if (c_normal >= 0)
-            for (int c = 0; c < 3; ++c) image.at(c_normal + c, x, y) = static_cast<float>(a.normal[c] * inv);
-          if (c_depth >= 0) image.at(c_depth, x, y) = static_cast<float>(a.depth * inv);
-        }
-      }
-      const int done = ++tiles_done;
-      if (progress) {
-        std::lock_guard lock(progress_mutex);
-        progress(double(done) / tile_count);
-      }
-    }
-  });
+    });
 
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const Pause why = Pause(pause.load());
+    if (why == Pause::Interrupt) {
+      end = RenderEnd::Interrupted;
+      break;
+    }
+    if (why == Pause::TimeLimit) {
+      end = RenderEnd::TimeLimit;
+      break;
+    }
+    if (why == Pause::Checkpoint) {
+      if (control.checkpoint) control.checkpoint(film);
+      next_checkpoint = elapsed() + control.checkpoint_seconds;
+    }
+  }
+
+  RenderResult result{std::move(film), end, {}};
+  RenderStats& stats = result.stats;
+  stats.seconds = elapsed();
   const RayCounts rays_after = scene.accel().ray_counts();
-  const uint64_t camera_rays = uint64_t(width) * height * options.spp;
+  const uint64_t camera_rays = samples_drawn.load();
   const uint64_t closest = rays_after.closest - rays_before.closest;
-  const uint64_t shadow_rays = rays_after.occluded - rays_before.occluded;
-  const uint64_t bsdf_rays = closest > camera_rays ? closest - camera_rays : 0;
-  const uint64_t rays_traced = closest + shadow_rays;
-  double rel_sum = 0.0;
-  size_t rel_n = 0;
-  for (double r : rel_err)
-    if (r >= 0.0) {
-      rel_sum += r;
-      ++rel_n;
-    }
-  const double mean_rel = rel_n ? rel_sum / rel_n : 0.0;
+  stats.camera_samples = camera_rays;
+  stats.camera_rays = camera_rays;
+  stats.shadow_rays = rays_after.occluded - rays_before.occluded;
+  stats.bsdf_rays = closest > camera_rays ? closest - camera_rays : 0;
+  stats.nonfinite_samples = nonfinite.load();
+  stats.mean_relative_stderr = result.film.mean_relative_error();
+  return result;
+}
 
-  image.metadata = {
+std::map<std::string, std::string> render_metadata(const Scene& scene, const RenderOptions& options,
+                                                   const RenderResult& result) {
+  const RenderStats& stats = result.stats;
+  std::map<std::string, std::string> m = {
       {"version", RADIANT_VERSION},
       {"scene", scene.source},
       {"spp", std::to_string(options.spp)},
@@ -199,21 +294,29 @@ Image render(const Scene& scene, const RenderOptions& options, const std::vector
       {"light_selection", to_string(options.light_selection)},
       {"light_samples", std::to_string(options.light_samples)},
       {"bsdf_samples", std::to_string(options.bsdf_samples)},
-      {"render_time_seconds", format_double(seconds)},
-      {"mean_relative_stderr", format_double(mean_rel)},
-      {"nonfinite_samples", std::to_string(nonfinite.load())},
-      {"rays_traced", std::to_string(rays_traced)},
-      {"rays_per_second", format_double(seconds > 0.0 ? double(rays_traced) / seconds : 0.0)},
+      {"render_time_seconds", format_double(stats.seconds)},
+      {"mean_relative_stderr", format_double(stats.mean_relative_stderr)},
+      {"nonfinite_samples", std::to_string(stats.nonfinite_samples)},
+      {"rays_traced", std::to_string(stats.rays())},
+      {"rays_per_second", format_double(stats.seconds > 0.0 ? double(stats.rays()) / stats.seconds : 0.0)},
+      {"samples_min", std::to_string(result.film.min_samples())},
+      {"samples_max", std::to_string(result.film.max_samples())},
+      {"samples_total", std::to_string(result.film.total_samples())},
+      {"render_end", to_string(result.end)},
   };
-  if (options.estimator == Estimator::Analytic) image.metadata["analytic"] = "unshadowed closed form";
-  if (stats) {
-    stats->seconds = seconds;
-    stats->mean_relative_stderr = mean_rel;
-    stats->camera_samples = camera_rays;
-    stats->camera_rays = camera_rays;
-    stats->shadow_rays = shadow_rays;
-    stats->bsdf_rays = bsdf_rays;
-  }
+  if (options.estimator == Estimator::Analytic) m["analytic"] = "unshadowed closed form";
+  return m;
+}
+
+Image render(const Scene& scene, const RenderOptions& options, const std::vector<std::string>& aovs,
+             RenderStats* stats, const std::function<void(double)>& progress) {
+  RenderControl control;
+  if (progress) control.progress = [&progress](double f, uint64_t) { progress(f); };
+  const RenderResult result =
+      render_film(scene, options, Film(scene.camera.width(), scene.camera.height(), aovs), control);
+  Image image = result.film.to_image(false);
+  image.metadata = render_metadata(scene, options, result);
+  if (stats) *stats = result.stats;
   return image;
 }
 

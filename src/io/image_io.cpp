@@ -3,6 +3,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <bit>
 #include <cmath>
 #include <filesystem>
 #include <unistd.h>
@@ -36,17 +37,35 @@ void write_to(const Image& image, const std::string& path, const std::filesystem
   const bool is_float = ext == ".exr" || ext == ".hdr" || ext == ".tif" || ext == ".tiff" || ext == ".pfm";
 
   std::vector<float> interleaved;
+  std::vector<uint32_t> native;  // per-channel formats: each pixel's floats' bits, then its unsigned values
   OIIO::ImageSpec spec;
   const size_t pixels = size_t(image.width) * image.height;
   if (is_float) {
     // Linear float, every channel, the metadata as "radiant:<key>" strings.
-    spec = OIIO::ImageSpec(image.width, image.height, static_cast<int>(image.channels.size()), OIIO::TypeDesc::FLOAT);
+    // An EXR also keeps the exact unsigned channels (a checkpoint's state)
+    // as 32-bit UINT; the other float formats cannot hold them.
+    const size_t nf = image.channels.size();
+    const size_t nu = ext == ".exr" ? image.uint_channels.size() : 0;
+    const size_t nc = nf + nu;
+    spec = OIIO::ImageSpec(image.width, image.height, static_cast<int>(nc), OIIO::TypeDesc::FLOAT);
     spec.channelnames = image.channels;
     spec.alpha_channel = -1;
-    const size_t nc = image.channels.size();
-    interleaved.resize(pixels * nc);
-    for (size_t c = 0; c < nc; ++c)
-      for (size_t i = 0; i < pixels; ++i) interleaved[i * nc + c] = image.planes[c][i];
+    if (nu > 0) {
+      spec.channelformats.assign(nf, OIIO::TypeDesc::FLOAT);
+      spec.channelformats.resize(nc, OIIO::TypeDesc::UINT32);
+      spec.channelnames.insert(spec.channelnames.end(), image.uint_channels.begin(), image.uint_channels.end());
+      native.resize(pixels * nc);
+    }
+    interleaved.resize(nu > 0 ? 0 : pixels * nc);
+    for (size_t c = 0; c < nf; ++c)
+      for (size_t i = 0; i < pixels; ++i) {
+        if (nu > 0)
+          native[i * nc + c] = std::bit_cast<uint32_t>(image.planes[c][i]);
+        else
+          interleaved[i * nc + c] = image.planes[c][i];
+      }
+    for (size_t c = 0; c < nu; ++c)
+      for (size_t i = 0; i < pixels; ++i) native[i * nc + nf + c] = image.uint_planes[c][i];
     for (const auto& [k, v] : image.metadata) spec.attribute("radiant:" + k, v);
     spec.attribute("compression", "zip");
   } else {
@@ -64,7 +83,8 @@ void write_to(const Image& image, const std::string& path, const std::filesystem
   auto out = OIIO::ImageOutput::create(path);
   if (!out) throw RenderError(path + ": cannot write this format: " + OIIO::geterror());
   if (!out->open(tmp.string(), spec)) throw RenderError(path + ": cannot open for writing: " + out->geterror());
-  const bool ok = out->write_image(OIIO::TypeDesc::FLOAT, interleaved.data());
+  const bool ok = native.empty() ? out->write_image(OIIO::TypeDesc::FLOAT, interleaved.data())
+                                 : out->write_image(OIIO::TypeDesc::UNKNOWN, native.data());
   const bool closed = out->close();
   if (!ok || !closed) throw RenderError(path + ": writing failed: " + out->geterror());
 }
@@ -136,6 +156,18 @@ Image read_image(const std::string& path) {
   Image image(spec.width, spec.height, names);
   for (size_t c = 0; c < nc; ++c)
     for (size_t i = 0; i < size_t(spec.width) * spec.height; ++i) image.planes[c][i] = pixels[i * nc + c];
+  // Exact unsigned channels (a checkpoint's state) are read as they are and
+  // kept apart from the float planes.
+  for (size_t c = nc; c-- > 0;) {
+    if (c >= spec.channelformats.size() || spec.channelformats[c].basetype != OIIO::TypeDesc::UINT32) continue;
+    std::vector<uint32_t> exact(size_t(spec.width) * spec.height);
+    if (!in->read_image(0, 0, int(c), int(c) + 1, OIIO::TypeDesc::UINT32, exact.data()))
+      throw InputError(path + ": cannot read channel " + names[c] + ": " + in->geterror());
+    image.uint_channels.insert(image.uint_channels.begin(), names[c]);
+    image.uint_planes.insert(image.uint_planes.begin(), std::move(exact));
+    image.channels.erase(image.channels.begin() + long(c));
+    image.planes.erase(image.planes.begin() + long(c));
+  }
   if (image.channel("R") < 0 && image.channel("Y") >= 0) {
     const int y = image.channel("Y");
     for (const char* n : {"R", "G", "B"}) {

@@ -1,0 +1,156 @@
+#include <radiant/checkpoint.h>
+#include <radiant/error.h>
+#include <radiant/hash.h>
+#include <radiant/image_io.h>
+#include <radiant/render.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+namespace radiant {
+
+std::string file_digest(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read the file");
+  uint64_t h = hash_values(0x5ce7e5u);
+  char buffer[1 << 14];
+  uint64_t total = 0;
+  while (in) {
+    in.read(buffer, sizeof buffer);
+    const std::streamsize got = in.gcount();
+    // Eight bytes at a time, the tail zero-padded, then the length.
+    for (std::streamsize i = 0; i < got; i += 8) {
+      uint64_t word = 0;
+      for (std::streamsize b = i; b < std::min(got, i + 8); ++b)
+        word |= uint64_t(static_cast<unsigned char>(buffer[b])) << (8 * (b - i));
+      h = hash_values(h, word);
+    }
+    total += uint64_t(got);
+  }
+  h = hash_values(h, total);
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+namespace {
+
+std::string format_double(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string s;
+  for (const auto& item : items) s += (s.empty() ? "" : ",") + item;
+  return s;
+}
+
+// The checkpoint's header, read with the file and the entry named in errors.
+class Header {
+ public:
+  Header(const Image& image, std::string file) : m_image(image), m_file(std::move(file)) {}
+  const std::string& text(const std::string& key) const {
+    const auto it = m_image.metadata.find(key);
+    if (it == m_image.metadata.end()) fail(key, "missing (not a checkpoint written by radiant render)");
+    return it->second;
+  }
+  uint64_t integer(const std::string& key, uint64_t hi) const {
+    const std::string& v = text(key);
+    try {
+      size_t used = 0;
+      const unsigned long long n = std::stoull(v, &used);
+      if (used == v.size() && n <= hi && v.find('-') == std::string::npos) return n;
+    } catch (const std::exception&) {
+    }
+    fail(key, "expected an integer in [0, " + std::to_string(hi) + "], got '" + v + "'");
+  }
+  double number(const std::string& key) const {
+    const std::string& v = text(key);
+    try {
+      size_t used = 0;
+      const double x = std::stod(v, &used);
+      if (used == v.size() && std::isfinite(x) && x >= 0.0) return x;
+    } catch (const std::exception&) {
+    }
+    fail(key, "expected a non-negative number, got '" + v + "'");
+  }
+  template <typename Parse>
+  auto named(const std::string& key, Parse parse) const {
+    try {
+      return parse(text(key));
+    } catch (const InputError& e) {
+      fail(key, e.what());
+    }
+  }
+  [[noreturn]] void fail(const std::string& key, const std::string& why) const {
+    throw InputError(m_file + ": header radiant:" + key + ": " + why);
+  }
+
+ private:
+  const Image& m_image;
+  std::string m_file;
+};
+
+}  // namespace
+
+std::map<std::string, std::string> settings_metadata(const RenderSettings& s) {
+  std::map<std::string, std::string> m = {
+      {"state", "resumable"},
+      {"scene_path", s.scene_path},
+      {"scene_digest", s.scene_digest},
+      {"aovs", join(s.aovs)},
+      {"exposure", format_double(s.options.exposure)},
+      {"target_error", format_double(s.target_error)},
+      {"min_spp", std::to_string(s.min_spp)},
+      {"render_time_total_seconds", format_double(s.render_seconds)},
+      {"nonfinite_samples_total", std::to_string(s.nonfinite_samples)},
+  };
+  return m;
+}
+
+Checkpoint read_checkpoint(const std::string& path) {
+  const Image image = read_image(path);
+  const Header h(image, path);
+  if (h.text("state") != "resumable") h.fail("state", "not 'resumable'");
+  RenderSettings s;
+  s.scene_path = h.text("scene_path");
+  s.scene_digest = h.text("scene_digest");
+  RenderOptions& o = s.options;
+  o.spp = static_cast<int>(h.integer("spp", 1u << 24));
+  if (o.spp < 1) h.fail("spp", "must be at least 1");
+  o.estimator = h.named("estimator", parse_estimator);
+  o.sampler = h.named("sampler", parse_sampler_type);
+  o.seed = h.integer("seed", 2147483647u);
+  o.shading = h.named("shading", parse_shading_mode);
+  const std::string& shadows = h.text("shadows");
+  if (shadows != "on" && shadows != "off") h.fail("shadows", "expected on or off, got '" + shadows + "'");
+  o.shadows = shadows == "on";
+  o.light_selection = h.named("light_selection", parse_light_selection);
+  o.light_samples = static_cast<int>(h.integer("light_samples", 4096));
+  o.bsdf_samples = static_cast<int>(h.integer("bsdf_samples", 4096));
+  o.exposure = static_cast<float>(h.number("exposure"));
+  o.resolution = std::make_pair(image.width, image.height);
+  s.aovs = h.named("aovs", parse_aov_list);
+  s.target_error = h.number("target_error");
+  s.min_spp = static_cast<int>(h.integer("min_spp", 1u << 24));
+  s.render_seconds = h.number("render_time_total_seconds");
+  s.nonfinite_samples = h.integer("nonfinite_samples_total", UINT64_MAX);
+  std::string digest;
+  try {
+    digest = file_digest(s.scene_path);
+  } catch (const InputError&) {
+    h.fail("scene_path", "the scene file " + s.scene_path + " cannot be read");
+  }
+  if (digest != s.scene_digest)
+    h.fail("scene_digest", "the scene file " + s.scene_path + " has changed since the checkpoint was written");
+  Film film = Film::from_image(image, s.aovs, path);
+  return {std::move(s), std::move(film)};
+}
+
+}  // namespace radiant
