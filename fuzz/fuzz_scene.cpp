@@ -1,5 +1,6 @@
-// libFuzzer harness for the scene reader: parse_scene_file() then
-// build_scene() (include/radiant/scene_file.h).
+// libFuzzer harness for the scene reader: parse_scene_file(), the "render"
+// block (apply_render_block, include/radiant/integrator.h) and build_scene()
+// (include/radiant/scene_file.h), in the order `radiant render` runs them.
 //
 // The input is a scene JSON file. It is written as scene.json into the
 // process's scratch directory, next to three files a scene may name:
@@ -21,6 +22,7 @@
 
 #include <radiant/film.h>
 #include <radiant/image_io.h>
+#include <radiant/integrator.h>
 #include <radiant/scene.h>
 #include <radiant/scene_file.h>
 
@@ -95,6 +97,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fuzz::write_file(scene, std::string_view(reinterpret_cast<const char*>(data), size));
   fuzz::expect_input_errors_only([&] {
     const SceneDescription desc = parse_scene_file(scene.string());
+    RenderOptions options;
+    apply_render_block(desc.render, options);
     for (const auto* list : {&desc.shapes, &desc.lights}) {
       for (const EntityDesc& e : *list) {
         if (!within_bounds(e)) return;

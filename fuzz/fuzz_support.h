@@ -51,10 +51,16 @@ inline void write_file(const std::filesystem::path& path, std::string_view bytes
 // which reports it (uncaught exception -> abort) as a finding.
 template <class Body>
 void expect_input_errors_only(Body&& body) {
+  // RADIANT_FUZZ_VERBOSE=1 prints the outcome of each input (to check what
+  // a seed exercises: `fuzz_scene seed.json`).
+  static const bool verbose = std::getenv("RADIANT_FUZZ_VERBOSE") != nullptr;
   try {
     body();
-  } catch (const InputError&) {
-  } catch (const nlohmann::json::exception&) {
+    if (verbose) std::fprintf(stderr, "fuzz: accepted\n");
+  } catch (const InputError& e) {
+    if (verbose) std::fprintf(stderr, "fuzz: InputError: %s\n", e.what());
+  } catch (const nlohmann::json::exception& e) {
+    if (verbose) std::fprintf(stderr, "fuzz: json exception: %s\n", e.what());
   }
 }
 

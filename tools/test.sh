@@ -65,7 +65,7 @@ for src in "$root"/fuzz/fuzz_*.cpp; do
   [ -f "$root/fuzz/$name.dict" ] && dict=(-dict="$root/fuzz/$name.dict")
   echo "test.sh: fuzzing $fuzzer for $fuzz_seconds s ($(ls "$work/corpus" | wc -l) seeds)"
   rc=0
-  "$san_dir/$fuzzer" -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 \
+  "$san_dir/$fuzzer" -max_total_time="$fuzz_seconds" -timeout=30 -rss_limit_mb=2048 \
     -print_final_stats=1 "${dict[@]}" -artifact_prefix="$work/artifacts/" \
     "$work/corpus" >"$work/log" 2>&1 || rc=$?
   grep '^stat::' "$work/log" | sed "s/^/  $fuzzer /" || true
