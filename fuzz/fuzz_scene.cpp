@@ -15,7 +15,7 @@
 // - a "file" naming anything outside the scratch directory (an absolute path
 //   or one with "..") is skipped, so the fuzzer never reads the machine's
 //   files (a large one would only be slow, a FIFO would block);
-// - a sphere "tessellation" above 256 x 256 is skipped: radiant accepts up
+// - a sphere "tessellation" above 64 x 64 (n_theta * n_phi) is skipped: radiant accepts up
 //   to 4096 x 4096 (16.8 million vertices, over a gigabyte and seconds to
 //   build), which is legitimate work, not a bug, but too slow per execution.
 #include "fuzz_support.h"
@@ -76,7 +76,7 @@ bool within_bounds(const radiant::EntityDesc& e) {
   if (p.has("tessellation")) {
     try {
       const std::vector<int> t = p.get_int_list("tessellation");
-      if (t.size() == 2 && int64_t(t[0]) * int64_t(t[1]) > 256 * 256) return false;
+      if (t.size() == 2 && int64_t(t[0]) * int64_t(t[1]) > 64 * 64) return false;
     } catch (const radiant::InputError&) {
     }
   }
