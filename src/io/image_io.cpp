@@ -1,5 +1,6 @@
 #include <radiant/error.h>
 #include <radiant/image_io.h>
+#include <radiant/memory_budget.h>
 
 #include <OpenImageIO/imageio.h>
 
@@ -139,11 +140,28 @@ void check_output_path(const std::string& path, const std::string& flag) {
 
 Image read_image(const std::string& path) {
   std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not an image");
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": file not found");
   auto in = OIIO::ImageInput::open(path);
   if (!in) throw InputError(path + ": cannot read the image: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) throw InputError(path + ": empty image");
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) {
+    throw InputError(path + ": empty image (" + std::to_string(spec.width) + "x" + std::to_string(spec.height) + ", " +
+                     std::to_string(spec.nchannels) + " channels)");
+  }
+  if (spec.depth > 1) throw InputError(path + ": a volume image (depth " + std::to_string(spec.depth) + "), not a 2D one");
+  // A header may claim more pixels than the file holds or the machine can
+  // keep: the floats read here, and again the planes of the Image.
+  // Each factor is below 2^31, so the product of the first two fits; the
+  // rest saturates.
+  uint64_t bytes = uint64_t(spec.width) * uint64_t(spec.height);
+  for (const uint64_t factor : {uint64_t(spec.nchannels), uint64_t(2 * sizeof(float))}) {
+    if (__builtin_mul_overflow(bytes, factor, &bytes)) bytes = ~uint64_t(0);
+  }
+  check_allocation(bytes,
+                   std::to_string(spec.width) + "x" + std::to_string(spec.height) + " pixels of " +
+                       std::to_string(spec.nchannels) + " channels",
+                   path);
   const size_t nc = spec.nchannels;
   std::vector<float> pixels(size_t(spec.width) * spec.height * nc);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data())) {

@@ -2,6 +2,8 @@
 
 #include <radiant/error.h>
 
+#include "io/obj_check.h"
+
 #include <tiny_obj_loader.h>
 
 #include <map>
@@ -9,6 +11,9 @@
 namespace radiant {
 
 ObjData load_obj(const std::filesystem::path& path, const std::string& where) {
+  // Malformed numbers, bad indices and missing MTL files, with their line
+  // (tinyobjloader would read most of them as something else).
+  check_obj_file(path, where);
   tinyobj::ObjReaderConfig config;
   config.triangulate = true;
   config.vertex_color = false;
@@ -85,6 +90,9 @@ ObjData load_obj(const std::filesystem::path& path, const std::string& where) {
           mesh.positions.emplace_back(v[0], v[1], v[2]);
           if (!is_finite(mesh.positions.back())) throw InputError(where + ": " + path.string() + ": vertex is not finite");
           if (all_normals) {
+            if (size_t(3 * ni + 2) >= attrib.normals.size()) {
+              throw InputError(where + ": " + path.string() + ": face refers to a missing normal");
+            }
             const float* n = &attrib.normals[3 * ni];
             Vec3 nn(n[0], n[1], n[2]);
             const float len = glm::length(nn);

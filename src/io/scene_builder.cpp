@@ -21,6 +21,8 @@
 #include "lights/spot.h"
 
 #include <functional>
+#include <limits>
+#include <sstream>
 #include <iostream>
 #include <map>
 
@@ -47,6 +49,41 @@ void SceneBuilder::add_sphere(Vec3 center, float radius, int bsdf, int light) {
   if (bsdf >= 0) s.face_bsdf = {bsdf};
   s.light = light;
   m_scene.surfaces.push_back(std::move(s));
+}
+
+namespace {
+// The warnings of the build_scene() running on this thread, if any.
+thread_local std::vector<std::string>* t_held_warnings = nullptr;
+}  // namespace
+
+void warn_after_build(const std::string& message) {
+  if (t_held_warnings) {
+    t_held_warnings->push_back(message);
+  } else {
+    std::cerr << "warning: " << message << "\n";
+  }
+}
+
+void SceneBuilder::check_quad_edges(const ParamSet& p, Vec3 eu, Vec3 ev) {
+  // Squared lengths below FLT_MIN are denormal or 0: normalising gives NaN.
+  const auto representable = [](Vec3 v) {
+    const float len2 = glm::dot(v, v);
+    return len2 >= std::numeric_limits<float>::min() && std::isfinite(len2);
+  };
+  const auto length_of = [](Vec3 v) {
+    std::ostringstream os;
+    os << glm::length(Vec3d(v));
+    return os.str();
+  };
+  for (const auto& [key, e] : {std::pair<const char*, Vec3>{"edge_u", eu}, {"edge_v", ev}}) {
+    if (e == Vec3(0.0f)) p.fail(key, "the quad's edge has zero length");
+    if (!representable(e)) p.fail(key, "the quad's edge length " + length_of(e) + " is out of float range");
+  }
+  const Vec3 n = glm::cross(eu, ev);
+  if (n == Vec3(0.0f)) p.fail("edge_v", "the quad's edges are zero or parallel");
+  if (!representable(n)) {
+    p.fail("edge_v", "the quad's area " + length_of(glm::cross(Vec3d(eu), Vec3d(ev))) + " is out of float range");
+  }
 }
 
 std::unique_ptr<TriangleMesh> SceneBuilder::quad_mesh(Vec3 corner, Vec3 edge_u, Vec3 edge_v) {
@@ -109,7 +146,10 @@ CameraDesc build_camera(const ParamSet& p) {
   c.position = p.get_vec3("position", Vec3(0, 0, 1));
   c.look_at = p.get_vec3("look_at", Vec3(0, 0, 0));
   c.up = p.get_vec3("up", Vec3(0, 1, 0));
-  if (!(glm::length(c.look_at - c.position) > 0.0f)) p.fail("look_at", "must differ from position");
+  const float view_distance = glm::length(c.look_at - c.position);
+  if (!(view_distance > 0.0f)) p.fail("look_at", "must differ from position");
+  if (!std::isfinite(view_distance)) p.fail("look_at", "too far from position to take a direction");
+  if (!(glm::length(Vec3d(c.up)) >= 1e-12)) p.fail("up", "direction has zero length");
   const Vec3 fwd = glm::normalize(c.look_at - c.position);
   if (!(glm::length(glm::cross(fwd, c.up)) > 1e-6f)) p.fail("up", "must not be parallel to the view direction");
   if (c.projection == Projection::Perspective) {
@@ -191,7 +231,7 @@ void build_shape(const EntityDesc& e, Scene& scene, SceneBuilder& builder, std::
   } else if (e.type == "quad") {
     const Vec3 corner = p.get_vec3("corner");
     const Vec3 eu = p.get_vec3("edge_u"), ev = p.get_vec3("edge_v");
-    if (!(glm::length(glm::cross(eu, ev)) > 0.0f)) p.fail("edge_v", "the quad's edges are zero or parallel");
+    SceneBuilder::check_quad_edges(p, eu, ev);
     const int bsdf = material_index(p, names);
     builder.add_mesh(SceneBuilder::quad_mesh(corner, eu, ev), {bsdf}, -1, p.has("tangent") ? tangent : glm::normalize(eu));
   } else if (e.type == "mesh") {
@@ -224,7 +264,19 @@ void build_shape(const EntityDesc& e, Scene& scene, SceneBuilder& builder, std::
       }
       for (int m : obj.face_material) face_bsdf.push_back(m >= 0 ? mtl_to_bsdf[m] : fallback);
     }
-    // Faces whose MTL material has a non-zero Ke become a mesh light.
+    // Faces whose MTL material has a non-zero Ke become a mesh light, which
+    // needs some area to emit from.
+    double emitting_area = 0.0;
+    std::string emitter;
+    for (size_t i = 0; i < obj.mesh.triangle_count(); ++i) {
+      const int m = i < obj.face_material.size() ? obj.face_material[i] : -1;
+      if (m < 0 || is_black(obj.materials[m].ke)) continue;
+      if (emitter.empty()) emitter = obj.materials[m].name;
+      emitting_area += obj.mesh.area(i);
+    }
+    if (!emitter.empty() && !(emitting_area > 0.0)) {
+      p.fail("file", path.string() + ": the faces with an emitting material (Ke, \"" + emitter + "\") have no area");
+    }
     const size_t first_surface = scene.surfaces.size();
     add_obj_surfaces(std::move(obj), std::move(face_bsdf), scene, builder);
     for (size_t i = first_surface; i < scene.surfaces.size(); ++i) scene.surfaces[i].tangent = tangent;
@@ -258,7 +310,7 @@ std::unique_ptr<Bsdf> bsdf_from_mtl(const ObjMaterial& m, const std::string& whe
   const float ns = std::isfinite(m.ns) ? std::max(m.ns, 0.0f) : 1.0f;
   std::string message;
   if (clamp_energy(kd, ks, Phong::max_lobe_albedo(ns, PhongVariant::Normalized), message)) {
-    std::cerr << "warning: " << where << ": material \"" << m.name << "\": " << message << "\n";
+    warn_after_build(where + ": material \"" + m.name + "\": " + message);
   }
   return std::make_unique<Phong>(kd, ks, ns, PhongVariant::Normalized);
 }
@@ -266,6 +318,13 @@ std::unique_ptr<Bsdf> bsdf_from_mtl(const ObjMaterial& m, const std::string& whe
 }  // namespace
 
 Scene build_scene(const SceneDescription& desc) {
+  // Warnings wait until the scene has built (see warn_after_build).
+  std::vector<std::string> warnings;
+  struct Hold {
+    std::vector<std::string>* previous;
+    explicit Hold(std::vector<std::string>* w) : previous(t_held_warnings) { t_held_warnings = w; }
+    ~Hold() { t_held_warnings = previous; }
+  } hold(&warnings);
   Scene scene;
   scene.source = desc.file;
   scene.camera = Camera(build_camera(desc.camera));
@@ -298,6 +357,7 @@ Scene build_scene(const SceneDescription& desc) {
 
   scene.ambient = build_ambient(desc);
   scene.commit();
+  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
   return scene;
 }
 

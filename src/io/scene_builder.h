@@ -5,8 +5,17 @@
 #include <radiant/scene.h>
 
 #include <memory>
+#include <string>
 
 namespace radiant {
+
+class ParamSet;
+
+// A warning found while a scene is built (an MTL material's Ks scaled down,
+// clamped texels). Inside build_scene() it is held back and printed on
+// stderr only once the scene has built, so that a scene that then fails
+// prints its one error line and nothing else; outside, it is printed now.
+void warn_after_build(const std::string& message);
 
 class SceneBuilder {
  public:
@@ -21,6 +30,10 @@ class SceneBuilder {
   // The two triangles of the parallelogram corner + s edge_u + t edge_v,
   // counter-clockwise about edge_u x edge_v.
   static std::unique_ptr<TriangleMesh> quad_mesh(Vec3 corner, Vec3 edge_u, Vec3 edge_v);
+  // Throws InputError (naming edge_u or edge_v of `p`) unless both edges and
+  // their cross product can be normalised in float: not zero, not parallel,
+  // squared lengths neither denormal nor infinite.
+  static void check_quad_edges(const ParamSet& p, Vec3 edge_u, Vec3 edge_v);
 
  private:
   Scene& m_scene;

@@ -2,7 +2,9 @@
 #include <radiant/error.h>
 #include <radiant/scene_file.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -40,7 +42,9 @@ static std::string shortest(float v) {
 float ParamSet::number(const std::string& key, const json& v) const {
   if (!v.is_number()) fail(key, std::string("expected a number, got ") + type_name(v));
   const double d = v.get<double>();
-  if (!std::isfinite(d) || std::abs(d) > 3.0e38) fail(key, "number is not finite");
+  if (!std::isfinite(d)) fail(key, "number is not finite");
+  // Beyond float range (1e39) the value would become infinity.
+  if (std::abs(d) > 3.0e38) fail(key, "number " + v.dump() + " is out of range (at most 3e38)");
   return static_cast<float>(d);
 }
 
@@ -97,9 +101,16 @@ Vec3 ParamSet::get_vec3(const std::string& key, Vec3 fallback) const {
 
 Vec3 ParamSet::get_direction(const std::string& key) const {
   const Vec3 d = get_vec3(key);
-  const float len = glm::length(d);
-  if (!(len > 1e-12f) || !std::isfinite(len)) fail(key, "direction has zero length");
-  return d / len;
+  if (d == Vec3(0.0f)) fail(key, "direction has zero length");
+  // Normalised in double, so that [1e30, 0, 0] works. A direction shorter
+  // than 1e-12 is refused: its float squared length is 0 or denormal
+  // ([1e-30, 0, 0]), so float arithmetic on it gives 0 or NaN.
+  const Vec3d dd(d);
+  const double len = glm::length(dd);
+  if (!(len >= 1e-12)) {
+    fail(key, "direction is too short to normalise (length " + shortest(float(len)) + ")");
+  }
+  return Vec3(dd / len);
 }
 
 Rgb ParamSet::get_rgb(const std::string& key) const {
@@ -129,6 +140,7 @@ std::filesystem::path ParamSet::get_file(const std::string& key) const {
   std::filesystem::path p(name);
   if (p.is_relative()) p = m_dir / p;
   std::error_code ec;
+  if (std::filesystem::is_directory(p, ec)) fail(key, p.string() + " is a directory, not a file");
   if (!std::filesystem::is_regular_file(p, ec)) fail(key, "file not found: " + p.string());
   return p;
 }
@@ -176,12 +188,29 @@ namespace {
 // the JSON path it occurred in ("lights[0].radius"), not only line:column.
 class PathTracker {
  public:
+  explicit PathTracker(std::string file) : m_file(std::move(file)) {}
   bool on_event(int depth, json::parse_event_t event, const json& parsed) {
     switch (event) {
-      case json::parse_event_t::object_start: m_stack.push_back({false, 0, ""}); break;
-      case json::parse_event_t::array_start: m_stack.push_back({true, 0, ""}); break;
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        // Copying a value (entity_list copies each entity) recurses once per
+        // level: a document nested some 100000 deep would overflow the stack.
+        if (m_stack.size() >= kMaxDepth) {
+          std::string where = path();
+          if (where.size() > 60) where = where.substr(0, 60) + "...";
+          throw InputError(m_file + ": " + (where.empty() ? "" : where + ": ") + "nested deeper than " +
+                           std::to_string(kMaxDepth) + " levels");
+        }
+        m_stack.push_back({event == json::parse_event_t::array_start, 0, "", {}});
+        break;
       case json::parse_event_t::key:
-        if (!m_stack.empty() && parsed.is_string()) m_stack.back().key = parsed.get<std::string>();
+        if (!m_stack.empty() && parsed.is_string()) {
+          Frame& f = m_stack.back();
+          f.key = parsed.get<std::string>();
+          // nlohmann keeps the last of two equal keys; the first would be
+          // silently lost.
+          if (!f.keys.insert(f.key).second) throw InputError(m_file + ": " + path() + ": duplicate key");
+        }
         break;
       case json::parse_event_t::value: element_done(); break;
       case json::parse_event_t::object_end:
@@ -206,14 +235,17 @@ class PathTracker {
   }
 
  private:
+  static constexpr size_t kMaxDepth = 256;
   struct Frame {
     bool array;
     size_t index;
     std::string key;
+    std::set<std::string> keys;  // of an object, so far
   };
   void element_done() {
     if (!m_stack.empty() && m_stack.back().array) ++m_stack.back().index;
   }
+  std::string m_file;
   std::vector<Frame> m_stack;
 };
 
@@ -257,7 +289,7 @@ static std::vector<EntityDesc> entity_list(const json& root, const std::string& 
 SceneDescription parse_scene_text(const std::string& text, const std::string& file,
                                   const std::filesystem::path& dir) {
   json root;
-  PathTracker tracker;
+  PathTracker tracker(file);
   try {
     root = json::parse(
         text, [&tracker](int depth, json::parse_event_t event, json& parsed) {
@@ -318,7 +350,7 @@ SceneDescription parse_scene_file(const std::string& path) {
   if (!std::filesystem::exists(path, ec)) throw InputError(path + ": scene file not found");
   if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a scene file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the scene file");
+  if (!in) throw InputError(path + ": cannot open the scene file: " + std::strerror(errno));
   std::stringstream ss;
   ss << in.rdbuf();
   std::filesystem::path dir = std::filesystem::path(path).parent_path();

@@ -4,6 +4,8 @@
 #include <radiant/image_io.h>
 #include <radiant/scene_file.h>
 
+#include "io/scene_builder.h"
+
 #include <iostream>
 
 namespace radiant {
@@ -64,6 +66,7 @@ std::unique_ptr<Light> EnvironmentLight::create(const ParamSet& params) {
   }
   const float tolerated = -1e-3f * max_luminance;
   size_t clamped = 0;
+  double total_luminance = 0.0;  // the sampling distribution sums it in float
   std::vector<Rgb> texels(size_t(image.width) * image.height);
   for (int y = 0; y < image.height; ++y) {
     for (int x = 0; x < image.width; ++x) {
@@ -72,12 +75,19 @@ std::unique_ptr<Light> EnvironmentLight::create(const ParamSet& params) {
         if (std::min(c.x, std::min(c.y, c.z)) < tolerated) params.fail("file", pixel_name(x, y) + " is negative");
         ++clamped;
       }
-      texels[size_t(y) * image.width + x] = glm::max(c, Rgb(0.0f)) * scale;
+      const Rgb t = glm::max(c, Rgb(0.0f)) * scale;
+      if (!is_finite(t)) params.fail("scale", "overflows: " + pixel_name(x, y) + " times the scale is infinite");
+      texels[size_t(y) * image.width + x] = t;
+      total_luminance += double(luminance(t));
     }
   }
+  if (!(total_luminance <= 1e37)) {
+    params.fail(params.has("scale") ? "scale" : "file",
+                path.string() + ": the map's total luminance is out of float range");
+  }
   if (clamped > 0) {
-    std::cerr << "warning: " << params.file() << ": " << params.path_of("file") << ": " << clamped
-              << " slightly negative texels clamped to 0\n";
+    warn_after_build(params.file() + ": " + params.path_of("file") + ": " + std::to_string(clamped) +
+                     " slightly negative texels clamped to 0");
   }
   return std::make_unique<EnvironmentLight>(image.width, image.height, std::move(texels));
 }

@@ -19,7 +19,7 @@ QuadLight::QuadLight(Vec3 corner, Vec3 edge_u, Vec3 edge_v, Rgb radiance)
 std::unique_ptr<Light> QuadLight::create(const ParamSet& params, SceneBuilder& builder) {
   const Vec3 corner = params.get_vec3("corner");
   const Vec3 eu = params.get_vec3("edge_u"), ev = params.get_vec3("edge_v");
-  if (!(glm::length(glm::cross(eu, ev)) > 0.0f)) params.fail("edge_v", "the quad's edges are zero or parallel");
+  SceneBuilder::check_quad_edges(params, eu, ev);
   const Rgb radiance = params.get_rgb("radiance", Rgb(1.0f));
   builder.add_mesh(SceneBuilder::quad_mesh(corner, eu, ev), {}, builder.next_light_index(), glm::normalize(eu));
   return std::make_unique<QuadLight>(corner, eu, ev, radiance);

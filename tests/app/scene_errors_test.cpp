@@ -1,6 +1,8 @@
-// Bad input through the real binary (SPEC.md "Exit status"): every case exits
-// with status 2, prints exactly one line on stderr naming the file and the
-// field, and leaves no output file and no temporary file behind.
+// Bad scene files and flags (SPEC.md "Exit status", docs/bad_input.md): every
+// case exits with status 2, prints exactly one line on stderr naming the file
+// and the field, and leaves no output file and no temporary file behind.
+// Bad OBJ, MTL and image files: bad_input_test.cpp.
+#include "app/bad_input.h"
 #include "app/binary_runner.h"
 
 #include <radiant/error.h>
@@ -10,6 +12,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -28,118 +34,152 @@ constexpr const char* kValidScene = R"({
 struct BadScene {
   const char* file;   // under scenes/errors/
   bool binary;        // also run through the binary (each run costs ~0.4 s of loading)
-  const char* field;  // the JSON path the message must name
+  const char* field;  // the JSON path (and more) the message must name
+  const char* detail = "";  // and, for a file the scene names, what it says after that file's path
 };
 
-// One file per mistake; the first line of each says what is wrong with it.
+// One file per mistake; the first line of each says what is wrong with it
+// (docs/bad_input.md lists them by kind). About one per kind goes through
+// the binary; every one goes through the library calls.
 const std::vector<BadScene> kBadScenes = {
+    // Syntax, truncation, NaN and Inf (JSON has no literal for them).
     {"malformed_json.json", true, "camera.position: malformed JSON at line 3, column"},
-    {"unterminated_comment.json", true, "malformed JSON at line 9"},
+    {"unterminated_comment.json", false, "malformed JSON at line 9"},
+    {"truncated.json", true, "shapes[0].radius: malformed JSON at line 5"},
+    {"empty.json", false, "malformed JSON at line 1, column 1"},
+    {"invalid_utf8.json", false, "materials: malformed JSON at line 4"},
     {"not_an_object.json", false, "must be a JSON object"},
     {"nan.json", true, "shapes[0].radius: malformed JSON"},
+    {"inf_literal.json", false, "lights[0].intensity: malformed JSON"},
+    {"deep_nesting.json", false, "camera.notes[0][0]"},
+    {"duplicate_key.json", false, "shapes[0].radius: duplicate key"},
+    // Huge numbers: beyond double (1e999) or beyond float (1e39).
     {"overflow.json", true, "lights[0].intensity: malformed JSON"},
+    {"radius_1e39.json", true, "shapes[0].radius: number 1e+39 is out of range"},
+    {"position_1e39.json", false, "lights[0].position: number 1e+39 is out of range"},
+    {"intensity_1e39.json", false, "lights[0].intensity: number 1e+39 is out of range"},
+    {"albedo_1e39.json", false, "materials.white.albedo: number 1e+39 is out of range"},
+    {"camera_position_1e39.json", false, "camera.position: number -1e+39 is out of range"},
+    {"look_at_too_far.json", false, "camera.look_at: too far"},
+    // Structure, names and wrong types.
     {"unknown_top_level_key.json", true, "lightz: unknown field"},
-    {"unknown_light_key.json", true, "lights[0].radius: unknown field"},
+    {"unknown_light_key.json", false, "lights[0].radius: unknown field"},
     {"unknown_render_key.json", false, "render.sample_count: unknown field"},
     {"wrong_type.json", true, "shapes[0].radius: expected a number"},
+    {"string_nan.json", false, "shapes[0].radius: expected a number, got string"},
     {"wrong_type_bool.json", false, "render.shadows: expected true or false"},
     {"short_vector.json", false, "lights[0].position"},
     {"missing_camera.json", true, "camera: missing"},
+    {"camera_not_object.json", false, "camera: expected an object"},
+    {"light_not_object.json", false, "lights[0]: expected an object"},
     {"shapes_not_array.json", false, "shapes: expected an array"},
     {"shape_without_type.json", false, "shapes[0].type"},
-    {"missing_obj.json", true, "shapes[0].file: file not found"},
-    {"broken_obj_garbage.json", true, "shapes[0].file"},
-    {"broken_obj_index.json", true, "shapes[0].file"},
-    {"negative_radius.json", true, "shapes[0].radius: must be positive"},
-    {"zero_direction.json", true, "lights[0].direction: direction has zero length"},
-    {"negative_intensity.json", false, "lights[0].intensity"},
     {"unknown_material_name.json", true, "shapes[0].material: unknown material \"chrome\""},
-    {"unknown_material_type.json", true, "materials.white: unknown material type \"marble\""},
-    {"unknown_light_type.json", true, "lights[0]: unknown light type \"laser\""},
+    {"unknown_material_type.json", false, "materials.white: unknown material type \"marble\""},
+    {"unknown_light_type.json", false, "lights[0]: unknown light type \"laser\""},
     {"unknown_shape_type.json", false, "shapes[0]: unknown shape type \"torus\""},
-    {"albedo_above_one.json", true, "materials.white.albedo"},
-    {"bad_phong_variant.json", false, "materials.white.variant"},
-    {"bad_resolution.json", true, "camera.resolution"},
-    {"resolution_not_integers.json", false, "camera.resolution"},
-    {"fov_zero.json", true, "camera.fov_y"},
-    {"fov_180.json", true, "camera.fov_y"},
-    {"look_at_position.json", true, "camera.look_at"},
-    {"up_parallel.json", true, "camera.up"},
     {"unknown_camera_type.json", false, "camera.type"},
     {"ortho_with_fov.json", false, "camera.fov_y: only applies to a perspective camera"},
-    {"unknown_estimator.json", true, "render.estimator: unknown estimator 'magic'"},
-    {"zero_spp.json", false, "render.spp"},
-    {"spot_falloff.json", true, "lights[0].falloff_start"},
+    {"unknown_estimator.json", false, "render.estimator: unknown estimator 'magic'"},
+    {"bad_phong_variant.json", false, "materials.white.variant"},
     {"point_falloff.json", false, "lights[0].falloff"},
-    {"quad_parallel_edges.json", false, "shapes[0].edge_v"},
-    {"bad_tessellation.json", false, "shapes[0].tessellation"},
     {"bad_ambient.json", false, "ambient"},
+    // Missing and unreadable files (what is wrong inside OBJ, MTL and image
+    // files: bad_input_test.cpp).
+    {"missing_obj.json", true, "shapes[0].file: file not found"},
+    {"missing_envmap.json", true, "lights[0].file: file not found: ", "/images/does_not_exist.exr"},
+    {"obj_is_directory.json", false, "shapes[0].file: ", "/meshes is a directory"},
+    {"envmap_is_directory.json", false, "lights[0].file: ", "/images is a directory"},
+    {"broken_obj_garbage.json", false, "shapes[0].file: ", "/meshes/garbage.obj: line 3: v: 'one' is not a number"},
+    {"broken_obj_index.json", true, "shapes[0].file: ", "/meshes/index_out_of_range.obj: line 5: f: vertex index 7"},
+    // Negative, zero and out-of-range values.
+    {"negative_radius.json", true, "shapes[0].radius: must be positive"},
+    {"sphere_radius_zero.json", false, "shapes[0].radius: must be positive, got 0"},
+    {"negative_intensity.json", false, "lights[0].intensity"},
+    {"albedo_above_one.json", false, "materials.white.albedo"},
+    {"phong_negative_exponent.json", false, "materials.white.exponent: must not be negative"},
+    {"env_negative_scale.json", false, "lights[0].scale: must not be negative, got -1"},
+    {"env_scale_overflow.json", false, "lights[0].scale: overflows"},
+    {"fov_zero.json", false, "camera.fov_y"},
+    {"fov_negative.json", false, "camera.fov_y: must be positive, got -30"},
+    {"fov_180.json", false, "camera.fov_y"},
+    {"ortho_height_zero.json", false, "camera.height: must be positive, got 0"},
+    {"spot_falloff.json", false, "lights[0].falloff_start"},
+    {"spot_cone_zero.json", false, "lights[0].cone_angle: must be positive, got 0"},
+    {"bad_tessellation.json", false, "shapes[0].tessellation"},
+    // Degenerate shapes and zero-area lights.
+    {"quad_parallel_edges.json", false, "shapes[0].edge_v"},
+    {"quad_zero_edge.json", false, "shapes[0].edge_u: the quad's edge has zero length"},
+    {"quad_tiny_edges.json", false, "shapes[0].edge_u: the quad's edge length 1e-20 is out of float range"},
+    {"quad_light_parallel.json", false, "lights[0].edge_v: the quad's edges are zero or parallel"},
+    {"quad_light_zero_edge.json", false, "lights[0].edge_v: the quad's edge has zero length"},
+    {"quad_light_tiny_edges.json", true, "lights[0].edge_u: the quad's edge length 1e-20 is out of float range"},
+    {"quad_light_huge_edges.json", false, "lights[0].edge_u: the quad's edge length 1e+20 is out of float range"},
+    {"sphere_light_radius_zero.json", false, "lights[0].radius: must be positive, got 0"},
+    {"sphere_light_tiny_intensity.json", false, "lights[0].radius: too small for the given intensity"},
+    {"mesh_light_zero_area.json", false, "lights[0].file: the mesh light has no area"},
+    {"obj_emitter_zero_area.json", true, "shapes[0].file: ", "/meshes/emitter_zero_area.obj: the faces with an emitting"},
+    // Directions that cannot be normalised; a camera that cannot look.
+    {"zero_direction.json", true, "lights[0].direction: direction has zero length"},
+    {"spot_zero_direction.json", false, "lights[0].direction: direction has zero length"},
+    {"tiny_direction.json", true, "lights[0].direction: direction is too short to normalise"},
+    {"tangent_zero.json", false, "shapes[0].tangent: direction has zero length"},
+    {"up_zero.json", false, "camera.up: direction has zero length"},
+    {"up_parallel.json", false, "camera.up"},
+    {"look_at_position.json", false, "camera.look_at"},
+    // Absurd resolutions and sample counts.
+    {"bad_resolution.json", true, "camera.resolution"},
+    {"resolution_not_integers.json", false, "camera.resolution"},
+    {"resolution_1e12.json", false, "camera.resolution: expected an array of integers"},
+    {"resolution_int_overflow.json", false, "camera.resolution: integer out of range"},
+    {"resolution_100000.json", false, "camera.resolution: width and height must lie in [1, 32768]"},
+    {"resolution_memory.json", true, "camera.resolution: 32768x32768 pixels need"},
+    {"zero_spp.json", false, "render.spp"},
+    {"spp_1e12.json", false, "render.spp: expected an integer"},
+    {"spp_int_overflow.json", true, "render.spp: integer out of range"},
+    {"spp_above_limit.json", false, "render.spp: must lie in [1, 16777216]"},
+    {"light_samples_huge.json", false, "render.light_samples: must lie in [0, 4096]"},
 };
 
-// Runs `args`, with -o pointing into a fresh directory, and checks the
-// failure contract. `must_name` are substrings the single line must hold.
-void expect_bad_input(std::vector<std::string> args, const std::vector<std::string>& must_name,
-                      bool add_output = true) {
-  ScratchDir dir;
-  const std::string out = (dir / "out.exr").string();
-  if (add_output) args.insert(args.end(), {"-o", out, "--preview", (dir / "out.png").string()});
-  const RunResult r = run_radiant(args);
-  std::string joined;
-  for (const auto& a : args) joined += a + " ";
-  SCOPED_TRACE("radiant " + joined);
-  EXPECT_EQ(r.status, 2) << r.err;
-  const auto lines = r.err_lines();
-  ASSERT_EQ(lines.size(), 1u) << r.err;
-  EXPECT_EQ(lines[0].rfind("radiant: error: ", 0), 0u) << lines[0];
-  for (const std::string& s : must_name) EXPECT_NE(lines[0].find(s), std::string::npos) << lines[0] << "\nlacks: " << s;
-  EXPECT_TRUE(r.out.empty()) << r.out;
-  // Neither the output nor a temporary file.
-  EXPECT_TRUE(dir.entries().empty()) << dir.entries().front();
+// The names of the files in a directory, sorted.
+std::vector<std::string> listing(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 TEST(SceneErrors, BadSceneFilesExitTwoWithOneLineNamingFileAndField) {
   // Starting the binary loads some 260 shared libraries (OpenImageIO's), so
-  // at least 20 files, one of each kind the issue lists, go through it; the
-  // test below checks every file's message through the same library calls.
+  // about one file of each kind goes through it; the test below checks every
+  // file's message through the same library calls.
+  const auto before = listing(source_path("scenes/errors"));
   size_t through_binary = 0;
   for (const BadScene& c : kBadScenes) {
     if (!c.binary) continue;
     ++through_binary;
     const std::string scene = source_path("scenes/errors/" + std::string(c.file)).string();
-    expect_bad_input({"render", scene}, {scene, c.field});
+    expect_bad_input({"render", scene}, {scene, c.field, c.detail});
   }
-  EXPECT_GE(through_binary, 20u);
+  EXPECT_GE(through_binary, 15u);
+  // Nothing written beside the scenes either (no temporary, no default output).
+  EXPECT_EQ(listing(source_path("scenes/errors")), before);
 }
 
 TEST(SceneErrors, EveryBadSceneFileIsAnInputErrorNamingFileAndField) {
-  ASSERT_GE(kBadScenes.size(), 20u);
+  ASSERT_GE(kBadScenes.size(), 85u);
   for (const BadScene& c : kBadScenes) {
-    const std::string scene = source_path("scenes/errors/" + std::string(c.file)).string();
-    SCOPED_TRACE(scene);
-    try {
-      // What `radiant render` does before rendering.
-      SceneDescription desc = parse_scene_file(scene);
-      RenderOptions options;
-      apply_render_block(desc.render, options);
-      build_scene(desc);
-      ADD_FAILURE() << "no error";
-    } catch (const InputError& e) {
-      const std::string what = e.what();
-      EXPECT_EQ(what.rfind(scene + ": ", 0), 0u) << what;
-      EXPECT_NE(what.find(c.field), std::string::npos) << what << "\nlacks: " << c.field;
-      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-    }
+    expect_library_rejects(source_path("scenes/errors/" + std::string(c.file)).string(), {c.field, c.detail});
   }
 }
 
 TEST(SceneErrors, EveryFileUnderScenesErrorsIsCovered) {
   // A new file under scenes/errors/ must get an entry above.
+  std::set<std::string> names;
+  for (const BadScene& c : kBadScenes) EXPECT_TRUE(names.insert(c.file).second) << "twice: " << c.file;
   for (const auto& e : std::filesystem::directory_iterator(source_path("scenes/errors"))) {
     if (e.path().extension() != ".json") continue;
-    const std::string name = e.path().filename().string();
-    bool found = false;
-    for (const BadScene& c : kBadScenes) found = found || name == c.file;
-    EXPECT_TRUE(found) << name;
+    EXPECT_TRUE(names.count(e.path().filename().string())) << e.path();
   }
 }
 
@@ -156,6 +196,9 @@ TEST(SceneErrors, BadFlagsExitTwoWithOneLineNamingTheFlag) {
       {{"--resolution", "0", "10"}, "--resolution"},
       {{"--threads", "-1"}, "--threads"},
       {{"--exposure", "nan"}, "--exposure"},
+      // Absurd sizes: 10^11 samples per pixel; a film of some 250 GiB.
+      {{"--spp", "99999999999"}, "--spp: expected an integer in [1, 16777216]"},
+      {{"--resolution", "32768", "32768"}, "--resolution: 32768x32768 pixels need"},
   };
   for (const auto& [flags, field] : cases) {
     std::vector<std::string> args = {"render", scene};
@@ -191,6 +234,18 @@ TEST(SceneErrors, MissingOrUnreadableSceneFileExitsTwo) {
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()).rfind(folder + ": ", 0), 0u) << e.what();
   }
+  // An image given as the scene.
+  const std::string image = source_path("scenes/errors/images/nan_pixel.exr").string();
+  expect_bad_input({"render", image}, {image, "malformed JSON at line 1"});
+}
+
+TEST(SceneErrors, UnreadableSceneFileExitsTwo) {
+  // Mode 000 stops everyone but root, who reads it anyway.
+  if (::geteuid() == 0) GTEST_SKIP() << "running as root: a mode-000 file is readable";
+  ScratchDir dir;
+  const std::string scene = dir.write("locked.json", kValidScene).string();
+  std::filesystem::permissions(scene, std::filesystem::perms::none);
+  expect_bad_input({"render", scene}, {scene, "cannot open the scene file: Permission denied"});
 }
 
 TEST(SceneErrors, TheHarnessSeesASuccessfulRender) {
@@ -198,10 +253,12 @@ TEST(SceneErrors, TheHarnessSeesASuccessfulRender) {
   ScratchDir scenes;
   const std::string scene = scenes.write("valid.json", kValidScene).string();
   ScratchDir dir;
-  const RunResult r = run_radiant({"render", scene, "-o", (dir / "out.exr").string(), "--quiet"});
+  const RunResult r = run_radiant({"render", scene, "-o", (dir / "out.exr").string(), "--preview",
+                                   (dir / "out.png").string(), "--stats-json", (dir / "stats.json").string(),
+                                   "--quiet"});
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
-  EXPECT_EQ(dir.entries(), std::vector<std::string>{"out.exr"});
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"out.exr", "out.png", "stats.json"}));
 }
 
 TEST(SceneErrors, HelpPrintsUsageOnStdoutAndExitsZero) {

@@ -1,0 +1,44 @@
+// Whether a render (or an image to be read) fits in memory, checked before
+// the allocation is tried: an absurd resolution is bad input (exit status 2,
+// one line naming the field), not a crash or an out-of-memory kill half-way
+// (docs/bad_input.md).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace radiant {
+
+// What one pixel of a render holds, in bytes, for the progressive film:
+// - 14 doubles of accumulators (the RGB sums, the RGB squared sums, the
+//   sample count and the AOV sums): 14 * 8 = 112;
+// - the output image, 4 bytes (float) per output channel (3 + AOV channels);
+// - the same again for the interleaved buffer the image writer fills;
+// - the checkpoint buffer: 14 state channels of 8 bytes (a pair of floats
+//   each) = 112.
+inline constexpr uint64_t kAccumulatorBytesPerPixel = 14 * 8;
+inline constexpr uint64_t kCheckpointBytesPerPixel = 14 * 8;
+inline constexpr uint64_t kBytesPerOutputChannel = 4;  // float, in the image and again in the write buffer
+
+// The bytes a width x height render with `aov_channels` extra output
+// channels needs (the figures above). Negative arguments count as 0; a
+// product that does not fit in 64 bits gives UINT64_MAX.
+uint64_t render_memory_bytes(int width, int height, int aov_channels);
+
+// The memory this process may still allocate: /proc/meminfo's MemAvailable
+// (falling back to sysconf's physical pages when it cannot be read), and no
+// more than what a cgroup memory limit leaves.
+uint64_t available_memory_bytes();
+
+// Throws InputError "<where>: <W>x<H> pixels need <X> GiB, more than the <Y>
+// GiB of memory available" when render_memory_bytes() exceeds
+// available_memory_bytes(). `where` names the field: "scene.json:
+// camera.resolution" or "--resolution".
+void check_render_memory(int width, int height, int aov_channels, const std::string& where);
+
+// Throws InputError "<where>: <what> needs <X> GiB, more than the <Y> GiB of
+// memory available" when `bytes` exceeds available_memory_bytes() (an image
+// whose header claims more pixels than the machine can hold).
+void check_allocation(uint64_t bytes, const std::string& what, const std::string& where);
+
+}  // namespace radiant
