@@ -13,6 +13,7 @@
 # RADIANT_SKIP_SANITIZE=1 (skip the second stage),
 # RADIANT_SANITIZE_BUILD_DIR (default: build-sanitize),
 # RADIANT_FUZZ_SECONDS (per fuzzer, default 60).
+# Option: --sanitize-only runs the second stage alone.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -20,10 +21,20 @@ build_dir="${RADIANT_BUILD_DIR:-$root/build}"
 case "$build_dir" in /*) ;; *) build_dir="$root/$build_dir" ;; esac
 jobs="${RADIANT_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 
+sanitize_only=0
+for arg in "$@"; do
+  case "$arg" in
+    --sanitize-only) sanitize_only=1 ;;  # stage 2 alone (docs/fuzzing.md)
+    *) echo "test.sh: unknown option '$arg' (known: --sanitize-only)" >&2; exit 2 ;;
+  esac
+done
+
 "$root/tools/setup.sh" --deps-only
-cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release
-cmake --build "$build_dir" -j "$jobs"
-ctest --test-dir "$build_dir" --label-exclude slow --output-on-failure -j "$jobs"
+if [ "$sanitize_only" = 0 ]; then
+  cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release
+  cmake --build "$build_dir" -j "$jobs"
+  ctest --test-dir "$build_dir" --label-exclude slow --output-on-failure -j "$jobs"
+fi
 
 # --- Stage 2: sanitizers and fuzzing -------------------------------------------
 if [ "${RADIANT_SKIP_SANITIZE:-0}" = 1 ]; then
@@ -46,14 +57,16 @@ echo "test.sh: sanitizer build took $((SECONDS - stage_start)) s"
 # radiant binary hold. No suppressions are needed (docs/fuzzing.md).
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_leaks=1:print_stacktrace=1:strict_string_checks=1:check_initialization_order=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+# A failing suite does not stop the stage: the fuzzers run too, and the
+# script fails at the end with everything reported.
+failed=()
 tests_start=$SECONDS
-ctest --test-dir "$san_dir" --label-exclude slow --output-on-failure -j "$jobs"
+ctest --test-dir "$san_dir" --label-exclude slow --output-on-failure -j "$jobs" || failed+=("ctest (sanitizers)")
 echo "test.sh: sanitizer test run took $((SECONDS - tests_start)) s"
 
 # Each harness fuzz/fuzz_<name>.cpp has its seed corpus in fuzz/corpus/<name>
 # and an optional dictionary fuzz/<name>.dict. The corpus is copied into the
 # build directory, so the repository is never modified.
-failed=()
 for src in "$root"/fuzz/fuzz_*.cpp; do
   fuzzer="$(basename "$src" .cpp)"
   name="${fuzzer#fuzz_}"
@@ -78,6 +91,6 @@ for src in "$root"/fuzz/fuzz_*.cpp; do
 done
 echo "test.sh: sanitizer and fuzzing stage took $((SECONDS - stage_start)) s"
 if [ "${#failed[@]}" -gt 0 ]; then
-  echo "test.sh: fuzzers with findings: ${failed[*]} (reproduce: $san_dir/<fuzzer> <artifact>)" >&2
+  echo "test.sh: failed: ${failed[*]} (reproduce a fuzzer finding: $san_dir/<fuzzer> <artifact>)" >&2
   exit 1
 fi
