@@ -96,12 +96,18 @@ inline Frame Frame::from_normal_tangent(Vec3 n, Vec3 tangent) {
   return f;
 }
 
+inline float max_abs_component(Vec3 p) { return std::max(std::abs(p.x), std::max(std::abs(p.y), std::abs(p.z))); }
+
+// How far a ray origin is moved off a surface point p: 1e-4 (scene units),
+// or, far from the origin, 2^-22 |p| (2 to 4 float ulps of p's largest
+// coordinate), above the round-off of a hit point interpolated from
+// coordinates of that magnitude (about 1.5 ulps) without jumping over nearby
+// geometry: the former 1e-4 |p| moved rays 10 m at 1e5 (docs/robustness.md).
+inline constexpr float kRelativeRayOffset = 0x1p-22f;
+inline float ray_offset_scale(Vec3 p) { return std::max(1e-4f, kRelativeRayOffset * max_abs_component(p)); }
+
 // Spawn point for a ray leaving a surface at p with geometric normal n on the
-// side `side` (+1 along n, -1 against): the offset grows with |p| so that it
-// stays above float round-off of the hit point.
-inline Vec3 offset_ray_origin(Vec3 p, Vec3 n, float side) {
-  const float scale = 1e-4f * std::max(1.0f, std::max(std::abs(p.x), std::max(std::abs(p.y), std::abs(p.z))));
-  return p + (side * scale) * n;
-}
+// side `side` (+1 along n, -1 against), ray_offset_scale(p) off it.
+inline Vec3 offset_ray_origin(Vec3 p, Vec3 n, float side) { return p + (side * ray_offset_scale(p)) * n; }
 
 }  // namespace radiant

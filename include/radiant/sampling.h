@@ -37,10 +37,20 @@ float uniform_cone_pdf(float one_minus_cos);
 Vec2 uniform_cone_to_square(Vec3 w, float one_minus_cos);
 
 // Power-cosine lobe about +z: pdf (n + 1) / (2 pi) cos(theta)^n over the
-// hemisphere (the sampling density of a Phong lobe).
+// hemisphere (the sampling density of a Phong lobe). Computed from
+// 1 - cos(theta), so that exponents of 1e5 keep their precision.
 Vec3 square_to_power_cosine(Vec2 u, float exponent);
 float power_cosine_pdf(Vec3 w, float exponent);
 Vec2 power_cosine_to_square(Vec3 w, float exponent);
+
+// 1 - cos(theta) = sin^2 / (1 + cos) of a unit direction, without the
+// cancellation of 1 - w.z near +z; for w.z <= 0, 1 - w.z.
+float one_minus_cos_theta(Vec3 w);
+// (1 - x)^n for x = 1 - cos in [0, 1) (0 for x >= 1: cos <= 0), as
+// exp(n log1p(-x)): a float cosine
+// near 1 has only 24 bits, so cos^n for large n loses n * 6e-8 of relative
+// precision, 1% at n = 1e5 (docs/robustness.md).
+float pow_one_minus(float x, float exponent);
 
 // Uniform barycentric coordinates (b1, b2) over a triangle, b0 = 1 - b1 - b2
 // (the square-root parameterisation, pbrt-v4 SampleUniformTriangle's idea).

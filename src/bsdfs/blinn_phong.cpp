@@ -71,7 +71,9 @@ std::unique_ptr<Bsdf> BlinnPhong::create(const ParamSet& params) {
 float BlinnPhong::lobe(Vec3 wo, Vec3 wi) const {
   const Vec3 h = glm::normalize(wo + wi);
   if (!(h.z > 0.0f)) return 0.0f;
-  const float value = m_norm * std::pow(std::min(h.z, 1.0f), m_exponent);
+  // (n.h)^p from 1 - n.h (sampling.h): a float n.h near 1 put a 0.4% error
+  // on the lobe at p = 1e5 (docs/robustness.md).
+  const float value = m_norm * pow_one_minus(one_minus_cos_theta(h), m_exponent);
   return m_variant == PhongVariant::Classic ? value / wi.z : value;
 }
 

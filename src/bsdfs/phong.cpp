@@ -31,20 +31,25 @@ std::unique_ptr<Bsdf> Phong::create(const ParamSet& params) {
 }
 
 namespace {
-// cos(alpha) = r.wo with r = 2 (n.wi) n - wi; symmetric in wo and wi.
-inline float cos_alpha(Vec3 wo, Vec3 wi) { return 2.0f * wi.z * wo.z - glm::dot(wi, wo); }
+// cos(alpha)^p with cos(alpha) = r.wo, r = 2 (n.wi) n - wi = (-wi.x, -wi.y,
+// wi.z): symmetric in wo and wi; 0 where cos(alpha) <= 0. From
+// 1 - cos(alpha) = |r - wo|^2 / 2, which keeps its precision where the lobe
+// is sharp: cos(alpha) itself, rounded to a float, put a 1% error on a lobe
+// of exponent 1e5 (docs/robustness.md).
+inline float cos_alpha_power(Vec3 wo, Vec3 wi, float p) {
+  const Vec3 d(-wi.x - wo.x, -wi.y - wo.y, wi.z - wo.z);
+  return pow_one_minus(0.5f * glm::dot(d, d), p);
+}
 }  // namespace
 
 float Phong::lobe(Vec3 wo, Vec3 wi) const {
-  const float c = cos_alpha(wo, wi);
-  if (!(c > 0.0f)) return 0.0f;
-  const float value = m_norm * std::pow(std::min(c, 1.0f), m_exponent);
+  const float value = m_norm * cos_alpha_power(wo, wi, m_exponent);
+  if (!(value > 0.0f)) return 0.0f;
   return m_variant == PhongVariant::Classic ? value / wi.z : value;
 }
 
 float Phong::lobe_pdf(Vec3 wo, Vec3 wi) const {
-  const float c = std::min(cos_alpha(wo, wi), 1.0f);
-  return c > 0.0f ? (m_exponent + 1.0f) * kInvTwoPi * std::pow(c, m_exponent) : 0.0f;
+  return (m_exponent + 1.0f) * kInvTwoPi * cos_alpha_power(wo, wi, m_exponent);
 }
 
 std::optional<Vec3> Phong::sample_lobe(Vec3 wo, Vec2 u) const {

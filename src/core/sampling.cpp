@@ -78,20 +78,35 @@ Vec2 uniform_cone_to_square(Vec3 w, float one_minus_cos) {
   return {std::min(omc / one_minus_cos, kOneMinusEpsilon), wrapped_phi01(w)};
 }
 
+float one_minus_cos_theta(Vec3 w) {
+  if (!(w.z > 0.0f)) return 1.0f - w.z;
+  return std::min((w.x * w.x + w.y * w.y) / (1.0f + w.z), 1.0f);
+}
+
+float pow_one_minus(float x, float exponent) {
+  if (!(x < 1.0f)) return 0.0f;
+  if (exponent == 0.0f) return 1.0f;
+  return std::exp(exponent * std::log1p(-std::max(x, 0.0f)));
+}
+
 Vec3 square_to_power_cosine(Vec2 u, float exponent) {
-  const float cos_theta = std::pow(u.x, 1.0f / (exponent + 1.0f));
-  const float sin_theta = safe_sqrt(1.0f - cos_theta * cos_theta);
+  // 1 - cos(theta) = 1 - u^(1/(n+1)) = -expm1(ln(u) / (n+1)): near 1 for a
+  // sharp lobe, where cos(theta) itself would round to a few float values.
+  const float omc = std::min(-std::expm1(std::log(u.x) / (exponent + 1.0f)), 1.0f);
+  const float cos_theta = 1.0f - omc;
+  const float sin_theta = safe_sqrt(omc * (2.0f - omc));
   const float phi = kTwoPi * u.y;
   return {sin_theta * std::cos(phi), sin_theta * std::sin(phi), cos_theta};
 }
 
 float power_cosine_pdf(Vec3 w, float exponent) {
   if (w.z <= 0.0f) return 0.0f;
-  return (exponent + 1.0f) * kInvTwoPi * std::pow(w.z, exponent);
+  return (exponent + 1.0f) * kInvTwoPi * pow_one_minus(one_minus_cos_theta(w), exponent);
 }
 
 Vec2 power_cosine_to_square(Vec3 w, float exponent) {
-  return {std::pow(std::max(w.z, 0.0f), exponent + 1.0f), wrapped_phi01(w)};
+  if (w.z <= 0.0f) return {0.0f, wrapped_phi01(w)};
+  return {std::min(pow_one_minus(one_minus_cos_theta(w), exponent + 1.0f), kOneMinusEpsilon), wrapped_phi01(w)};
 }
 
 Vec2 square_to_uniform_triangle(Vec2 u) {

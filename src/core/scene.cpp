@@ -155,15 +155,17 @@ Ray Scene::shadow_ray(const ShadingPoint& sp, Vec3 wi, float dist) const {
   // from the offset origin would run parallel to the segment, off it by the
   // offset, and meet a planar light's own surface before the point when it
   // grazes the light. Stop short of the point so that surface does not
-  // shadow it.
-  const Vec3 to_point = (sp.p + dist * wi) - r.o;
+  // shadow it: by a relative margin, and by more than the point's own
+  // round-off far from the origin.
+  const Vec3 target = sp.p + dist * wi;
+  const Vec3 to_point = target - r.o;
   const float length = glm::length(to_point);
   if (!(length > 0.0f)) {
     r.tfar = 0.0f;
     return r;
   }
   r.d = to_point / length;
-  r.tfar = std::max(length * (1.0f - 1e-4f) - 1e-5f, 0.0f);
+  r.tfar = std::max(length * (1.0f - 1e-4f) - std::max(1e-5f, kRelativeRayOffset * max_abs_component(target)), 0.0f);
   return r;
 }
 

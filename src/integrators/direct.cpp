@@ -183,7 +183,9 @@ Rgb DirectIntegrator::sample_directions(const SurfaceHit& hit, const Frame& fram
         const auto next = m_scene.intersect(ray);
         if (!next) break;
         sum += fcos * emitter_seen(sp, wi_world, *next, pdf, weighted);
-        ray.tnear = next->t * (1.0f + 1e-5f) + 1e-6f;
+        // Past this hit by more than its round-off (which grows with the
+        // coordinates' magnitude, math.h ray_offset_scale).
+        ray.tnear = next->t * (1.0f + 1e-5f) + 1e-6f + kRelativeRayOffset * max_abs_component(next->p);
       }
     }
     if (escaped) {
