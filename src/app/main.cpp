@@ -177,6 +177,14 @@ class SignalWatcher {
     sigaddset(&m_set, SIGINT);
     sigaddset(&m_set, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &m_set, &m_old);
+    // A shell starts background jobs with SIGINT ignored, and an ignored
+    // signal is discarded even while blocked: take the default action back
+    // (harmless while the signals are blocked), restored afterwards.
+    for (int i = 0; i < 2; ++i) {
+      struct sigaction dfl {};
+      dfl.sa_handler = SIG_DFL;
+      sigaction(kSignals[i], &dfl, &m_old_action[i]);
+    }
     m_thread = std::thread([this] {
       const timespec tick{0, 50'000'000};
       while (!m_done.load()) {
@@ -195,13 +203,16 @@ class SignalWatcher {
     const timespec now{0, 0};
     while (sigtimedwait(&m_set, nullptr, &now) > 0) {
     }
+    for (int i = 0; i < 2; ++i) sigaction(kSignals[i], &m_old_action[i], nullptr);
     pthread_sigmask(SIG_SETMASK, &m_old, nullptr);
   }
   const std::atomic<bool>& interrupt() const { return m_interrupt; }
   int signal() const { return m_signal.load(); }
 
  private:
+  static constexpr int kSignals[2] = {SIGINT, SIGTERM};
   sigset_t m_set{}, m_old{};
+  struct sigaction m_old_action[2] {};
   std::atomic<bool> m_interrupt{false}, m_done{false};
   std::atomic<int> m_signal{0};
   std::thread m_thread;
@@ -306,6 +317,10 @@ int run_render(Args& args) {
       throw InputError("unexpected argument '" + a + "'");
     }
   }
+
+  // From here on SIGINT and SIGTERM stop the render and keep what it has
+  // (before any thread starts, so that every thread has them blocked).
+  SignalWatcher signals;
 
   // A resumed render takes its scene and settings from the checkpoint; only
   // how long it runs and where it writes can change.
@@ -413,8 +428,13 @@ int run_render(Args& args) {
   };
 
   ProgressBar bar(!options.quiet);
-  SignalWatcher signals;
   control.interrupt = &signals.interrupt();
+  if (signals.interrupt()) {
+    // Interrupted while loading: there is nothing to keep yet.
+    std::fprintf(stderr, "radiant: interrupted by %s before rendering: nothing written\n",
+                 signals.signal() == SIGTERM ? "SIGTERM" : "SIGINT");
+    return 128 + signals.signal();
+  }
   control.progress = [&bar](double f, uint64_t samples) { bar.update(f, samples); };
   const auto render_start = std::chrono::steady_clock::now();
   if (can_checkpoint && checkpoint_seconds > 0.0) {
@@ -422,7 +442,9 @@ int run_render(Args& args) {
     control.checkpoint = [&](const Film& f) {
       RenderResult partial{f, RenderEnd::Interrupted, {}};
       partial.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - render_start).count();
-      write_images(image_of(partial, true), outputs, options.exposure);
+      Image image = image_of(partial, true);
+      image.metadata["render_end"] = "checkpoint";
+      write_images(image, outputs, options.exposure);
     };
   }
   RenderResult result = render_film(scene, options, std::move(film), control);
@@ -444,7 +466,10 @@ int run_render(Args& args) {
     }
     return 128 + sig;
   }
-  write_images(image_of(result, keep_state && can_checkpoint), outputs, options.exposure);
+  // A render the clock stopped keeps its state, to be continued; a complete
+  // one only when asked to.
+  const bool with_state = can_checkpoint && (keep_state || result.end == RenderEnd::TimeLimit);
+  write_images(image_of(result, with_state), outputs, options.exposure);
   const RenderStats& stats = result.stats;
   const uint32_t lo = result.film.min_samples(), hi = result.film.max_samples();
   const std::string spp_text = lo == hi ? std::to_string(lo) : std::to_string(lo) + "-" + std::to_string(hi);

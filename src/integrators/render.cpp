@@ -50,10 +50,10 @@ std::string format_double(double v) {
 }
 
 // Sets every pixel's pass_target for the next pass; false when the render is
-// complete. Plain renders have one pass to options.spp. With a time limit the
-// passes bring every pixel to 1, 2, 4, ... samples (at most 64 more per
-// pass), so that the image is even wherever the clock stops it. Adaptive
-// sampling: see RenderControl::target_error.
+// complete. Without adaptive sampling the passes bring every pixel to 1, 2,
+// 4, ... samples, growing by at most a quarter once past 64, so that the
+// image is even wherever a time limit, a signal or a checkpoint finds it.
+// Adaptive sampling: see RenderControl::target_error.
 bool plan_next_pass(Film& film, const RenderOptions& options, const RenderControl& control) {
   const uint32_t cap = static_cast<uint32_t>(options.spp);
   const size_t count = film.pixel_count();
@@ -80,12 +80,10 @@ bool plan_next_pass(Film& film, const RenderOptions& options, const RenderContro
     return any;
   }
   const uint32_t reached = film.max_samples();
-  uint32_t level = cap;
-  if (control.time_limit_seconds > 0.0) {
-    level = reached == 0 ? 1u : static_cast<uint32_t>(std::min<uint64_t>(cap, uint64_t(reached) + std::min(reached, 64u)));
-    // Pixels a stopped pass left behind first catch up with the others.
-    if (film.min_samples() < reached) level = reached;
-  }
+  const uint32_t step = std::max(1u, std::min(reached, std::max(64u, reached / 4)));
+  uint32_t level = static_cast<uint32_t>(std::min<uint64_t>(cap, uint64_t(reached) + step));
+  // Pixels a stopped pass left behind first catch up with the others.
+  if (film.min_samples() < reached) level = reached;
   bool any = false;
   for (size_t i = 0; i < count; ++i) {
     PixelState& p = film.pixel(i);
@@ -151,6 +149,7 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
       if (pending) tiles.push_back(t);
     }
     std::atomic<int> pause{int(Pause::None)};
+    std::atomic<bool> progressed{false};
     // Checked before every sample pass of a tile: one clock read per
     // (tile, sample), a few hundred pixel samples apart.
     const auto should_stop = [&]() -> bool {
@@ -162,8 +161,8 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
         const double t = elapsed();
         if (control.time_limit_seconds > 0.0 && t >= control.time_limit_seconds)
           why = Pause::TimeLimit;
-        else if (next_checkpoint > 0.0 && t >= next_checkpoint)
-          why = Pause::Checkpoint;
+        else if (next_checkpoint > 0.0 && t >= next_checkpoint && progressed.load(std::memory_order_relaxed))
+          why = Pause::Checkpoint;  // only once this round has drawn samples, so that rounds always progress
       }
       if (why == Pause::None) return false;
       int expected = int(Pause::None);
@@ -237,6 +236,7 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
             }
           }
           drawn += active.size();
+          progressed.store(true, std::memory_order_relaxed);
         }
         const uint64_t done = samples_drawn.fetch_add(drawn) + drawn;
         if (control.progress) {
@@ -259,6 +259,8 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
       break;
     }
     if (why == Pause::Checkpoint) {
+      // No checkpoint of a finished film: the final image follows.
+      if (!pass_pending(film) && !plan_next_pass(film, options, control)) break;
       if (control.checkpoint) control.checkpoint(film);
       next_checkpoint = elapsed() + control.checkpoint_seconds;
     }

@@ -82,8 +82,9 @@ class Header {
   }
   template <typename Parse>
   auto named(const std::string& key, Parse parse) const {
+    const std::string& v = text(key);
     try {
-      return parse(text(key));
+      return parse(v);
     } catch (const InputError& e) {
       fail(key, e.what());
     }
@@ -104,7 +105,7 @@ std::map<std::string, std::string> settings_metadata(const RenderSettings& s) {
       {"state", "resumable"},
       {"scene_path", s.scene_path},
       {"scene_digest", s.scene_digest},
-      {"aovs", join(s.aovs)},
+      {"aovs", s.aovs.empty() ? "none" : join(s.aovs)},
       {"exposure", format_double(s.options.exposure)},
       {"target_error", format_double(s.target_error)},
       {"min_spp", std::to_string(s.min_spp)},
@@ -136,7 +137,7 @@ Checkpoint read_checkpoint(const std::string& path) {
   o.bsdf_samples = static_cast<int>(h.integer("bsdf_samples", 4096));
   o.exposure = static_cast<float>(h.number("exposure"));
   o.resolution = std::make_pair(image.width, image.height);
-  s.aovs = h.named("aovs", parse_aov_list);
+  s.aovs = h.named("aovs", [](const std::string& v) { return v == "none" ? std::vector<std::string>{} : parse_aov_list(v); });
   s.target_error = h.number("target_error");
   s.min_spp = static_cast<int>(h.integer("min_spp", 1u << 24));
   s.render_seconds = h.number("render_time_total_seconds");

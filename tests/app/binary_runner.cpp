@@ -1,6 +1,7 @@
 #include "app/binary_runner.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -33,12 +34,11 @@ std::vector<std::string> RunResult::err_lines() const {
   return lines;
 }
 
-RunResult run_radiant(const std::vector<std::string>& args, const std::filesystem::path& cwd) {
-  // stdout and stderr go to files in a scratch directory of their own, so
-  // they never land in the directory under test.
-  ScratchDir capture;
-  const std::string out_file = (capture / "stdout").string(), err_file = (capture / "stderr").string();
+namespace {
 
+// Starts RADIANT_BINARY with stdout and stderr going to the two files.
+pid_t spawn_radiant(const std::vector<std::string>& args, const std::string& out_file, const std::string& err_file,
+                    const std::filesystem::path& cwd) {
   std::vector<std::string> argv_strings = {RADIANT_BINARY};
   argv_strings.insert(argv_strings.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -55,6 +55,17 @@ RunResult run_radiant(const std::vector<std::string>& args, const std::filesyste
   const int rc = posix_spawn(&pid, RADIANT_BINARY, &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) throw std::runtime_error("cannot start " + std::string(RADIANT_BINARY));
+  return pid;
+}
+
+}  // namespace
+
+RunResult run_radiant(const std::vector<std::string>& args, const std::filesystem::path& cwd) {
+  // stdout and stderr go to files in a scratch directory of their own, so
+  // they never land in the directory under test.
+  ScratchDir capture;
+  const std::string out_file = (capture / "stdout").string(), err_file = (capture / "stderr").string();
+  const pid_t pid = spawn_radiant(args, out_file, err_file, cwd);
   int wstatus = 0;
   waitpid(pid, &wstatus, 0);
 
@@ -62,6 +73,42 @@ RunResult run_radiant(const std::vector<std::string>& args, const std::filesyste
   r.status = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
   r.out = read_all(out_file);
   r.err = read_all(err_file);
+  return r;
+}
+
+RadiantProcess::RadiantProcess(const std::vector<std::string>& args) {
+  m_pid = spawn_radiant(args, (m_capture / "stdout").string(), (m_capture / "stderr").string(), {});
+}
+
+RadiantProcess::~RadiantProcess() {
+  if (!m_reaped) {
+    ::kill(m_pid, SIGKILL);
+    waitpid(m_pid, nullptr, 0);
+  }
+}
+
+void RadiantProcess::send(int signal) const {
+  if (!m_reaped) ::kill(m_pid, signal);
+}
+
+bool RadiantProcess::running() const {
+  if (m_reaped) return false;
+  siginfo_t info{};
+  // WNOWAIT: look without reaping, so that wait() still gets the status.
+  if (waitid(P_PID, id_t(m_pid), &info, WEXITED | WNOHANG | WNOWAIT) != 0) return false;
+  return info.si_pid == 0;
+}
+
+RunResult RadiantProcess::wait() {
+  RunResult r;
+  if (m_reaped) return r;
+  int wstatus = 0;
+  waitpid(m_pid, &wstatus, 0);
+  m_reaped = true;
+  r.status = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
+  m_killed_by = WIFSIGNALED(wstatus) ? WTERMSIG(wstatus) : 0;
+  r.out = read_all(m_capture / "stdout");
+  r.err = read_all(m_capture / "stderr");
   return r;
 }
 

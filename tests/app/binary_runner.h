@@ -37,6 +37,26 @@ class ScratchDir {
   std::filesystem::path m_path;
 };
 
+// RADIANT_BINARY started in the background, to be signalled while it runs.
+class RadiantProcess {
+ public:
+  explicit RadiantProcess(const std::vector<std::string>& args);
+  ~RadiantProcess();  // kills and reaps the process if wait() was not called
+  RadiantProcess(const RadiantProcess&) = delete;
+  RadiantProcess& operator=(const RadiantProcess&) = delete;
+  void send(int signal) const;
+  bool running() const;  // not exited yet
+  // Waits for the exit; status -1 and `killed_by` set when a signal ended it.
+  RunResult wait();
+  int killed_by() const { return m_killed_by; }
+
+ private:
+  ScratchDir m_capture;  // stdout and stderr
+  int m_pid = -1;
+  bool m_reaped = false;
+  int m_killed_by = 0;
+};
+
 // The source tree's path for a repository-relative name ("scenes/errors").
 std::filesystem::path source_path(const std::string& relative);
 
