@@ -37,7 +37,8 @@ float AshikhminShirley::exponent(Vec3 h) const {
 
 float AshikhminShirley::half_vector_pdf(Vec3 h) const {
   if (h.z <= 0.0f) return 0.0f;
-  return std::sqrt((m_nu + 1.0f) * (m_nv + 1.0f)) * kInvTwoPi * std::pow(std::min(h.z, 1.0f), exponent(h));
+  // (n.h)^e from 1 - n.h (sampling.h): exact to float precision at e = 1e5.
+  return std::sqrt((m_nu + 1.0f) * (m_nv + 1.0f)) * kInvTwoPi * pow_one_minus(one_minus_cos_theta(h), exponent(h));
 }
 
 Vec3 AshikhminShirley::sample_half_vector(Vec2 u) const {
@@ -54,8 +55,10 @@ Vec3 AshikhminShirley::sample_half_vector(Vec2 u) const {
   if (quadrant == 3) phi = kTwoPi - phi0;
   const float c = std::cos(phi), s = std::sin(phi);
   const float e = m_nu * c * c + m_nv * s * s;
-  const float cos_theta = std::pow(1.0f - u.y, 1.0f / (e + 1.0f));
-  const float sin_theta = safe_sqrt(1.0f - cos_theta * cos_theta);
+  // 1 - cos(theta) = 1 - (1 - u)^(1/(e+1)) without the cancellation near 1.
+  const float omc = std::min(-std::expm1(std::log1p(-u.y) / (e + 1.0f)), 1.0f);
+  const float cos_theta = 1.0f - omc;
+  const float sin_theta = safe_sqrt(omc * (2.0f - omc));
   return {sin_theta * c, sin_theta * s, cos_theta};
 }
 
@@ -66,7 +69,7 @@ Rgb AshikhminShirley::eval_specular(Vec3 wo, Vec3 wi) const {
   if (!(h.z > 0.0f) || !(k_h > 0.0f)) return Rgb(0.0f);
   const Rgb f = m_specular + (Rgb(1.0f) - m_specular) * pow5(1.0f - k_h);
   const float lobe = std::sqrt((m_nu + 1.0f) * (m_nv + 1.0f)) / (8.0f * kPi) *
-                     std::pow(std::min(h.z, 1.0f), exponent(h)) / (k_h * std::max(wo.z, wi.z));
+                     pow_one_minus(one_minus_cos_theta(h), exponent(h)) / (k_h * std::max(wo.z, wi.z));
   return f * lobe;
 }
 

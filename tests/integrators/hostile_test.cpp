@@ -5,6 +5,7 @@
 // Closed forms are checked at "probes": the scene's camera replaced by a 1x1
 // orthographic one of tiny footprint aimed at one receiver point, so that
 // one pixel is one shading point.
+#include "bsdfs/ashikhmin_shirley.h"
 #include "tools/image_metrics.h"
 
 #include <radiant/render.h>
@@ -284,6 +285,23 @@ void Exponent1e5UnderAPointLightIsExact() {
     aim_probe(scene, x, v, 1e-7);
     for (Estimator e : {Estimator::Light, Estimator::Mis}) expect_probe(scene, e, 4, expected, "blinn-phong 1e5, point", 2e-4);
   }
+}
+
+// Ashikhmin-Shirley's lobe at nu = nv = 1e5 (specular 1, so the Fresnel
+// term is 1) against its formula in double, where (n.h)^e = 1/2: the float
+// pow(n.h, e) it had was 0.4% off there, like Blinn-Phong's.
+TEST(Hostile, AshikhminShirleyExponent1e5IsExact) {
+  const double e = 1e5;
+  const AshikhminShirley as(Rgb(0.0f), Rgb(1.0f), 1e5f, 1e5f);
+  const double half = std::acos(std::pow(0.5, 1.0 / e));
+  const DVec3 l = glm::normalize(DVec3(0.3, 0.1, 1.0));  // local frame, normal +z
+  const DVec3 h(std::sin(half) * std::cos(0.4), std::sin(half) * std::sin(0.4), std::cos(half));
+  const DVec3 v = 2.0 * glm::dot(h, l) * h - l;
+  const double k = glm::dot(v, h);
+  const double expected = (e + 1) / (8 * M_PI) * std::pow(h.z, e) / (k * std::max(v.z, l.z));
+  const double got = as.eval_specular(Vec3(v), Vec3(l)).x;
+  std::printf("  ashikhmin-shirley 1e5: %.7g expected %.7g (relative %+.2e)\n", got, expected, got / expected - 1);
+  EXPECT_NEAR(got / expected, 1.0, 2e-4);
 }
 
 // Exponent 1e5 under a 4 x 4 quad light that covers the whole lobe: the
