@@ -239,6 +239,16 @@ TEST(SceneErrors, MissingOrUnreadableSceneFileExitsTwo) {
   expect_bad_input({"render", image}, {image, "malformed JSON at line 1"});
 }
 
+TEST(SceneErrors, ASceneNested100000DeepIsAnInputErrorNotACrash) {
+  // Parsed and copied as it was, 100000 levels overflowed the stack (a
+  // segmentation fault); deep_nesting.json is the small version.
+  ScratchDir dir;
+  const int depth = 100000;
+  const std::string text = R"({"camera": {"position": [0, 1, 3], "notes": )" + std::string(depth, '[') +
+                           std::string(depth, ']') + "}}";
+  expect_library_rejects(dir.write("deep.json", text).string(), {"camera.notes[0]", "nested deeper than 256 levels"});
+}
+
 TEST(SceneErrors, UnreadableSceneFileExitsTwo) {
   // Mode 000 stops everyone but root, who reads it anyway.
   if (::geteuid() == 0) GTEST_SKIP() << "running as root: a mode-000 file is readable";
