@@ -4,6 +4,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
@@ -39,8 +40,20 @@ std::string to_string(RenderEnd end) {
 
 namespace {
 
-constexpr int kTileSize = 16;
+// Tiles are 16x16 pixels; a pass with few pending tiles (late adaptive
+// passes) is cut into smaller ones, down to 4x4, so that every thread has
+// work. The tile size never changes a pixel's samples, only how rays are
+// batched.
+constexpr int kTileSize = 16, kSmallestTile = 4;
 using Clock = std::chrono::steady_clock;
+
+// A round of a tile traces about this many samples at once.
+constexpr size_t kRoundSamples = size_t(kTileSize) * kTileSize;
+
+struct PixelSample {
+  Pixel pixel;
+  uint32_t index;  // the sample's number in its pixel
+};
 
 std::string format_double(double v) {
   std::ostringstream os;
@@ -116,7 +129,8 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
   const std::unique_ptr<Integrator> integrator = make_integrator(scene, options);
   const std::unique_ptr<Sampler> prototype = make_sampler(options.sampler, options.spp, options.seed);
 
-  const int tiles_x = (width + kTileSize - 1) / kTileSize, tiles_y = (height + kTileSize - 1) / kTileSize;
+  const int workers = std::max(1, options.threads > 0 ? std::min(options.threads, tbb::this_task_arena::max_concurrency())
+                                                     : tbb::this_task_arena::max_concurrency());
   std::atomic<uint64_t> nonfinite{0}, samples_drawn{0};
   std::mutex progress_mutex;
 
@@ -139,14 +153,23 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
       const double e = film.mean_relative_error();
       error_progress = e > 0.0 ? std::min(1.0, std::pow(control.target_error / e, 2.0)) : 0.0;
     }
+    // The pass's tiles: those with a pending pixel.
     std::vector<int> tiles;
-    for (int t = 0; t < tiles_x * tiles_y; ++t) {
-      const int x0 = (t % tiles_x) * kTileSize, y0 = (t / tiles_x) * kTileSize;
-      bool pending = false;
-      for (int y = y0; y < std::min(y0 + kTileSize, height) && !pending; ++y)
-        for (int x = x0; x < std::min(x0 + kTileSize, width) && !pending; ++x)
-          pending = film.pixel(x, y).radiance.n < film.pixel(x, y).pass_target;
-      if (pending) tiles.push_back(t);
+    int tile_size = kTileSize, tiles_x = 0;
+    for (;;) {
+      tiles.clear();
+      tiles_x = (width + tile_size - 1) / tile_size;
+      const int tiles_y = (height + tile_size - 1) / tile_size;
+      for (int t = 0; t < tiles_x * tiles_y; ++t) {
+        const int x0 = (t % tiles_x) * tile_size, y0 = (t / tiles_x) * tile_size;
+        bool pending = false;
+        for (int y = y0; y < std::min(y0 + tile_size, height) && !pending; ++y)
+          for (int x = x0; x < std::min(x0 + tile_size, width) && !pending; ++x)
+            pending = film.pixel(x, y).radiance.n < film.pixel(x, y).pass_target;
+        if (pending) tiles.push_back(t);
+      }
+      if (tile_size == kSmallestTile || tiles.size() >= size_t(4 * workers)) break;
+      tile_size /= 2;
     }
     std::atomic<int> pause{int(Pause::None)};
     std::atomic<bool> progressed{false};
@@ -174,29 +197,39 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
       std::unique_ptr<Sampler> sampler = prototype->clone();
       std::vector<Ray> rays;
       std::vector<std::optional<SurfaceHit>> hits;
-      std::vector<Pixel> active;  // the tile's pixels that take a sample in this round
+      std::vector<PixelSample> active;  // the samples of this round
       std::vector<Rgb> values;    // this round's sample of each active pixel
       std::vector<uint8_t> blocked;
       DeferredShadows deferred;
       for (size_t k = range.begin(); k != range.end(); ++k) {
         const int tile = tiles[k];
-        const int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
-        const int x1 = std::min(x0 + kTileSize, width), y1 = std::min(y0 + kTileSize, height);
+        const int x0 = (tile % tiles_x) * tile_size, y0 = (tile / tiles_x) * tile_size;
+        const int x1 = std::min(x0 + tile_size, width), y1 = std::min(y0 + tile_size, height);
         uint64_t drawn = 0;
         for (;;) {
           if (should_stop()) break;
+          // This round's samples: one per pending pixel, or several in a
+          // row when few pixels are pending (late adaptive passes), so that
+          // a round traces about a full tile of rays. Each pixel draws
+          // sample numbers n, n + 1, ... from its count n.
+          size_t pending = 0;
+          for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) pending += film.pixel(x, y).radiance.n < film.pixel(x, y).pass_target;
+          if (pending == 0) break;
+          const uint32_t per_pixel = static_cast<uint32_t>(std::max<size_t>(1, kRoundSamples / pending));
           active.clear();
           for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x)
-              if (film.pixel(x, y).radiance.n < film.pixel(x, y).pass_target) active.emplace_back(x, y);
-          if (active.empty()) break;
-          // Camera rays for the tile, traced together. Each pixel draws
-          // sample number n (its count so far).
+            for (int x = x0; x < x1; ++x) {
+              const PixelState& p = film.pixel(x, y);
+              const uint32_t take = p.radiance.n < p.pass_target ? std::min(per_pixel, p.pass_target - p.radiance.n) : 0;
+              for (uint32_t j = 0; j < take; ++j) active.push_back({Pixel(x, y), p.radiance.n + j});
+            }
+          // Camera rays for the round, traced together.
           rays.resize(active.size());
           hits.resize(active.size());
           for (size_t i = 0; i < active.size(); ++i) {
-            const Pixel px = active[i];
-            sampler->start_pixel_sample(px, film.pixel(px.x, px.y).radiance.n);
+            const Pixel px = active[i].pixel;
+            sampler->start_pixel_sample(px, active[i].index);
             const Vec2 jitter = sampler->get_2d();
             rays[i] = scene.camera.generate_ray(Vec2(float(px.x), float(px.y)) + jitter);
           }
@@ -207,8 +240,7 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
           values.resize(active.size());
           deferred.clear();
           for (size_t i = 0; i < active.size(); ++i) {
-            const Pixel px = active[i];
-            sampler->start_pixel_sample(px, film.pixel(px.x, px.y).radiance.n, 2);
+            sampler->start_pixel_sample(active[i].pixel, active[i].index, 2);
             deferred.current = static_cast<uint32_t>(i);
             values[i] = integrator->li_deferred(rays[i], hits[i], *sampler, deferred);
           }
@@ -219,10 +251,11 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
           for (size_t j = 0; j < deferred.rays.size(); ++j) {
             if (!blocked[j]) values[deferred.samples[j]] += deferred.contributions[j];
           }
-          // The samples into the pixels' statistics; a non-finite sample is
-          // counted and replaced by 0, never written.
+          // The samples into the pixels' statistics, each pixel's in the
+          // order of their numbers; a non-finite sample is counted and
+          // replaced by 0, never written.
           for (size_t i = 0; i < active.size(); ++i) {
-            PixelState& p = film.pixel(active[i].x, active[i].y);
+            PixelState& p = film.pixel(active[i].pixel.x, active[i].pixel.y);
             Rgb L = values[i];
             if (!is_finite(L)) {
               nonfinite.fetch_add(1, std::memory_order_relaxed);
