@@ -56,6 +56,13 @@ namespace {
 thread_local std::vector<std::string>* t_held_warnings = nullptr;
 }  // namespace
 
+HeldWarnings::HeldWarnings() : m_previous(t_held_warnings) { t_held_warnings = &m_warnings; }
+HeldWarnings::~HeldWarnings() { t_held_warnings = m_previous; }
+void HeldWarnings::print() {
+  for (const std::string& w : m_warnings) std::cerr << "warning: " << w << "\n";
+  m_warnings.clear();
+}
+
 void warn_after_build(const std::string& message) {
   if (t_held_warnings) {
     t_held_warnings->push_back(message);
@@ -357,7 +364,11 @@ Scene build_scene(const SceneDescription& desc) {
 
   scene.ambient = build_ambient(desc);
   scene.commit();
-  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
+  if (hold.previous) {
+    hold.previous->insert(hold.previous->end(), warnings.begin(), warnings.end());  // a HeldWarnings has them
+  } else {
+    for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
+  }
   return scene;
 }
 

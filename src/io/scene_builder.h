@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace radiant {
 
@@ -16,6 +17,23 @@ class ParamSet;
 // stderr only once the scene has built, so that a scene that then fails
 // prints its one error line and nothing else; outside, it is printed now.
 void warn_after_build(const std::string& message);
+
+// While one is alive, build_scene() on this thread hands its warnings to it
+// instead of printing them, so that a check made after building (the memory
+// budget of the resolution) can still fail with its one line. print() writes
+// them to stderr; destroyed without print(), they are dropped.
+class HeldWarnings {
+ public:
+  HeldWarnings();
+  ~HeldWarnings();
+  HeldWarnings(const HeldWarnings&) = delete;
+  HeldWarnings& operator=(const HeldWarnings&) = delete;
+  void print();
+
+ private:
+  std::vector<std::string> m_warnings;
+  std::vector<std::string>* m_previous;
+};
 
 class SceneBuilder {
  public:

@@ -5,6 +5,7 @@
 // (docs/bad_input.md). Bad scene JSON and flags: scene_errors_test.cpp.
 #include "app/bad_input.h"
 #include "app/binary_runner.h"
+#include "io/scene_builder.h"
 
 #include <radiant/error.h>
 #include <radiant/image_io.h>
@@ -218,6 +219,17 @@ TEST(BadInput, HeldBackWarningsDoNotAddASecondLine) {
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_EQ(err.rfind("warning: " + good + ": shapes[0].file: material \"hot\": ", 0), 0u) << err;
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  // A caller that checks more after building (the memory budget) holds them
+  // until its checks pass, or drops them with its error.
+  testing::internal::CaptureStderr();
+  {
+    HeldWarnings held;
+    EXPECT_NO_THROW(build_scene(parse_scene_file(good)));
+    EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+    testing::internal::CaptureStderr();
+    held.print();
+  }
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), err);
 }
 
 // --- the memory budget ------------------------------------------------------
