@@ -45,7 +45,8 @@ std::string to_string(RenderEnd end);
 // Progressive rendering, adaptive sampling and checkpoints. The default is a
 // plain render: every pixel gets options.spp samples.
 struct RenderControl {
-  // Stop once this many seconds of rendering have passed (0: no limit).
+  // Stop once this many seconds of rendering have passed (0: no limit), but
+  // not before every pixel has one sample.
   double time_limit_seconds = 0.0;
   // Adaptive sampling: stop once Film::mean_relative_error() <= target_error
   // (0: off). Every pixel first gets min(min_spp, options.spp) samples; then,

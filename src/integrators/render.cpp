@@ -94,9 +94,9 @@ bool plan_next_pass(Film& film, const RenderOptions& options, const RenderContro
   }
   const uint32_t reached = film.max_samples();
   const uint32_t step = std::max(1u, std::min(reached, std::max(64u, reached / 4)));
-  uint32_t level = static_cast<uint32_t>(std::min<uint64_t>(cap, uint64_t(reached) + step));
   // Pixels a stopped pass left behind first catch up with the others.
-  if (film.min_samples() < reached) level = reached;
+  const uint64_t next = film.min_samples() < reached ? uint64_t(reached) : uint64_t(reached) + step;
+  const uint32_t level = static_cast<uint32_t>(std::min<uint64_t>(cap, next));
   bool any = false;
   for (size_t i = 0; i < count; ++i) {
     PixelState& p = film.pixel(i);
@@ -173,16 +173,18 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
     }
     std::atomic<int> pause{int(Pause::None)};
     std::atomic<bool> progressed{false};
-    // Checked before every sample pass of a tile: one clock read per
-    // (tile, sample), a few hundred pixel samples apart.
+    // The clock stops a render only once every pixel has a sample.
+    const bool may_time_out = control.time_limit_seconds > 0.0 && film.min_samples() > 0;
+    // Checked before every round of a tile: one clock read per round, a
+    // few hundred pixel samples apart.
     const auto should_stop = [&]() -> bool {
       if (pause.load(std::memory_order_relaxed) != int(Pause::None)) return true;
       Pause why = Pause::None;
       if (control.interrupt && control.interrupt->load(std::memory_order_relaxed)) {
         why = Pause::Interrupt;
-      } else if (control.time_limit_seconds > 0.0 || next_checkpoint > 0.0) {
+      } else if (may_time_out || next_checkpoint > 0.0) {
         const double t = elapsed();
-        if (control.time_limit_seconds > 0.0 && t >= control.time_limit_seconds)
+        if (may_time_out && t >= control.time_limit_seconds)
           why = Pause::TimeLimit;
         else if (next_checkpoint > 0.0 && t >= next_checkpoint && progressed.load(std::memory_order_relaxed))
           why = Pause::Checkpoint;  // only once this round has drawn samples, so that rounds always progress
