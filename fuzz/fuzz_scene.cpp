@@ -88,11 +88,9 @@ bool within_bounds(const radiant::EntityDesc& e) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace radiant;
   if (size > fuzz::kMaxInputBytes) return -1;  // not added to the corpus
-  static const std::filesystem::path dir = [] {
-    const auto& d = fuzz::scratch_dir();
-    write_resources(d);
-    return d;
-  }();
+  const std::filesystem::path& dir = fuzz::scratch_dir();
+  static const bool resources_written = (write_resources(dir), true);
+  (void)resources_written;
   const std::filesystem::path scene = dir / "scene.json";
   fuzz::write_file(scene, std::string_view(reinterpret_cast<const char*>(data), size));
   fuzz::expect_input_errors_only([&] {

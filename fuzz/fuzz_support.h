@@ -20,21 +20,24 @@ namespace radiant::fuzz {
 // behaviour, not for the (linear) cost of reading a long file.
 constexpr size_t kMaxInputBytes = 64 * 1024;
 
-// The per-process scratch directory, /tmp/radiant-fuzz-XXXXXX.
+// The per-process scratch directory, /tmp/radiant-fuzz-XXXXXX. The path
+// lives on the heap and is never freed: the exit handler that removes the
+// directory runs after function-local statics are destroyed.
 inline const std::filesystem::path& scratch_dir() {
-  static const std::filesystem::path dir = [] {
+  static const std::filesystem::path* const dir = [] {
     std::string templ = (std::filesystem::temp_directory_path() / "radiant-fuzz-XXXXXX").string();
     if (!mkdtemp(templ.data())) {
       std::perror("radiant fuzz: mkdtemp");
       std::abort();
     }
+    auto* made = new std::filesystem::path(templ);
     std::atexit([] {
       std::error_code ec;
       std::filesystem::remove_all(scratch_dir(), ec);
     });
-    return std::filesystem::path(templ);
+    return made;
   }();
-  return dir;
+  return *dir;
 }
 
 inline void write_file(const std::filesystem::path& path, std::string_view bytes) {
