@@ -95,6 +95,11 @@ class Scene {
   std::vector<Surface> surfaces;  // index = Embree geometry id
   Ambient ambient;
   std::string source;             // the scene file, for messages and headers
+  // What building the scene warned about (an MTL's Ks scaled down, clamped
+  // texels). build_scene() prints nothing: the caller prints these on
+  // stderr once its own checks have passed, so that bad input found after
+  // building still prints exactly one line (print_warnings in scene_file.h).
+  std::vector<std::string> warnings;
 
   // Builds the acceleration structure and hands lights the scene bounds.
   // After commit() the scene is read-only.

@@ -98,7 +98,10 @@ SceneDescription parse_scene_text(const std::string& text, const std::string& fi
 // and commits the scene. Throws InputError for bad parameters.
 Scene build_scene(const SceneDescription& desc);
 
-// parse_scene_file + build_scene.
+// Prints the scene's warnings on stderr, one "warning: ..." line each.
+void print_warnings(const Scene& scene);
+
+// parse_scene_file + build_scene + print_warnings.
 Scene load_scene(const std::string& path);
 
 }  // namespace radiant

@@ -395,6 +395,9 @@ int run_render(Args& args) {
   for (const std::string& aov : film_aovs) aov_channels += aov == "depth" ? 1 : 3;
   check_render_memory(scene.camera.width(), scene.camera.height(), aov_channels,
                       resumed ? resume_path : flags.resolution ? "--resolution" : desc.file + ": camera.resolution");
+  // Warnings wait until the scene has passed every check, so that bad input
+  // still prints exactly one line.
+  print_warnings(scene);
 
   RenderSettings settings;
   if (resumed) {

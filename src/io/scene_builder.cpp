@@ -51,26 +51,6 @@ void SceneBuilder::add_sphere(Vec3 center, float radius, int bsdf, int light) {
   m_scene.surfaces.push_back(std::move(s));
 }
 
-namespace {
-// The warnings of the build_scene() running on this thread, if any.
-thread_local std::vector<std::string>* t_held_warnings = nullptr;
-}  // namespace
-
-HeldWarnings::HeldWarnings() : m_previous(t_held_warnings) { t_held_warnings = &m_warnings; }
-HeldWarnings::~HeldWarnings() { t_held_warnings = m_previous; }
-void HeldWarnings::print() {
-  for (const std::string& w : m_warnings) std::cerr << "warning: " << w << "\n";
-  m_warnings.clear();
-}
-
-void warn_after_build(const std::string& message) {
-  if (t_held_warnings) {
-    t_held_warnings->push_back(message);
-  } else {
-    std::cerr << "warning: " << message << "\n";
-  }
-}
-
 void SceneBuilder::check_quad_edges(const ParamSet& p, Vec3 eu, Vec3 ev) {
   // Squared lengths below FLT_MIN are denormal or 0: normalising gives NaN.
   const auto representable = [](Vec3 v) {
@@ -128,7 +108,7 @@ const std::map<std::string, LightFactory>& light_factories() {
       {"sphere", &SphereLight::create},
       {"quad", &QuadLight::create},
       {"mesh", &MeshLight::create},
-      {"environment", [](const ParamSet& p, SceneBuilder&) { return EnvironmentLight::create(p); }},
+      {"environment", EnvironmentLight::create},
   };
   return table;
 }
@@ -215,7 +195,7 @@ int material_index(const ParamSet& p, const std::map<std::string, int>& names) {
 
 // The radiant material an OBJ/MTL material maps to: Lambert from Kd, plus a
 // normalized Phong lobe when Ks is non-zero.
-std::unique_ptr<Bsdf> bsdf_from_mtl(const ObjMaterial& m, const std::string& where);
+std::unique_ptr<Bsdf> bsdf_from_mtl(const ObjMaterial& m, const std::string& where, SceneBuilder& builder);
 
 void build_shape(const EntityDesc& e, Scene& scene, SceneBuilder& builder, std::map<std::string, int>& names) {
   const ParamSet& p = e.params;
@@ -254,7 +234,7 @@ void build_shape(const EntityDesc& e, Scene& scene, SceneBuilder& builder, std::
         const std::string key = path.string() + "#" + obj.materials[i].name;
         auto it = names.find(key);
         if (it == names.end()) {
-          scene.bsdfs.push_back(bsdf_from_mtl(obj.materials[i], p.file() + ": " + p.path_of("file")));
+          scene.bsdfs.push_back(bsdf_from_mtl(obj.materials[i], p.file() + ": " + p.path_of("file"), builder));
           scene.bsdf_names.push_back(obj.materials[i].name);
           it = names.emplace(key, static_cast<int>(scene.bsdfs.size() - 1)).first;
         }
@@ -308,7 +288,7 @@ Ambient build_ambient(const SceneDescription& desc) {
   return a;
 }
 
-std::unique_ptr<Bsdf> bsdf_from_mtl(const ObjMaterial& m, const std::string& where) {
+std::unique_ptr<Bsdf> bsdf_from_mtl(const ObjMaterial& m, const std::string& where, SceneBuilder& builder) {
   const Rgb kd = glm::clamp(m.kd, Rgb(0.0f), Rgb(1.0f));
   Rgb ks = glm::clamp(m.ks, Rgb(0.0f), Rgb(1.0f));
   if (is_black(ks)) return std::make_unique<Lambert>(kd);
@@ -317,7 +297,7 @@ std::unique_ptr<Bsdf> bsdf_from_mtl(const ObjMaterial& m, const std::string& whe
   const float ns = std::isfinite(m.ns) ? std::max(m.ns, 0.0f) : 1.0f;
   std::string message;
   if (clamp_energy(kd, ks, Phong::max_lobe_albedo(ns, PhongVariant::Normalized), message)) {
-    warn_after_build(where + ": material \"" + m.name + "\": " + message);
+    builder.warn(where + ": material \"" + m.name + "\": " + message);
   }
   return std::make_unique<Phong>(kd, ks, ns, PhongVariant::Normalized);
 }
@@ -325,13 +305,6 @@ std::unique_ptr<Bsdf> bsdf_from_mtl(const ObjMaterial& m, const std::string& whe
 }  // namespace
 
 Scene build_scene(const SceneDescription& desc) {
-  // Warnings wait until the scene has built (see warn_after_build).
-  std::vector<std::string> warnings;
-  struct Hold {
-    std::vector<std::string>* previous;
-    explicit Hold(std::vector<std::string>* w) : previous(t_held_warnings) { t_held_warnings = w; }
-    ~Hold() { t_held_warnings = previous; }
-  } hold(&warnings);
   Scene scene;
   scene.source = desc.file;
   scene.camera = Camera(build_camera(desc.camera));
@@ -364,14 +337,17 @@ Scene build_scene(const SceneDescription& desc) {
 
   scene.ambient = build_ambient(desc);
   scene.commit();
-  if (hold.previous) {
-    hold.previous->insert(hold.previous->end(), warnings.begin(), warnings.end());  // a HeldWarnings has them
-  } else {
-    for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
-  }
   return scene;
 }
 
-Scene load_scene(const std::string& path) { return build_scene(parse_scene_file(path)); }
+void print_warnings(const Scene& scene) {
+  for (const std::string& w : scene.warnings) std::cerr << "warning: " << w << "\n";
+}
+
+Scene load_scene(const std::string& path) {
+  Scene scene = build_scene(parse_scene_file(path));
+  print_warnings(scene);
+  return scene;
+}
 
 }  // namespace radiant

@@ -12,32 +12,12 @@ namespace radiant {
 
 class ParamSet;
 
-// A warning found while a scene is built (an MTL material's Ks scaled down,
-// clamped texels). Inside build_scene() it is held back and printed on
-// stderr only once the scene has built, so that a scene that then fails
-// prints its one error line and nothing else; outside, it is printed now.
-void warn_after_build(const std::string& message);
-
-// While one is alive, build_scene() on this thread hands its warnings to it
-// instead of printing them, so that a check made after building (the memory
-// budget of the resolution) can still fail with its one line. print() writes
-// them to stderr; destroyed without print(), they are dropped.
-class HeldWarnings {
- public:
-  HeldWarnings();
-  ~HeldWarnings();
-  HeldWarnings(const HeldWarnings&) = delete;
-  HeldWarnings& operator=(const HeldWarnings&) = delete;
-  void print();
-
- private:
-  std::vector<std::string> m_warnings;
-  std::vector<std::string>* m_previous;
-};
-
 class SceneBuilder {
  public:
   explicit SceneBuilder(Scene& scene) : m_scene(scene) {}
+
+  // Records a warning in Scene::warnings (printed by build_scene's caller).
+  void warn(const std::string& message) { m_scene.warnings.push_back(message); }
 
   // The index the light being created will have in Scene::lights.
   int next_light_index() const { return static_cast<int>(m_scene.lights.size()); }

@@ -32,7 +32,7 @@ EnvironmentLight::EnvironmentLight(int width, int height, std::vector<Rgb> texel
   m_distribution = Distribution2D(weights, m_width, m_height);
 }
 
-std::unique_ptr<Light> EnvironmentLight::create(const ParamSet& params) {
+std::unique_ptr<Light> EnvironmentLight::create(const ParamSet& params, SceneBuilder& builder) {
   if (!params.has("file")) {
     if (params.has("scale")) params.fail("scale", "only applies to a \"file\" environment");
     return std::make_unique<EnvironmentLight>(params.get_rgb("radiance", Rgb(1.0f)));
@@ -86,7 +86,7 @@ std::unique_ptr<Light> EnvironmentLight::create(const ParamSet& params) {
                 path.string() + ": the map's total luminance is out of float range");
   }
   if (clamped > 0) {
-    warn_after_build(params.file() + ": " + params.path_of("file") + ": " + std::to_string(clamped) +
+    builder.warn(params.file() + ": " + params.path_of("file") + ": " + std::to_string(clamped) +
                      " slightly negative texels clamped to 0");
   }
   return std::make_unique<EnvironmentLight>(image.width, image.height, std::move(texels));

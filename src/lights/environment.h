@@ -21,6 +21,8 @@
 
 namespace radiant {
 
+class SceneBuilder;
+
 class ParamSet;
 
 class EnvironmentLight final : public Light {
@@ -31,7 +33,7 @@ class EnvironmentLight final : public Light {
   // already scaled; every texel finite and >= 0.
   EnvironmentLight(int width, int height, std::vector<Rgb> texels);
   // Reads radiance, or file and scale.
-  static std::unique_ptr<Light> create(const ParamSet& params);
+  static std::unique_ptr<Light> create(const ParamSet& params, SceneBuilder& builder);
 
   std::optional<LightSample> sample_li(const ShadingPoint& sp, Vec2 u, LightStrategy strategy) const override;
   float pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit& hit, LightStrategy strategy) const override;

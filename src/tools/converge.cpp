@@ -127,6 +127,7 @@ int run_converge(const std::vector<std::string>& argv) {
   // The analytic reference is unshadowed, so the estimates must be too.
   if (no_shadows || analytic) base.shadows = false;
   Scene scene = build_scene(desc);
+  print_warnings(scene);
   if (resolution) {
     CameraDesc c = scene.camera.desc();
     c.width_px = resolution->first;

@@ -5,7 +5,6 @@
 // (docs/bad_input.md). Bad scene JSON and flags: scene_errors_test.cpp.
 #include "app/bad_input.h"
 #include "app/binary_runner.h"
-#include "io/scene_builder.h"
 
 #include <radiant/error.h>
 #include <radiant/image_io.h>
@@ -212,24 +211,19 @@ TEST(BadInput, HeldBackWarningsDoNotAddASecondLine) {
   const std::string scene = write_scene_with(dir, "scene.json", mesh_shape(obj),
                                              R"({"type": "point", "position": [0, 2, 2], "intensity": -1})");
   expect_bad_input({"render", scene}, {scene + ": lights[0].intensity"});
-  // The same scene with a good light prints the warning once it has built.
+  // The same scene with a good light: building keeps the warning in the
+  // scene and prints nothing; the caller prints it once its own checks (the
+  // memory budget) have passed.
   const std::string good = write_scene_with(dir, "good.json", mesh_shape(obj), kPointLight);
   testing::internal::CaptureStderr();
-  EXPECT_NO_THROW(build_scene(parse_scene_file(good)));
+  const Scene built = build_scene(parse_scene_file(good));
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  ASSERT_EQ(built.warnings.size(), 1u);
+  testing::internal::CaptureStderr();
+  print_warnings(built);
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_EQ(err.rfind("warning: " + good + ": shapes[0].file: material \"hot\": ", 0), 0u) << err;
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
-  // A caller that checks more after building (the memory budget) holds them
-  // until its checks pass, or drops them with its error.
-  testing::internal::CaptureStderr();
-  {
-    HeldWarnings held;
-    EXPECT_NO_THROW(build_scene(parse_scene_file(good)));
-    EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
-    testing::internal::CaptureStderr();
-    held.print();
-  }
-  EXPECT_EQ(testing::internal::GetCapturedStderr(), err);
 }
 
 // --- the memory budget ------------------------------------------------------
