@@ -60,7 +60,7 @@ class LineReader {
   size_t number() const { return m_number; }
 
  private:
-  static constexpr size_t kBlock = size_t(1) << 20;
+  static constexpr size_t kBlock = size_t(1) << 16;
   std::string m_path, m_where;
   std::FILE* m_file = nullptr;
   std::string m_buffer;
