@@ -2,7 +2,8 @@
 # Regenerates every chart and table in docs/: the convergence charts (error
 # against spp and time), the speed-against-accuracy chart of the local
 # shading approximations, the stability table in docs/stability.md, and the
-# HTML report. About 10 minutes on 2 cores.
+# HTML report, and adaptive sampling against uniform spp. About 11 minutes
+# on 2 cores.
 #   usage: bench/run_charts.sh [RADIANT_BINARY]
 # Intermediate images go to $RADIANT_BENCH_OUT (default build-bench-out/);
 # the Monte Carlo references are cached there between runs.
@@ -15,4 +16,5 @@ cd "$here"
 /usr/bin/python3 approximations.py
 /usr/bin/python3 lobes.py
 /usr/bin/python3 stability.py
+/usr/bin/python3 adaptive.py
 if [ -f report.py ]; then /usr/bin/python3 report.py; fi
