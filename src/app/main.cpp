@@ -226,12 +226,10 @@ bool is_exr(const std::string& path) {
 
 constexpr int kMaxSpp = 1 << 24;
 
-int run_render(Args& args) {
+// What `radiant render` was asked to do.
+struct RenderCommand {
   std::string scene_path, out_path, preview_path, stats_path, resume_path;
   RenderOptions flags;
-  RenderControl control;
-  double checkpoint_seconds = 60.0;
-  bool keep_state = false;
   // Flags override the scene's render block, so remember which were given.
   struct Given {
     bool spp = false, estimator = false, sampler = false, seed = false, shadows = false, shading = false,
@@ -239,84 +237,181 @@ int run_render(Args& args) {
          resolution = false, target_error = false, min_spp = false;
   } given;
   std::vector<std::string> aovs;
+  RenderControl control;  // time limit, target error, min spp
+  double checkpoint_seconds = 60.0;
+  bool keep_state = false;
+  bool help = false;
+};
+
+RenderCommand parse_render_command(Args& args) {
+  RenderCommand cmd;
   while (!args.done()) {
     const std::string a = args.next();
     if (a == "-o" || a == "--output") {
-      out_path = args.value(a);
+      cmd.out_path = args.value(a);
     } else if (a == "--preview") {
-      preview_path = args.value(a);
+      cmd.preview_path = args.value(a);
     } else if (a == "--stats-json") {
-      stats_path = args.value(a);
+      cmd.stats_path = args.value(a);
     } else if (a == "--spp") {
-      flags.spp = args.integer(a, 1, kMaxSpp);
-      given.spp = true;
+      cmd.flags.spp = args.integer(a, 1, kMaxSpp);
+      cmd.given.spp = true;
     } else if (a == "--estimator") {
-      flags.estimator = args.named(a, parse_estimator);
-      given.estimator = true;
+      cmd.flags.estimator = args.named(a, parse_estimator);
+      cmd.given.estimator = true;
     } else if (a == "--sampler") {
-      flags.sampler = args.named(a, parse_sampler_type);
-      given.sampler = true;
+      cmd.flags.sampler = args.named(a, parse_sampler_type);
+      cmd.given.sampler = true;
     } else if (a == "--seed") {
-      flags.seed = static_cast<uint64_t>(args.integer(a, 0, 2147483647));
-      given.seed = true;
+      cmd.flags.seed = static_cast<uint64_t>(args.integer(a, 0, 2147483647));
+      cmd.given.seed = true;
     } else if (a == "--threads") {
-      flags.threads = args.integer(a, 0, 4096);
+      cmd.flags.threads = args.integer(a, 0, 4096);
     } else if (a == "--no-shadows") {
-      flags.shadows = false;
-      given.shadows = true;
+      cmd.flags.shadows = false;
+      cmd.given.shadows = true;
     } else if (a == "--shading") {
-      flags.shading = args.named(a, parse_shading_mode);
-      given.shading = true;
+      cmd.flags.shading = args.named(a, parse_shading_mode);
+      cmd.given.shading = true;
     } else if (a == "--light-selection") {
-      flags.light_selection = args.named(a, parse_light_selection);
-      given.selection = true;
+      cmd.flags.light_selection = args.named(a, parse_light_selection);
+      cmd.given.selection = true;
     } else if (a == "--light-samples") {
-      flags.light_samples = args.integer(a, 0, 4096);
-      given.light_samples = true;
+      cmd.flags.light_samples = args.integer(a, 0, 4096);
+      cmd.given.light_samples = true;
     } else if (a == "--bsdf-samples") {
-      flags.bsdf_samples = args.integer(a, 0, 4096);
-      given.bsdf_samples = true;
+      cmd.flags.bsdf_samples = args.integer(a, 0, 4096);
+      cmd.given.bsdf_samples = true;
     } else if (a == "--resolution") {
       const int w = args.integer(a, 1, 32768), h = args.integer(a, 1, 32768);
-      flags.resolution = std::make_pair(w, h);
-      given.resolution = true;
+      cmd.flags.resolution = std::make_pair(w, h);
+      cmd.given.resolution = true;
     } else if (a == "--aov") {
-      aovs = parse_aov_list(args.value(a));
-      given.aovs = true;
+      cmd.aovs = parse_aov_list(args.value(a));
+      cmd.given.aovs = true;
     } else if (a == "--exposure") {
-      flags.exposure = args.number(a);
-      given.exposure = true;
+      cmd.flags.exposure = args.number(a);
+      cmd.given.exposure = true;
     } else if (a == "--time-limit") {
-      control.time_limit_seconds = args.number(a);
-      if (!(control.time_limit_seconds > 0.0)) throw InputError(a + ": must be a positive number of seconds");
+      cmd.control.time_limit_seconds = args.number(a);
+      if (!(cmd.control.time_limit_seconds > 0.0)) throw InputError(a + ": must be a positive number of seconds");
     } else if (a == "--target-error") {
-      control.target_error = args.number(a);
-      if (!(control.target_error > 0.0 && control.target_error < 1.0))
+      cmd.control.target_error = args.number(a);
+      if (!(cmd.control.target_error > 0.0 && cmd.control.target_error < 1.0))
         throw InputError(a + ": expected a relative standard error in (0, 1), e.g. 0.01");
-      given.target_error = true;
+      cmd.given.target_error = true;
     } else if (a == "--min-spp") {
-      control.min_spp = args.integer(a, 1, kMaxSpp);
-      given.min_spp = true;
+      cmd.control.min_spp = args.integer(a, 1, kMaxSpp);
+      cmd.given.min_spp = true;
     } else if (a == "--checkpoint") {
-      checkpoint_seconds = args.number(a);
-      if (checkpoint_seconds < 0.0) throw InputError(a + ": must be a number of seconds (0: no checkpoints)");
+      cmd.checkpoint_seconds = args.number(a);
+      if (cmd.checkpoint_seconds < 0.0) throw InputError(a + ": must be a number of seconds (0: no checkpoints)");
     } else if (a == "--keep-state") {
-      keep_state = true;
+      cmd.keep_state = true;
     } else if (a == "--resume") {
-      resume_path = args.value(a);
+      cmd.resume_path = args.value(a);
     } else if (a == "--help" || a == "-h") {
-      std::printf("%s", kUsage);
-      return 0;
+      cmd.help = true;
+      return cmd;
     } else if (a == "--quiet" || a == "-q") {
-      flags.quiet = true;
+      cmd.flags.quiet = true;
     } else if (!a.empty() && a[0] == '-') {
       throw InputError("unknown option '" + a + "' (see radiant --help)");
-    } else if (scene_path.empty()) {
-      scene_path = a;
+    } else if (cmd.scene_path.empty()) {
+      cmd.scene_path = a;
     } else {
       throw InputError("unexpected argument '" + a + "'");
     }
   }
+  return cmd;
+}
+
+// The render's options: the checkpoint's when resuming (only the spp cap and
+// the target error may change), else the scene's render block with the
+// flags over it.
+RenderOptions merge_options(const RenderCommand& cmd, const SceneDescription& desc, const Checkpoint* resumed,
+                            RenderControl& control) {
+  const RenderOptions& flags = cmd.flags;
+  const RenderCommand::Given& given = cmd.given;
+  RenderOptions options;
+  const bool progressive = control.time_limit_seconds > 0.0 || control.target_error > 0.0;
+  if (resumed) {
+    options = resumed->settings.options;
+    if (!given.target_error) control.target_error = resumed->settings.target_error;
+    control.min_spp = resumed->settings.min_spp;
+    if (given.spp && flags.spp != options.spp && options.sampler == SamplerType::Stratified)
+      throw InputError("--spp: the stratified sampler's strata are fixed by the checkpoint's spp (" +
+                       std::to_string(options.spp) + ")");
+    if (given.spp) options.spp = flags.spp;
+  } else {
+    apply_render_block(desc.render, options);
+    // A time limit or a target error renders as long as it takes: the spp
+    // cap is --spp when given, not the scene's fixed count.
+    if (progressive) options.spp = given.spp ? flags.spp : kMaxSpp;
+    if (given.spp) options.spp = flags.spp;
+    if (given.estimator) options.estimator = flags.estimator;
+    if (given.sampler) options.sampler = flags.sampler;
+    if (given.seed) options.seed = flags.seed;
+    if (given.shadows) options.shadows = flags.shadows;
+    if (given.shading) options.shading = flags.shading;
+    if (given.selection) options.light_selection = flags.light_selection;
+    if (given.light_samples) options.light_samples = flags.light_samples;
+    if (given.bsdf_samples) options.bsdf_samples = flags.bsdf_samples;
+    options.resolution = flags.resolution;
+  }
+  if (given.exposure) options.exposure = flags.exposure;
+  options.threads = flags.threads;
+  options.quiet = flags.quiet;
+  return options;
+}
+
+// The figures --stats-json writes (docs/command_line.md): what the
+// performance benchmarks read (docs/performance.md).
+nlohmann::json stats_json(const std::string& scene_path, const Scene& scene, const RenderOptions& options,
+                          const RenderResult& result, double load_and_build) {
+  const RenderStats& stats = result.stats;
+  const uint32_t lo = result.film.min_samples(), hi = result.film.max_samples();
+  size_t triangles = 0;
+  for (const auto& mesh : scene.meshes) triangles += mesh->triangle_count();
+  const double bvh = scene.accel().build_seconds();
+  const double per_s = stats.seconds > 0.0 ? 1.0 / stats.seconds : 0.0;
+  const unsigned threads =
+      options.threads > 0 ? unsigned(options.threads) : std::max(1u, std::thread::hardware_concurrency());
+  return {
+      {"scene", scene_path},
+      {"width", scene.camera.width()},
+      {"height", scene.camera.height()},
+      {"spp", options.spp},
+      {"estimator", to_string(options.estimator)},
+      {"sampler", to_string(options.sampler)},
+      {"threads", threads},
+      {"triangles", triangles},
+      {"load_seconds", std::max(0.0, load_and_build - bvh)},
+      {"bvh_build_seconds", bvh},
+      {"render_seconds", stats.seconds},
+      {"render_end", to_string(result.end)},
+      {"camera_samples", stats.camera_samples},
+      {"samples_per_second", double(stats.camera_samples) * per_s},
+      {"samples_per_pixel_min", lo},
+      {"samples_per_pixel_max", hi},
+      {"rays", {{"camera", stats.camera_rays}, {"shadow", stats.shadow_rays}, {"bsdf", stats.bsdf_rays},
+                {"total", stats.rays()}}},
+      {"rays_per_second", double(stats.rays()) * per_s},
+      {"mean_relative_stderr", stats.mean_relative_stderr},
+      {"nonfinite_samples", stats.nonfinite_samples},
+      {"peak_rss_bytes", peak_rss_bytes()},
+  };
+}
+
+int run_render(Args& args) {
+  RenderCommand cmd = parse_render_command(args);
+  if (cmd.help) {
+    std::printf("%s", kUsage);
+    return 0;
+  }
+  std::string &scene_path = cmd.scene_path, &out_path = cmd.out_path;
+  const std::string &preview_path = cmd.preview_path, &stats_path = cmd.stats_path, &resume_path = cmd.resume_path;
+  const RenderCommand::Given& given = cmd.given;
 
   // From here on SIGINT and SIGTERM stop the render and keep what it has
   // (before any thread starts, so that every thread has them blocked).
@@ -349,35 +444,8 @@ int run_render(Args& args) {
   check_output_path(out_path, "-o");
   if (!preview_path.empty()) check_output_path(preview_path, "--preview");
   if (!stats_path.empty()) check_stats_path(stats_path);
-  RenderOptions options;
-  const bool progressive = control.time_limit_seconds > 0.0 || control.target_error > 0.0;
-  if (resumed) {
-    options = resumed->settings.options;
-    if (!given.target_error) control.target_error = resumed->settings.target_error;
-    control.min_spp = resumed->settings.min_spp;
-    if (given.spp && flags.spp != options.spp && options.sampler == SamplerType::Stratified)
-      throw InputError("--spp: the stratified sampler's strata are fixed by the checkpoint's spp (" +
-                       std::to_string(options.spp) + ")");
-    if (given.spp) options.spp = flags.spp;
-  } else {
-    apply_render_block(desc.render, options);
-    // A time limit or a target error renders as long as it takes: the spp
-    // cap is --spp when given, not the scene's fixed count.
-    if (progressive) options.spp = given.spp ? flags.spp : kMaxSpp;
-    if (given.spp) options.spp = flags.spp;
-    if (given.estimator) options.estimator = flags.estimator;
-    if (given.sampler) options.sampler = flags.sampler;
-    if (given.seed) options.seed = flags.seed;
-    if (given.shadows) options.shadows = flags.shadows;
-    if (given.shading) options.shading = flags.shading;
-    if (given.selection) options.light_selection = flags.light_selection;
-    if (given.light_samples) options.light_samples = flags.light_samples;
-    if (given.bsdf_samples) options.bsdf_samples = flags.bsdf_samples;
-    options.resolution = flags.resolution;
-  }
-  if (given.exposure) options.exposure = flags.exposure;
-  options.threads = flags.threads;
-  options.quiet = flags.quiet;
+  RenderControl control = cmd.control;
+  const RenderOptions options = merge_options(cmd, desc, resumed ? &*resumed : nullptr, control);
   Scene scene = build_scene(desc);
   // Loading frees as much as it keeps (the OBJ parser's copy of the file);
   // hand that back to the system before rendering.
@@ -390,11 +458,11 @@ int run_render(Args& args) {
     c.height_px = options.resolution->second;
     scene.camera = Camera(c);
   }
-  const std::vector<std::string>& film_aovs = resumed ? resumed->settings.aovs : aovs;
+  const std::vector<std::string>& film_aovs = resumed ? resumed->settings.aovs : cmd.aovs;
   int aov_channels = 0;
   for (const std::string& aov : film_aovs) aov_channels += aov == "depth" ? 1 : 3;
   check_render_memory(scene.camera.width(), scene.camera.height(), aov_channels,
-                      resumed ? resume_path : flags.resolution ? "--resolution" : desc.file + ": camera.resolution");
+                      resumed ? resume_path : cmd.flags.resolution ? "--resolution" : desc.file + ": camera.resolution");
   // Warnings wait until the scene has passed every check, so that bad input
   // still prints exactly one line.
   print_warnings(scene);
@@ -407,7 +475,7 @@ int run_render(Args& args) {
     settings.scene_path = std::filesystem::absolute(scene_path).lexically_normal().string();
     settings.scene_digest = file_digest(scene_path);
     settings.options = options;
-    settings.aovs = aovs;
+    settings.aovs = cmd.aovs;
   }
   settings.target_error = control.target_error;
   settings.min_spp = control.min_spp;
@@ -440,8 +508,8 @@ int run_render(Args& args) {
   }
   control.progress = [&bar](double f, uint64_t samples) { bar.update(f, samples); };
   const auto render_start = std::chrono::steady_clock::now();
-  if (can_checkpoint && checkpoint_seconds > 0.0) {
-    control.checkpoint_seconds = checkpoint_seconds;
+  if (can_checkpoint && cmd.checkpoint_seconds > 0.0) {
+    control.checkpoint_seconds = cmd.checkpoint_seconds;
     control.checkpoint = [&](const Film& f) {
       RenderResult partial{f, RenderEnd::Interrupted, {}};
       partial.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - render_start).count();
@@ -471,7 +539,7 @@ int run_render(Args& args) {
   }
   // A render the clock stopped keeps its state, to be continued; a complete
   // one only when asked to.
-  const bool with_state = can_checkpoint && (keep_state || result.end == RenderEnd::TimeLimit);
+  const bool with_state = can_checkpoint && (cmd.keep_state || result.end == RenderEnd::TimeLimit);
   write_images(image_of(result, with_state), outputs, options.exposure);
   const RenderStats& stats = result.stats;
   const uint32_t lo = result.film.min_samples(), hi = result.film.max_samples();
@@ -483,40 +551,7 @@ int run_render(Args& args) {
   if (stats.nonfinite_samples > 0)
     std::fprintf(stderr, "radiant: warning: %llu non-finite samples were replaced by 0 (header: nonfinite_samples)\n",
                  static_cast<unsigned long long>(stats.nonfinite_samples));
-  if (!stats_path.empty()) {
-    // What the performance benchmarks read (docs/performance.md).
-    size_t triangles = 0;
-    for (const auto& mesh : scene.meshes) triangles += mesh->triangle_count();
-    const double bvh = scene.accel().build_seconds();
-    const double per_s = stats.seconds > 0.0 ? 1.0 / stats.seconds : 0.0;
-    const unsigned threads =
-        options.threads > 0 ? unsigned(options.threads) : std::max(1u, std::thread::hardware_concurrency());
-    nlohmann::json j = {
-        {"scene", scene_path},
-        {"width", scene.camera.width()},
-        {"height", scene.camera.height()},
-        {"spp", options.spp},
-        {"estimator", to_string(options.estimator)},
-        {"sampler", to_string(options.sampler)},
-        {"threads", threads},
-        {"triangles", triangles},
-        {"load_seconds", std::max(0.0, load_and_build - bvh)},
-        {"bvh_build_seconds", bvh},
-        {"render_seconds", stats.seconds},
-        {"render_end", to_string(result.end)},
-        {"camera_samples", stats.camera_samples},
-        {"samples_per_second", double(stats.camera_samples) * per_s},
-        {"samples_per_pixel_min", lo},
-        {"samples_per_pixel_max", hi},
-        {"rays", {{"camera", stats.camera_rays}, {"shadow", stats.shadow_rays}, {"bsdf", stats.bsdf_rays},
-                  {"total", stats.rays()}}},
-        {"rays_per_second", double(stats.rays()) * per_s},
-        {"mean_relative_stderr", stats.mean_relative_stderr},
-        {"nonfinite_samples", stats.nonfinite_samples},
-        {"peak_rss_bytes", peak_rss_bytes()},
-    };
-    write_stats(stats_path, j);
-  }
+  if (!stats_path.empty()) write_stats(stats_path, stats_json(scene_path, scene, options, result, load_and_build));
   return 0;
 }
 

@@ -279,7 +279,7 @@ void check_obj_file(const std::filesystem::path& obj, const std::string& where) 
   const std::string file = obj.string();
   LineReader reader(file, where);
   const Place place(where, file);
-  Element v{"vertex", "vertices"}, vt{"texture coordinate", "texture coordinates"}, vn{"normal", "normals"};
+  Element v{"vertex", "vertices", 0, {}}, vt{"texture coordinate", "texture coordinates", 0, {}}, vn{"normal", "normals", 0, {}};
   std::set<std::string> material_names;
   bool any_mtl = false;
   struct Use {
