@@ -8,7 +8,6 @@
 #include <radiant/scene_file.h>
 
 #include <malloc.h>
-#include <pthread.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -26,6 +25,9 @@
 #include <string>
 #include <vector>
 
+#include "app/args.h"
+#include "app/progress_bar.h"
+#include "app/signal_watcher.h"
 #include "tools/commands.h"
 
 namespace radiant {
@@ -41,91 +43,6 @@ const char* kUsage =
     "       radiant render --resume OUT.exr [-o OUT] [--spp N] [--time-limit S] [--target-error E] ...\n"
     "       radiant compare|converge|lobe ...   (see docs/)\n"
     "       radiant --help | --version\n";
-
-// Reads the value after a flag.
-class Args {
- public:
-  Args(int argc, char** argv) : m_args(argv + 1, argv + argc) {}
-  bool done() const { return m_pos >= m_args.size(); }
-  std::string next() { return m_args[m_pos++]; }
-  std::string value(const std::string& flag) {
-    if (done()) throw InputError(flag + ": missing value");
-    return next();
-  }
-  int integer(const std::string& flag, int lo, int hi) {
-    const std::string v = value(flag);
-    try {
-      size_t used = 0;
-      const long long n = std::stoll(v, &used);
-      if (used != v.size() || n < lo || n > hi) throw std::out_of_range(v);
-      return static_cast<int>(n);
-    } catch (const std::exception&) {
-      throw InputError(flag + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                       "], got '" + v + "'");
-    }
-  }
-  // The value after `flag` parsed by `parse` (parse_estimator, ...), with
-  // the flag named in the error.
-  template <typename Parse>
-  auto named(const std::string& flag, Parse parse) {
-    const std::string v = value(flag);
-    try {
-      return parse(v);
-    } catch (const InputError& e) {
-      throw InputError(flag + ": " + e.what());
-    }
-  }
-  float number(const std::string& flag) {
-    const std::string v = value(flag);
-    try {
-      size_t used = 0;
-      const float x = std::stof(v, &used);
-      if (used != v.size() || !std::isfinite(x)) throw std::out_of_range(v);
-      return x;
-    } catch (const std::exception&) {
-      throw InputError(flag + ": expected a number, got '" + v + "'");
-    }
-  }
-
- private:
-  std::vector<std::string> m_args;
-  size_t m_pos = 0;
-};
-
-// A one-line progress bar with samples/s and time left, on a terminal only.
-class ProgressBar {
- public:
-  explicit ProgressBar(bool enabled) : m_enabled(enabled && ::isatty(STDERR_FILENO)), m_start(clock::now()) {}
-  // `fraction` done, `samples` drawn so far by this run.
-  void update(double fraction, uint64_t samples) {
-    if (!m_enabled) return;
-    const double elapsed = std::chrono::duration<double>(clock::now() - m_start).count();
-    // Only renders longer than half a second get a bar; redraw at most 10
-    // times a second, and always at the end once it is shown.
-    if (!m_drawn && elapsed < 0.5) return;
-    if (m_drawn && fraction < 1.0 && elapsed - m_last_draw < 0.1) return;
-    m_last_draw = elapsed;
-    const int width = 30, filled = static_cast<int>(fraction * width);
-    const double rate = elapsed > 0 ? double(samples) / elapsed : 0.0;
-    const double left = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
-    std::fprintf(stderr, "\r[%s%s] %5.1f%%  %.3g samples/s  %.0fs left ", std::string(filled, '#').c_str(),
-                 std::string(width - filled, '.').c_str(), 100.0 * fraction, rate, left);
-    m_drawn = true;
-  }
-  // Ends the bar's line, so that what follows starts on a line of its own.
-  void finish() {
-    if (m_drawn) std::fprintf(stderr, "\n");
-    m_drawn = false;
-  }
-  ~ProgressBar() { finish(); }
-
- private:
-  using clock = std::chrono::steady_clock;
-  bool m_enabled;
-  clock::time_point m_start;
-  bool m_drawn = false;
-  double m_last_draw = 0.0;
-};
 
 std::string replace_extension(const std::string& path, const std::string& ext) {
   return std::filesystem::path(path).replace_extension(ext).string();
@@ -165,58 +82,6 @@ void write_stats(const std::string& path, const nlohmann::json& stats) {
     throw RenderError(path + ": cannot write: " + ec.message());
   }
 }
-
-// SIGINT and SIGTERM, turned into a flag the render polls. The signals are
-// blocked in every thread (the render's threads inherit the mask of the
-// thread that starts them) and received by one watching thread, so no
-// signal handler and no global state are involved.
-class SignalWatcher {
- public:
-  SignalWatcher() {
-    sigemptyset(&m_set);
-    sigaddset(&m_set, SIGINT);
-    sigaddset(&m_set, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &m_set, &m_old);
-    // A shell starts background jobs with SIGINT ignored, and an ignored
-    // signal is discarded even while blocked: take the default action back
-    // (harmless while the signals are blocked), restored afterwards.
-    for (int i = 0; i < 2; ++i) {
-      struct sigaction dfl {};
-      dfl.sa_handler = SIG_DFL;
-      sigaction(kSignals[i], &dfl, &m_old_action[i]);
-    }
-    m_thread = std::thread([this] {
-      const timespec tick{0, 50'000'000};
-      while (!m_done.load()) {
-        const int sig = sigtimedwait(&m_set, nullptr, &tick);
-        if (sig > 0 && m_signal.load() == 0) {
-          m_signal.store(sig);
-          m_interrupt.store(true);
-        }
-      }
-    });
-  }
-  ~SignalWatcher() {
-    m_done.store(true);
-    m_thread.join();
-    // Signals that arrived after the first are dropped, not delivered late.
-    const timespec now{0, 0};
-    while (sigtimedwait(&m_set, nullptr, &now) > 0) {
-    }
-    for (int i = 0; i < 2; ++i) sigaction(kSignals[i], &m_old_action[i], nullptr);
-    pthread_sigmask(SIG_SETMASK, &m_old, nullptr);
-  }
-  const std::atomic<bool>& interrupt() const { return m_interrupt; }
-  int signal() const { return m_signal.load(); }
-
- private:
-  static constexpr int kSignals[2] = {SIGINT, SIGTERM};
-  sigset_t m_set{}, m_old{};
-  struct sigaction m_old_action[2] {};
-  std::atomic<bool> m_interrupt{false}, m_done{false};
-  std::atomic<int> m_signal{0};
-  std::thread m_thread;
-};
 
 bool is_exr(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
