@@ -20,6 +20,10 @@ void write_image(const Image& image, const std::string& path, float exposure = 0
 // leaves none of them behind. Throws RenderError.
 void write_images(const Image& image, const std::vector<std::string>& paths, float exposure = 0.0f);
 
+// Whether write_image() keeps an Image's exact unsigned channels (a
+// checkpoint's state) in a file at `path`: EXR only.
+bool keeps_uint_channels(const std::string& path);
+
 // Checks, before rendering, that `path` can be written: OpenImageIO knows its
 // extension and its directory exists. Throws InputError "flag: path: why".
 void check_output_path(const std::string& path, const std::string& flag);

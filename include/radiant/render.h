@@ -78,7 +78,7 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
 // The header of an image rendered with these options (spp, estimator, ...,
 // render time, mean relative stderr, rays): what the EXR records.
 std::map<std::string, std::string> render_metadata(const Scene& scene, const RenderOptions& options,
-                                                   const RenderResult& result);
+                                                   const Film& film, RenderEnd end, const RenderStats& stats);
 
 // A plain render: every pixel gets options.spp samples. The result has
 // channels R, G, B and the requested AOVs, and metadata for the EXR header.

@@ -83,12 +83,6 @@ void write_stats(const std::string& path, const nlohmann::json& stats) {
   }
 }
 
-bool is_exr(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".exr";
-}
-
 constexpr int kMaxSpp = 1 << 24;
 
 // What `radiant render` was asked to do.
@@ -349,14 +343,14 @@ int run_render(Args& args) {
 
   std::vector<std::string> outputs = {out_path};
   if (!preview_path.empty()) outputs.push_back(preview_path);
-  const bool can_checkpoint = is_exr(out_path);
+  const bool can_checkpoint = keeps_uint_channels(out_path);
   // The image of a film with its header; with the state when it may continue.
-  const auto image_of = [&](const RenderResult& r, bool with_state) {
-    Image image = r.film.to_image(with_state);
-    image.metadata = render_metadata(scene, options, r);
+  const auto image_of = [&](const Film& film, RenderEnd end, const RenderStats& stats, bool with_state) {
+    Image image = film.to_image(with_state);
+    image.metadata = render_metadata(scene, options, film, end, stats);
     RenderSettings totals = settings;
-    totals.render_seconds += r.stats.seconds;
-    totals.nonfinite_samples += r.stats.nonfinite_samples;
+    totals.render_seconds += stats.seconds;
+    totals.nonfinite_samples += stats.nonfinite_samples;
     image.metadata["nonfinite_samples"] = std::to_string(totals.nonfinite_samples);
     if (with_state)
       for (auto& [k, v] : settings_metadata(totals)) image.metadata[k] = v;
@@ -376,9 +370,9 @@ int run_render(Args& args) {
   if (can_checkpoint && cmd.checkpoint_seconds > 0.0) {
     control.checkpoint_seconds = cmd.checkpoint_seconds;
     control.checkpoint = [&](const Film& f) {
-      RenderResult partial{f, RenderEnd::Interrupted, {}};
-      partial.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - render_start).count();
-      Image image = image_of(partial, true);
+      RenderStats so_far;
+      so_far.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - render_start).count();
+      Image image = image_of(f, RenderEnd::Interrupted, so_far, true);
       image.metadata["render_end"] = "checkpoint";
       write_images(image, outputs, options.exposure);
     };
@@ -393,7 +387,7 @@ int run_render(Args& args) {
       std::fprintf(stderr, "radiant: interrupted by %s: nothing written (%s is not an EXR, so it cannot hold a checkpoint)\n",
                    name, out_path.c_str());
     } else {
-      write_images(image_of(result, true), outputs, options.exposure);
+      write_images(image_of(result.film, result.end, result.stats, true), outputs, options.exposure);
       std::fprintf(stderr,
                    "radiant: interrupted by %s: wrote the checkpoint %s (%llu of %llu samples); continue with: radiant render --resume %s\n",
                    name, out_path.c_str(), static_cast<unsigned long long>(result.film.total_samples()),
@@ -405,7 +399,7 @@ int run_render(Args& args) {
   // A render the clock stopped keeps its state, to be continued; a complete
   // one only when asked to.
   const bool with_state = can_checkpoint && (cmd.keep_state || result.end == RenderEnd::TimeLimit);
-  write_images(image_of(result, with_state), outputs, options.exposure);
+  write_images(image_of(result.film, result.end, result.stats, with_state), outputs, options.exposure);
   const RenderStats& stats = result.stats;
   const uint32_t lo = result.film.min_samples(), hi = result.film.max_samples();
   const std::string spp_text = lo == hi ? std::to_string(lo) : std::to_string(lo) + "-" + std::to_string(hi);

@@ -317,8 +317,7 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
 }
 
 std::map<std::string, std::string> render_metadata(const Scene& scene, const RenderOptions& options,
-                                                   const RenderResult& result) {
-  const RenderStats& stats = result.stats;
+                                                   const Film& film, RenderEnd end, const RenderStats& stats) {
   std::map<std::string, std::string> m = {
       {"version", RADIANT_VERSION},
       {"scene", scene.source},
@@ -336,10 +335,10 @@ std::map<std::string, std::string> render_metadata(const Scene& scene, const Ren
       {"nonfinite_samples", std::to_string(stats.nonfinite_samples)},
       {"rays_traced", std::to_string(stats.rays())},
       {"rays_per_second", format_double(stats.seconds > 0.0 ? double(stats.rays()) / stats.seconds : 0.0)},
-      {"samples_min", std::to_string(result.film.min_samples())},
-      {"samples_max", std::to_string(result.film.max_samples())},
-      {"samples_total", std::to_string(result.film.total_samples())},
-      {"render_end", to_string(result.end)},
+      {"samples_min", std::to_string(film.min_samples())},
+      {"samples_max", std::to_string(film.max_samples())},
+      {"samples_total", std::to_string(film.total_samples())},
+      {"render_end", to_string(end)},
   };
   if (options.estimator == Estimator::Analytic) m["analytic"] = "unshadowed closed form";
   return m;
@@ -352,7 +351,7 @@ Image render(const Scene& scene, const RenderOptions& options, const std::vector
   const RenderResult result =
       render_film(scene, options, Film(scene.camera.width(), scene.camera.height(), aovs), control);
   Image image = result.film.to_image(false);
-  image.metadata = render_metadata(scene, options, result);
+  image.metadata = render_metadata(scene, options, result.film, result.end, result.stats);
   if (stats) *stats = result.stats;
   return image;
 }

@@ -23,6 +23,8 @@ static std::string lower_extension(const std::string& path) {
   return ext;
 }
 
+bool keeps_uint_channels(const std::string& path) { return lower_extension(path) == ".exr"; }
+
 namespace {
 
 // The temporary name a file is written under before it is renamed into place:
@@ -46,7 +48,7 @@ void write_to(const Image& image, const std::string& path, const std::filesystem
     // An EXR also keeps the exact unsigned channels (a checkpoint's state)
     // as 32-bit UINT; the other float formats cannot hold them.
     const size_t nf = image.channels.size();
-    const size_t nu = ext == ".exr" ? image.uint_channels.size() : 0;
+    const size_t nu = keeps_uint_channels(path) ? image.uint_channels.size() : 0;
     const size_t nc = nf + nu;
     spec = OIIO::ImageSpec(image.width, image.height, static_cast<int>(nc), OIIO::TypeDesc::FLOAT);
     spec.channelnames = image.channels;
