@@ -131,23 +131,52 @@ void expect_phong_lobe_chi2(const std::function<std::unique_ptr<Bsdf>(PhongVaria
 }
 
 void expect_sample_consistent(const Bsdf& bsdf, Vec3 wo, int count) {
+  // Pointwise: each sample reports the pdf() and eval() of its direction.
   int valid = 0;
+  double mean = 0.0, m2 = 0.0;
   for (int i = 0; i < count; ++i) {
     const uint64_t h = hash_values(uint64_t(i), uint64_t(11));
     const Vec2 u(bits_to_unit_float(uint32_t(h)), bits_to_unit_float(uint32_t(h >> 32)));
     const float u_lobe = bits_to_unit_float(uint32_t(hash_values(uint64_t(i), uint64_t(12))));
     const auto s = bsdf.sample(wo, u_lobe, u);
-    if (!s) continue;
-    ++valid;
-    ASSERT_GT(s->wi.z, 0.0f);
-    ASSERT_NEAR(glm::length(s->wi), 1.0f, 1e-4f);
-    ASSERT_GT(s->pdf, 0.0f);
-    const float p = bsdf.pdf(wo, s->wi);
-    ASSERT_NEAR(s->pdf, p, 1e-4f * p) << bsdf.name() << " sample " << i;
-    const Rgb f = bsdf.eval(wo, s->wi);
-    for (int c = 0; c < 3; ++c) ASSERT_NEAR(s->f[c], f[c], 1e-4f * std::abs(f[c]) + 1e-12f) << bsdf.name();
+    double x = 0.0;
+    if (s) {
+      ++valid;
+      ASSERT_GT(s->wi.z, 0.0f);
+      ASSERT_NEAR(glm::length(s->wi), 1.0f, 1e-4f);
+      ASSERT_GT(s->pdf, 0.0f);
+      const float p = bsdf.pdf(wo, s->wi);
+      ASSERT_NEAR(s->pdf, p, 1e-4f * p) << bsdf.name() << " sample " << i;
+      const Rgb f = bsdf.eval(wo, s->wi);
+      for (int c = 0; c < 3; ++c) ASSERT_NEAR(s->f[c], f[c], 1e-4f * std::abs(f[c]) + 1e-12f) << bsdf.name();
+      x = double(s->f.x + s->f.y + s->f.z) * s->wi.z / s->pdf;
+    }
+    const double d = x - mean;
+    mean += d / (i + 1);
+    m2 += d * (x - mean);
   }
   EXPECT_GT(valid, count / 4) << bsdf.name();
+
+  // Independent of pdf(): the samples' E[f cos / pdf] (channels summed) is
+  // the directional albedo only if the pdf is the density the samples are
+  // drawn from, and the albedo comes from a quadrature of f cos alone. The
+  // quadrature's error is estimated from the same rule at half resolution,
+  // with a floor of float precision; it adds to the Monte Carlo error.
+  const Vec3 mirror(-wo.x, -wo.y, wo.z);
+  const auto f_cos = [&](Vec3 wi) {
+    if (!(wi.z > 0.0f)) return 0.0;
+    const Rgb f = bsdf.eval(wo, wi);
+    return double(f.x + f.y + f.z) * wi.z;
+  };
+  const double albedo = integrate_sphere(f_cos, mirror, 512, 128);
+  const double coarse = integrate_sphere(f_cos, mirror, 256, 64);
+  const double quadrature_error = std::max(std::abs(albedo - coarse), 1e-5 * albedo);
+  const double stderr_ = count > 1 ? std::sqrt(m2 / (double(count) * (count - 1))) : 0.0;
+  const double z = (mean - albedo) / std::sqrt(stderr_ * stderr_ + quadrature_error * quadrature_error);
+  const double p = student_t_two_sided_p(z, count - 1);
+  EXPECT_GT(p, 1e-4) << bsdf.name() << " at wo.z " << wo.z << ": E[f cos / pdf] = " << mean << " +- " << stderr_
+                     << " but the quadrature of f cos gives " << albedo << " +- " << quadrature_error << " (z " << z
+                     << ")";
 }
 
 Estimate sampled_albedo(const Bsdf& bsdf, Vec3 wo, size_t n, int channel, uint64_t seed) {

@@ -51,7 +51,10 @@ void expect_phong_lobe_chi2(const std::function<std::unique_ptr<Bsdf>(PhongVaria
 void expect_reciprocal(const Bsdf& bsdf, uint32_t salt);
 
 // Every sample's pdf and f equal pdf() and eval() queried afterwards
-// (relative 1e-4), its direction is above the horizon and unit length.
+// (relative 1e-4), its direction is above the horizon and unit length; and
+// the samples' mean of f cos / pdf matches a quadrature of f cos (which
+// does not involve pdf() or sample()), so a pdf that is not the density the
+// samples follow fails even when sample() reports it faithfully.
 void expect_sample_consistent(const Bsdf& bsdf, Vec3 wo, int count = 20000);
 
 // Mean of f cos / pdf over sample() (the Monte Carlo directional albedo,
