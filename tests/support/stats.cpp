@@ -78,6 +78,54 @@ double student_t_two_sided_p(double t, double nu) {
   return incomplete_beta(0.5 * nu, 0.5, nu / (nu + t * t));
 }
 
+Chi2Result chi2_from_counts(const std::vector<double>& observed, const std::vector<double>& expected, int sample_count,
+                            double alpha, int tests) {
+  // Pool small cells, then the statistic.
+  const int cells = static_cast<int>(expected.size());
+  std::vector<int> order(cells);
+  for (int i = 0; i < cells; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return expected[a] < expected[b]; });
+  double pooled_obs = 0.0, pooled_exp = 0.0, stat = 0.0;
+  int bins = 0;
+  for (int i : order) {
+    if (expected[i] == 0.0) {
+      if (observed[i] > sample_count * 1e-5) {
+        Chi2Result r;
+        std::ostringstream os;
+        os << "cell " << i << " has " << observed[i] << " samples where the pdf expects none";
+        r.report = os.str();
+        return r;
+      }
+      continue;
+    }
+    if (expected[i] < 5.0 || pooled_exp > 0.0 && pooled_exp < 5.0) {
+      pooled_obs += observed[i];
+      pooled_exp += expected[i];
+      if (pooled_exp < 5.0) continue;
+      stat += sqr(float(pooled_obs - pooled_exp)) / pooled_exp;
+      pooled_obs = pooled_exp = 0.0;
+      ++bins;
+      continue;
+    }
+    stat += (observed[i] - expected[i]) * (observed[i] - expected[i]) / expected[i];
+    ++bins;
+  }
+  if (pooled_exp > 0.0) {
+    stat += (pooled_obs - pooled_exp) * (pooled_obs - pooled_exp) / pooled_exp;
+    ++bins;
+  }
+  Chi2Result r;
+  r.statistic = stat;
+  r.dof = std::max(1, bins - 1);
+  r.p_value = chi2_survival(stat, r.dof);
+  r.significance = 1.0 - std::pow(1.0 - alpha, 1.0 / std::max(1, tests));
+  r.passed = r.p_value > r.significance;
+  std::ostringstream os;
+  os << "chi2 = " << stat << ", dof = " << r.dof << ", p = " << r.p_value << " (significance " << r.significance << ")";
+  r.report = os.str();
+  return r;
+}
+
 Chi2Result chi2_test(const std::function<std::optional<Vec3>(Vec2 u, float u_extra)>& sample,
                      const std::function<double(Vec3 w)>& pdf, const Chi2Options& o) {
   const int nt = o.theta_bins, np = o.phi_bins, cells = nt * np;
@@ -133,48 +181,10 @@ Chi2Result chi2_test(const std::function<std::optional<Vec3>(Vec2 u, float u_ext
   }
   expected[cells] = std::max(0.0, 1.0 - total) * o.sample_count;
 
-  // Pool small cells, then the statistic.
-  std::vector<int> order(cells + 1);
-  for (int i = 0; i <= cells; ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return expected[a] < expected[b]; });
-  double pooled_obs = 0.0, pooled_exp = 0.0, stat = 0.0;
-  int bins = 0;
-  for (int i : order) {
-    if (expected[i] == 0.0) {
-      if (observed[i] > o.sample_count * 1e-5) {
-        Chi2Result r;
-        std::ostringstream os;
-        os << "cell " << i << " has " << observed[i] << " samples where the pdf expects none";
-        r.report = os.str();
-        return r;
-      }
-      continue;
-    }
-    if (expected[i] < 5.0 || pooled_exp > 0.0 && pooled_exp < 5.0) {
-      pooled_obs += observed[i];
-      pooled_exp += expected[i];
-      if (pooled_exp < 5.0) continue;
-      stat += sqr(float(pooled_obs - pooled_exp)) / pooled_exp;
-      pooled_obs = pooled_exp = 0.0;
-      ++bins;
-      continue;
-    }
-    stat += (observed[i] - expected[i]) * (observed[i] - expected[i]) / expected[i];
-    ++bins;
-  }
-  if (pooled_exp > 0.0) {
-    stat += (pooled_obs - pooled_exp) * (pooled_obs - pooled_exp) / pooled_exp;
-    ++bins;
-  }
-  Chi2Result r;
-  r.statistic = stat;
-  r.dof = std::max(1, bins - 1);
-  r.p_value = chi2_survival(stat, r.dof);
-  r.significance = 1.0 - std::pow(1.0 - o.alpha, 1.0 / std::max(1, o.tests));
-  r.passed = r.p_value > r.significance;
+  Chi2Result r = chi2_from_counts(observed, expected, o.sample_count, o.alpha, o.tests);
+  if (r.dof == 0.0) return r;  // samples where the pdf expects none
   std::ostringstream os;
-  os << "chi2 = " << stat << ", dof = " << r.dof << ", p = " << r.p_value << " (significance " << r.significance
-     << "), pdf integral = " << total << ", failed samples = " << observed[cells];
+  os << r.report << ", pdf integral = " << total << ", failed samples = " << observed[cells];
   if (!r.passed) {
     os << "\nrow: observed/expected per phi cell\n";
     for (int it = 0; it < nt; ++it) {

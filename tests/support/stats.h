@@ -8,6 +8,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace radiant::test {
 
@@ -23,6 +24,13 @@ struct Chi2Result {
   double statistic = 0.0, dof = 0.0, p_value = 0.0, significance = 0.0;
   std::string report;  // the table of observed and expected counts, for failures
 };
+
+// The chi-square statistic of observed against expected counts per cell
+// (expected counts sum to sample_count): cells expected to hold fewer than 5
+// samples are pooled; a cell expected to hold none fails the test outright
+// if it holds more than 1e-5 of the samples. Sidak-corrected as below.
+Chi2Result chi2_from_counts(const std::vector<double>& observed, const std::vector<double>& expected, int sample_count,
+                            double alpha = 0.01, int tests = 1);
 
 // Samples directions over the whole sphere (world or local frame: the
 // sampler and the pdf must agree) and compares their histogram on an odd
