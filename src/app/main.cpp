@@ -28,6 +28,8 @@
 #include "app/args.h"
 #include "app/progress_bar.h"
 #include "app/signal_watcher.h"
+#include "io/output_file.h"
+#include "io/scene_inputs.h"
 #include "tools/commands.h"
 
 namespace radiant {
@@ -53,34 +55,6 @@ uint64_t peak_rss_bytes() {
   rusage usage{};
   if (getrusage(RUSAGE_SELF, &usage) != 0) return 0;
   return uint64_t(usage.ru_maxrss) * 1024u;  // Linux reports KiB
-}
-
-void check_stats_path(const std::string& path) {
-  std::error_code ec;
-  const std::filesystem::path p(path);
-  const std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
-  if (!std::filesystem::is_directory(dir, ec))
-    throw InputError("--stats-json: " + path + ": directory " + dir.string() + " does not exist");
-  if (std::filesystem::is_directory(p, ec)) throw InputError("--stats-json: " + path + ": is a directory");
-}
-
-// Written under a temporary name and renamed, like the images.
-void write_stats(const std::string& path, const nlohmann::json& stats) {
-  const std::string tmp = path + ".radiant-" + std::to_string(getpid()) + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << stats.dump(2) << "\n";
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw RenderError(path + ": cannot write");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw RenderError(path + ": cannot write: " + ec.message());
-  }
 }
 
 constexpr int kMaxSpp = 1 << 24;
@@ -201,6 +175,10 @@ RenderOptions merge_options(const RenderCommand& cmd, const SceneDescription& de
     if (given.spp && flags.spp != options.spp && options.sampler == SamplerType::Stratified)
       throw InputError("--spp: the stratified sampler's strata are fixed by the checkpoint's spp (" +
                        std::to_string(options.spp) + ")");
+    const uint32_t drawn = resumed->film.max_samples();
+    if (given.spp && uint32_t(flags.spp) < drawn)
+      throw InputError("--spp: " + std::to_string(flags.spp) + " is below the " + std::to_string(drawn) +
+                       " samples per pixel the checkpoint has already drawn");
     if (given.spp) options.spp = flags.spp;
   } else {
     apply_render_block(desc.render, options);
@@ -262,14 +240,29 @@ nlohmann::json stats_json(const std::string& scene_path, const Scene& scene, con
   };
 }
 
+// Before rendering: no output is an input or another output (by file
+// identity), the files the scene reads are those a resumed checkpoint
+// recorded, and what killed runs left in the output directories goes.
+void check_render_files(const RenderCommand& cmd, const SceneDescription& desc, const Checkpoint* resumed) {
+  std::vector<NamedPath> inputs = {{"the scene", desc.file}};
+  for (const std::string& file : scene_input_files(desc)) inputs.push_back({"a file the scene reads", file});
+  // Resuming into the checkpoint itself is the usual case.
+  if (resumed && file_identity(cmd.resume_path) != file_identity(cmd.out_path))
+    inputs.push_back({"the checkpoint being resumed", cmd.resume_path});
+  const std::vector<NamedPath> outputs = {
+      {"-o", cmd.out_path}, {"--preview", cmd.preview_path}, {"--stats-json", cmd.stats_path}};
+  if (resumed) check_scene_files(resumed->settings.scene_files, desc, cmd.resume_path);
+  prepare_outputs(outputs, inputs, true);
+}
+
 int run_render(Args& args) {
   RenderCommand cmd = parse_render_command(args);
   if (cmd.help) {
     std::printf("%s", kUsage);
     return 0;
   }
-  std::string &scene_path = cmd.scene_path, &out_path = cmd.out_path;
-  const std::string &preview_path = cmd.preview_path, &stats_path = cmd.stats_path, &resume_path = cmd.resume_path;
+  std::string &scene_path = cmd.scene_path, &out_path = cmd.out_path, &preview_path = cmd.preview_path;
+  const std::string &stats_path = cmd.stats_path, &resume_path = cmd.resume_path;
   const RenderCommand::Given& given = cmd.given;
 
   // From here on SIGINT and SIGTERM stop the render and keep what it has
@@ -291,10 +284,12 @@ int run_render(Args& args) {
     resumed = read_checkpoint(resume_path);
     scene_path = resumed->settings.scene_path;
     if (out_path.empty()) out_path = resume_path;
+    // What the first run was asked to write, it writes again.
+    if (preview_path.empty()) preview_path = resumed->settings.preview_path;
+    cmd.keep_state = cmd.keep_state || resumed->settings.keep_state;
   }
   if (scene_path.empty()) throw InputError("render: missing SCENE.json (see radiant --help)");
   if (out_path.empty()) out_path = replace_extension(scene_path, ".exr");
-  if (!preview_path.empty() && preview_path == out_path) throw InputError("--preview: same file as -o");
 
   // Load the scene and merge its render block with the flags.
   const auto load_start = std::chrono::steady_clock::now();
@@ -302,10 +297,12 @@ int run_render(Args& args) {
   // Fail before rendering, not after, when an output cannot be written.
   check_output_path(out_path, "-o");
   if (!preview_path.empty()) check_output_path(preview_path, "--preview");
-  if (!stats_path.empty()) check_stats_path(stats_path);
+  std::optional<OutputFile> stats_out;
+  if (!stats_path.empty()) stats_out = resolve_output(stats_path, "--stats-json", true);
   RenderControl control = cmd.control;
   const RenderOptions options = merge_options(cmd, desc, resumed ? &*resumed : nullptr, control);
   Scene scene = build_scene(desc);
+  check_render_files(cmd, desc, resumed ? &*resumed : nullptr);
   // Loading frees as much as it keeps (the OBJ parser's copy of the file);
   // hand that back to the system before rendering.
   malloc_trim(0);
@@ -333,9 +330,13 @@ int run_render(Args& args) {
   } else {
     settings.scene_path = std::filesystem::absolute(scene_path).lexically_normal().string();
     settings.scene_digest = file_digest(scene_path);
+    settings.scene_files = scene_files_digest(desc);
     settings.options = options;
     settings.aovs = cmd.aovs;
   }
+  settings.keep_state = cmd.keep_state;
+  settings.preview_path =
+      preview_path.empty() ? "" : std::filesystem::absolute(preview_path).lexically_normal().string();
   settings.target_error = control.target_error;
   settings.min_spp = control.min_spp;
   Film film = resumed ? std::move(resumed->film) : Film(scene.camera.width(), scene.camera.height(), settings.aovs);
@@ -398,19 +399,22 @@ int run_render(Args& args) {
   }
   // A render the clock stopped keeps its state, to be continued; a complete
   // one only when asked to.
-  const bool with_state = can_checkpoint && (cmd.keep_state || result.end == RenderEnd::TimeLimit);
+  const bool with_state = can_checkpoint && (settings.keep_state || result.end == RenderEnd::TimeLimit);
   write_images(image_of(result.film, result.end, result.stats, with_state), outputs, options.exposure);
+  if (stats_out)
+    write_text_output(*stats_out, stats_json(scene_path, scene, options, result, load_and_build).dump(2) + "\n");
   const RenderStats& stats = result.stats;
   const uint32_t lo = result.film.min_samples(), hi = result.film.max_samples();
   const std::string spp_text = lo == hi ? std::to_string(lo) : std::to_string(lo) + "-" + std::to_string(hi);
-  std::printf("wrote %s%s%s (%dx%d, %s spp, %.3f s, mean relative stderr %.4g%s)\n", out_path.c_str(),
+  // With the statistics on stdout, this line goes to stderr.
+  FILE* summary = stats_out && stats_out->kind == OutputKind::Descriptor && stats_out->fd == 1 ? stderr : stdout;
+  std::fprintf(summary, "wrote %s%s%s (%dx%d, %s spp, %.3f s, mean relative stderr %.4g%s)\n", out_path.c_str(),
               preview_path.empty() ? "" : " and ", preview_path.c_str(), scene.camera.width(),
               scene.camera.height(), spp_text.c_str(), stats.seconds, stats.mean_relative_stderr,
               result.end == RenderEnd::TimeLimit ? ", stopped by --time-limit" : "");
   if (stats.nonfinite_samples > 0)
     std::fprintf(stderr, "radiant: warning: %llu non-finite samples were replaced by 0 (header: nonfinite_samples)\n",
                  static_cast<unsigned long long>(stats.nonfinite_samples));
-  if (!stats_path.empty()) write_stats(stats_path, stats_json(scene_path, scene, options, result, load_and_build));
   return 0;
 }
 

@@ -98,6 +98,21 @@ class Header {
   std::string m_file;
 };
 
+// The keys a checkpoint written before radiant recorded them lacks: no
+// files checked but the scene's, no state kept, no preview.
+void read_output_settings(const Image& image, const Header& h, RenderSettings& s) {
+  const auto optional = [&image](const std::string& key, const std::string& fallback) {
+    const auto it = image.metadata.find(key);
+    return it == image.metadata.end() ? fallback : it->second;
+  };
+  s.scene_files = optional("scene_files", "[]");
+  const std::string keep = optional("keep_state", "off");
+  if (keep != "on" && keep != "off") h.fail("keep_state", "expected on or off, got '" + keep + "'");
+  s.keep_state = keep == "on";
+  const std::string preview = optional("preview", "none");
+  s.preview_path = preview == "none" ? "" : preview;
+}
+
 }  // namespace
 
 std::map<std::string, std::string> settings_metadata(const RenderSettings& s) {
@@ -105,6 +120,9 @@ std::map<std::string, std::string> settings_metadata(const RenderSettings& s) {
       {"state", "resumable"},
       {"scene_path", s.scene_path},
       {"scene_digest", s.scene_digest},
+      {"scene_files", s.scene_files.empty() ? "[]" : s.scene_files},
+      {"keep_state", s.keep_state ? "on" : "off"},
+      {"preview", s.preview_path.empty() ? "none" : s.preview_path},
       {"aovs", s.aovs.empty() ? "none" : join(s.aovs)},
       {"exposure", format_double(s.options.exposure)},
       {"target_error", format_double(s.target_error)},
@@ -122,6 +140,7 @@ Checkpoint read_checkpoint(const std::string& path) {
   RenderSettings s;
   s.scene_path = h.text("scene_path");
   s.scene_digest = h.text("scene_digest");
+  read_output_settings(image, h, s);
   RenderOptions& o = s.options;
   o.spp = static_cast<int>(h.integer("spp", 1u << 24));
   if (o.spp < 1) h.fail("spp", "must be at least 1");

@@ -2,6 +2,8 @@
 #include <radiant/image_io.h>
 #include <radiant/memory_budget.h>
 
+#include "io/output_file.h"
+
 #include <OpenImageIO/imageio.h>
 
 #include <bit>
@@ -26,13 +28,6 @@ static std::string lower_extension(const std::string& path) {
 bool keeps_uint_channels(const std::string& path) { return lower_extension(path) == ".exr"; }
 
 namespace {
-
-// The temporary name a file is written under before it is renamed into place:
-// the same directory, so the rename cannot cross file systems.
-std::filesystem::path temporary_path(const std::string& path) {
-  const std::filesystem::path final_path(path);
-  return final_path.parent_path() / (".radiant-" + std::to_string(::getpid()) + "-" + final_path.filename().string());
-}
 
 // Writes `image` in the format of `path` (its extension) into the file `tmp`.
 void write_to(const Image& image, const std::string& path, const std::filesystem::path& tmp, float exposure) {
@@ -95,6 +90,7 @@ void write_to(const Image& image, const std::string& path, const std::filesystem
 }  // namespace
 
 void write_images(const Image& image, const std::vector<std::string>& paths, float exposure) {
+  std::vector<OutputFile> outputs;
   std::vector<std::filesystem::path> temporaries;
   const auto remove_temporaries = [&temporaries] {
     std::error_code ec;
@@ -102,21 +98,32 @@ void write_images(const Image& image, const std::vector<std::string>& paths, flo
   };
   try {
     for (const std::string& path : paths) {
-      temporaries.push_back(temporary_path(path));
+      try {
+        outputs.push_back(resolve_output(path, "output"));
+      } catch (const InputError& e) {
+        throw RenderError(e.what());  // it could be written when the render started
+      }
+      temporaries.push_back(temporary_for(outputs.back()));
       write_to(image, path, temporaries.back(), exposure);
     }
   } catch (...) {
     remove_temporaries();
     throw;
   }
-  // Move them into place only once every file is complete.
-  for (size_t i = 0; i < paths.size(); ++i) {
-    std::error_code ec;
-    std::filesystem::rename(temporaries[i], paths[i], ec);
-    if (ec) {
-      for (size_t j = 0; j < i; ++j) std::filesystem::remove(paths[j], ec);
-      remove_temporaries();
-      throw RenderError(paths[i] + ": cannot move the finished file into place: " + ec.message());
+  // Move them into place only once every file is complete: devices and
+  // FIFOs first, as those writes are the ones that can still fail.
+  for (const bool streams : {true, false}) {
+    for (size_t i = 0; i < paths.size(); ++i) {
+      if ((outputs[i].kind == OutputKind::Replace) == streams) continue;
+      try {
+        commit_output(outputs[i], temporaries[i]);
+      } catch (...) {
+        std::error_code ec;
+        for (size_t j = 0; j < i && !streams; ++j)
+          if (outputs[j].kind == OutputKind::Replace) std::filesystem::remove(outputs[j].target, ec);
+        remove_temporaries();
+        throw;
+      }
     }
   }
 }
@@ -130,10 +137,7 @@ void check_output_path(const std::string& path, const std::string& flag) {
   if (path.empty()) throw InputError(flag + ": empty file name");
   const std::filesystem::path p(path);
   if (lower_extension(path).empty()) throw InputError(where + "no extension to choose the format by (.exr, .png)");
-  std::error_code ec;
-  const std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
-  if (!std::filesystem::is_directory(dir, ec)) throw InputError(where + "directory " + dir.string() + " does not exist");
-  if (std::filesystem::is_directory(p, ec)) throw InputError(where + "is a directory");
+  resolve_output(path, flag);
   if (!OIIO::ImageOutput::create(path)) {
     OIIO::geterror();  // clear the message OIIO keeps
     throw InputError(where + "unknown image format " + lower_extension(path));

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <set>
 #include <string_view>
@@ -355,6 +356,23 @@ void check_obj_file(const std::filesystem::path& obj, const std::string& where) 
       if (!material_names.count(u.name)) place.fail(u.line, "usemtl", "no material " + shown(u.name) + " in the MTL");
     }
   }
+}
+
+std::vector<std::filesystem::path> mtl_files_of(const std::filesystem::path& obj) {
+  std::vector<std::filesystem::path> files;
+  std::ifstream in(obj);
+  std::string line;
+  while (std::getline(in, line)) {
+    const std::string_view t = trim(line);
+    if (t.rfind("mtllib", 0) != 0 || (t.size() > 6 && !is_space(t[6]))) continue;
+    for (const std::string& name : mtllib_names(trim(t.substr(6)))) {
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(mtl_path(obj, name), ec)) continue;
+      files.emplace_back(mtl_path(obj, name));
+      break;
+    }
+  }
+  return files;
 }
 
 }  // namespace radiant

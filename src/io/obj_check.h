@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace radiant {
 
@@ -25,5 +26,9 @@ namespace radiant {
 // Statements radiant does not use (o, g, s, l, p, vp, map_*, ...) are not
 // checked. `where` is the scene's "scene.json: shapes[0].file".
 void check_obj_file(const std::filesystem::path& obj, const std::string& where);
+
+// The MTL files `obj` reads: for each mtllib line, the first of its names
+// that exists (as tinyobjloader picks it). An unreadable OBJ names none.
+std::vector<std::filesystem::path> mtl_files_of(const std::filesystem::path& obj);
 
 }  // namespace radiant

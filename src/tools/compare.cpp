@@ -7,6 +7,8 @@
 
 #include <radiant/image_io.h>
 
+#include "io/output_file.h"
+
 #include <cstdio>
 #include <optional>
 #include <iostream>
@@ -63,6 +65,8 @@ int run_compare(const std::vector<std::string>& argv) {
   }
   if (files.size() != 2) args.fail(std::string("expected two images A and B\n") + kCompareUsage);
 
+  if (!heatmap.empty()) check_output_path(heatmap, "--heatmap");
+  prepare_outputs({{"--heatmap", heatmap}}, {{"image A", files[0]}, {"image B", files[1]}});
   const Image a = read_image(files[0]), b = read_image(files[1]);
   const ImageErrors errors = compare_images(a, b, files[0], files[1]);
   std::optional<ZTestResult> zr;

@@ -8,6 +8,8 @@
 #include "tools/commands.h"
 #include "tools/image_metrics.h"
 #include "tools/tool_args.h"
+#include "io/output_file.h"
+#include "io/scene_inputs.h"
 
 #include <radiant/image_io.h>
 #include <radiant/render.h>
@@ -15,7 +17,7 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 #include <iostream>
 #include <optional>
 
@@ -127,6 +129,11 @@ int run_converge(const std::vector<std::string>& argv) {
   // The analytic reference is unshadowed, so the estimates must be too.
   if (no_shadows || analytic) base.shadows = false;
   Scene scene = build_scene(desc);
+  // The outputs, checked before the first render.
+  std::vector<NamedPath> inputs = {{"the scene", scene_path}};
+  for (const std::string& file : scene_input_files(desc)) inputs.push_back({"a file the scene reads", file});
+  if (!reference_path.empty()) inputs.push_back({"--reference", reference_path});
+  const std::vector<OutputFile> outputs = prepare_outputs({{"--csv", csv_path}, {"--json", json_path}}, inputs);
   print_warnings(scene);
   if (resolution) {
     CameraDesc c = scene.camera.desc();
@@ -198,8 +205,7 @@ int run_converge(const std::vector<std::string>& argv) {
   }
 
   if (!csv_path.empty()) {
-    std::ofstream csv(csv_path);
-    if (!csv) throw RenderError(csv_path + ": cannot write");
+    std::ostringstream csv;
     csv << "scene,estimator,sampler,spp,seconds,rmse,rel_mse,mse,mae,max,nonfinite\n";
     csv.precision(9);
     for (const Row& r : rows) {
@@ -207,6 +213,7 @@ int run_converge(const std::vector<std::string>& argv) {
           << r.overall.rmse << "," << r.overall.rel_mse << "," << r.overall.mse << "," << r.overall.mae << ","
           << r.overall.max_error << "," << r.overall.nonfinite << "\n";
     }
+    write_text_output(outputs[0], csv.str());
   }
   if (!json_path.empty()) {
     const nlohmann::json out = {{"scene", scene_path},
@@ -216,9 +223,7 @@ int run_converge(const std::vector<std::string>& argv) {
                                 {"width", scene.camera.width()},
                                 {"height", scene.camera.height()},
                                 {"combinations", summary}};
-    std::ofstream js(json_path);
-    if (!js) throw RenderError(json_path + ": cannot write");
-    js << out.dump(2) << "\n";
+    write_text_output(outputs[1], out.dump(2) + "\n");
   }
   return 0;
 }

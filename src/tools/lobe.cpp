@@ -8,13 +8,14 @@
 #include "tools/commands.h"
 #include "tools/raster.h"
 #include "tools/tool_args.h"
+#include "io/output_file.h"
+#include "io/scene_inputs.h"
 
 #include <radiant/image_io.h>
 #include <radiant/scene.h>
 #include <radiant/scene_file.h>
 
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 
 namespace radiant {
@@ -171,17 +172,18 @@ int run_lobe(const std::vector<std::string>& argv) {
 
   int index = 0;
   const Scene scene = material_scene(args, material, scene_path, &index);
+  std::vector<NamedPath> inputs;
+  if (!scene_path.empty()) {
+    inputs.push_back({"--scene", scene_path});
+    for (const std::string& file : scene_input_files(parse_scene_file(scene_path)))
+      inputs.push_back({"a file the scene reads", file});
+  }
+  const OutputFile target = prepare_outputs({{"-o", out}}, inputs).front();
   const Bsdf& bsdf = *scene.bsdfs[index];
   const std::string title = bsdf.name() + " theta_i " + short_number(theta);
   const LobeCurve curve = sample_lobe(bsdf, theta, log_scale);
   if (ext == ".svg") {
-    const std::string tmp = out + ".tmp";
-    {
-      std::ofstream f(tmp);
-      if (!f) throw RenderError(out + ": cannot write");
-      f << svg_of(curve, title, size, log_scale);
-    }
-    if (std::rename(tmp.c_str(), out.c_str()) != 0) throw RenderError(out + ": cannot write");
+    write_text_output(target, svg_of(curve, title, size, log_scale));
   } else {
     write_image(png_of(curve, title, size), out);
   }

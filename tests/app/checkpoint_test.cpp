@@ -61,8 +61,8 @@ TEST(Checkpoint, ThirtyTwoPlusThirtyTwoResumedGiveSixtyFour) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("64 spp"), std::string::npos) << r.out;
   expect_same_pixels(once, resumed);
-  // A finished render keeps no state unless asked.
-  EXPECT_LT(read_image(resumed).uint_channel("state.n"), 0);
+  // The first run asked to keep the state: the resumed one keeps it too.
+  EXPECT_GE(read_image(resumed).uint_channel("state.n"), 0);
 }
 
 TEST(Checkpoint, SigkillLeavesTheLastCheckpointWhichResumes) {
@@ -85,6 +85,8 @@ TEST(Checkpoint, SigkillLeavesTheLastCheckpointWhichResumes) {
   ASSERT_EQ(r.status, 0) << r.err;
   ASSERT_EQ(run_radiant(small(once, 256)).status, 0);
   expect_same_pixels(once, out);
+  // A finished render keeps no state unless asked.
+  EXPECT_LT(read_image(out).uint_channel("state.n"), 0);
 }
 
 TEST(Checkpoint, SigintAndSigtermWriteACheckpointAndExit128PlusSignal) {

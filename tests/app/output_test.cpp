@@ -110,18 +110,20 @@ TEST(Output, ScenesRenderBlockIsUsedWithoutFlags) {
   EXPECT_EQ(image.channels, (std::vector<std::string>{"R", "G", "B"}));
 }
 
-TEST(Output, AFailedWriteLeavesNeitherFile) {
-  // The EXR can be written but the preview cannot (no files can be created
-  // in /proc): the finished EXR must not be left behind either.
+TEST(Output, AFailedWriteLeavesNeitherFileAndNamesTheReason) {
+  // The EXR can be written but the preview cannot: it is a link to /dev/full,
+  // a device every write to fails with ENOSPC once the render is done. The
+  // finished EXR must not be left behind either, and the message names the
+  // file and the OS's reason.
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
   ScratchDir dir;
   const std::string scene = dir.write("s.json", kScene).string();
-  const RunResult r =
-      run_radiant({"render", scene, "-o", (dir / "out.exr").string(), "--preview", "/proc/radiant-test.png"});
+  std::filesystem::create_symlink("/dev/full", dir / "p.png");
+  const RunResult r = run_radiant({"render", scene, "-o", (dir / "out.exr").string(), "--preview", (dir / "p.png").string()});
   EXPECT_EQ(r.status, 1) << r.err;
   ASSERT_EQ(r.err_lines().size(), 1u) << r.err;
-  EXPECT_EQ(r.err_lines()[0].rfind("radiant: render failed: ", 0), 0u) << r.err;
-  EXPECT_NE(r.err.find("/proc/radiant-test.png"), std::string::npos);
-  EXPECT_EQ(dir.entries(), std::vector<std::string>{"s.json"});
+  EXPECT_EQ(r.err_lines()[0], "radiant: render failed: " + (dir / "p.png").string() + ": writing failed: No space left on device");
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"p.png", "s.json"}));
 }
 
 // Runs radiant with stdout and stderr on a pseudo-terminal; returns what
