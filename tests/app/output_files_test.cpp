@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
 #include <sys/wait.h>
@@ -20,7 +21,6 @@
 #include <cerrno>
 #include <fstream>
 #include <sstream>
-#include <thread>
 
 namespace radiant::test {
 namespace {
@@ -92,16 +92,20 @@ TEST(OutputFiles, AFifoIsWrittenIntoNotReplaced) {
   SceneDir s;
   const std::string fifo = s / "stats.fifo";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0) << std::strerror(errno);
-  // The reader blocks in open() until radiant opens the FIFO to write.
-  std::string received;
-  std::thread reader([&] { received = read_file(fifo); });
+  // Held open for reading and writing, the FIFO never blocks radiant's
+  // open(), and its buffer (64 KiB) holds the statistics until read here.
+  const int fd = ::open(fifo.c_str(), O_RDWR | O_NONBLOCK);
+  ASSERT_GE(fd, 0) << std::strerror(errno);
   const RunResult r = run_radiant(s.render({"-o", s / "a.exr", "--stats-json", fifo}));
-  if (r.status != 0) std::ofstream(fifo) << "";  // unblock the reader
-  reader.join();
+  std::string received;
+  char buffer[4096];
+  for (ssize_t n; (n = ::read(fd, buffer, sizeof buffer)) > 0;) received.append(buffer, size_t(n));
+  ::close(fd);
   ASSERT_EQ(r.status, 0) << r.err;
   struct stat st {};
   ASSERT_EQ(::lstat(fifo.c_str(), &st), 0);
   EXPECT_TRUE(S_ISFIFO(st.st_mode)) << "the FIFO was replaced";
+  ASSERT_FALSE(received.empty()) << "nothing came through the FIFO";
   EXPECT_EQ(nlohmann::json::parse(received).at("spp"), 1) << received;
 }
 
