@@ -39,7 +39,7 @@ const char* kUsage =
     "usage: radiant render SCENE.json [-o OUT] [--preview PNG] [--spp N] [--estimator E]\n"
     "                      [--sampler S] [--seed N] [--threads N] [--no-shadows] [--shading M]\n"
     "                      [--light-selection all|uniform|power] [--light-samples N] [--bsdf-samples N]\n"
-    "                      [--resolution W H] [--aov LIST] [--exposure STOPS] [--stats-json FILE]\n"
+    "                      [--resolution W H] [--aov LIST] [--exposure STOPS] [--stats-json FILE|-]\n"
     "                      [--time-limit S] [--target-error E] [--min-spp N] [--checkpoint S]\n"
     "                      [--keep-state] [--quiet]\n"
     "       radiant render --resume OUT.exr [-o OUT] [--spp N] [--time-limit S] [--target-error E] ...\n"
