@@ -6,11 +6,14 @@ against the reference, one point per method.
   A. a glossy Phong sphere under a point light: flat, Gouraud and Phong
      interpolation at several tessellations, and Blinn-Phong (exponent p and
      4p) standing in for Phong; reference: the true sphere, Monte Carlo.
-  B. quad_occlusion with its quad light replaced by a point light at the
-     quad's centre with the same power (I = A L / 4: a one-sided Lambertian
-     quad emits pi A L, a point 4 pi I); reference: MIS 4096 spp.
-  C. hdr_environment with the sky's lighting replaced by the ambient term
-     (c_a = the sky's mean radiance, --shading phong; the sky stays visible
+  B. quad_occlusion under the classic modes, whose built-in stand-in for the
+     quad light is a point light at its centre of intensity L A cos(theta)
+     (docs/shading_modes.md), and, for comparison, the quad replaced in the
+     file by an isotropic point light of the same power (I = A L / 4: a
+     one-sided Lambertian quad emits pi A L, a point 4 pi I); reference: MIS
+     4096 spp.
+  C. hdr_environment under the classic modes, whose built-in stand-in for
+     the sky is its mean radiance in the ambient term (the sky stays visible
      in the background); reference: MIS 4096 spp.
   Monte Carlo (MIS, Sobol) at several spp is drawn in each panel."""
 import copy
@@ -25,7 +28,7 @@ import matplotlib.pyplot as plt
 from common import CHARTS, ROOT, compare, load_scene, render, work_dir, write_scene
 
 MC_SPP = [1, 4, 16, 64, 256]
-SKY_MEAN = [0.7105, 0.7279, 0.7939]  # bench/make_sky.py prints it
+CLASSIC = ("phong", "gouraud", "flat")
 
 
 def sphere_scene(material, tessellation=None):
@@ -83,6 +86,17 @@ def panel_a(out):
     return "A: Phong sphere, point light (ref: true sphere, MC 256 spp)", groups
 
 
+def stand_in_points(scene_path, ref, out, tag):
+    """The scene itself under the classic modes: its extended lights become
+    their built-in stand-ins."""
+    pts = []
+    for mode in CLASSIC:
+        exr = os.path.join(out, f"{tag}_stand_in_{mode}.exr")
+        t = render(scene_path, exr, "--spp", 16, "--shading", mode)
+        pts.append((mode, t, compare(exr, ref)["errors"]["overall"]["rmse"]))
+    return pts
+
+
 def panel_b(out):
     scene_path = os.path.join(ROOT, "scenes", "bench", "quad_occlusion.json")
     ref = reference(scene_path, out, "quad_occlusion", 4096)
@@ -96,28 +110,20 @@ def panel_b(out):
     stand_in["lights"] = [{"type": "point", "position": centre, "intensity": area * quad["radiance"] / 4}]
     path = os.path.join(out, "approx_point_stand_in.json")
     write_scene(path, stand_in)
-    groups = {}
+    groups = {"built-in stand-in, L A cos": stand_in_points(scene_path, ref, out, "quad_occlusion")}
     for mode in ("reference", "phong", "gouraud"):
         exr = os.path.join(out, f"approx_point_{mode}.exr")
         t = render(path, exr, "--spp", 16, "--shading", mode)
-        groups.setdefault("point stand-in", []).append((mode, t, compare(exr, ref)["errors"]["overall"]["rmse"]))
+        groups.setdefault("isotropic point, same power", []).append(
+            (mode, t, compare(exr, ref)["errors"]["overall"]["rmse"]))
     groups["MC (MIS, Sobol)"] = mc_points(scene_path, ref, out, "quad_occlusion")
-    return "B: quad light -> point light, same power (ref: MIS 4096 spp)", groups
+    return "B: quad light -> point light stand-ins (ref: MIS 4096 spp)", groups
 
 
 def panel_c(out):
     scene_path = os.path.join(ROOT, "scenes", "bench", "hdr_environment.json")
     ref = reference(scene_path, out, "hdr_environment", 4096)
-    scene = load_scene(scene_path)
-    scene["ambient"] = SKY_MEAN
-    scene["lights"][0]["file"] = os.path.join(ROOT, "scenes", "bench", "sky.hdr")
-    path = os.path.join(out, "approx_ambient.json")
-    write_scene(path, scene)
-    groups = {}
-    for mode in ("phong", "gouraud", "flat"):
-        exr = os.path.join(out, f"approx_ambient_{mode}.exr")
-        t = render(path, exr, "--spp", 16, "--shading", mode)
-        groups.setdefault("ambient term", []).append((mode, t, compare(exr, ref)["errors"]["overall"]["rmse"]))
+    groups = {"built-in stand-in: mean radiance as ambient": stand_in_points(scene_path, ref, out, "hdr_environment")}
     groups["MC (MIS, Sobol)"] = mc_points(scene_path, ref, out, "hdr_environment")
     return "C: HDR sky -> ambient term (ref: MIS 4096 spp)", groups
 

@@ -31,33 +31,6 @@ def to_png(exr, png, scene, spp):
     render(scene, png, "--spp", spp)
 
 
-SKY_MEAN = [0.7105, 0.7279, 0.7939]  # bench/make_sky.py prints it
-
-
-def local_stand_in(scene, out, name):
-    """The scene as the local models see it: every quad light replaced by a
-    point light of the same power at its centre (I = A L / 4; the quad stays
-    visible), an environment replaced by the ambient term (its mean
-    radiance; the sky stays visible)."""
-    s = load_scene(scene)
-    extra = []
-    for light in s["lights"]:
-        if light["type"] == "quad":
-            eu, ev = light["edge_u"], light["edge_v"]
-            cr = [eu[1] * ev[2] - eu[2] * ev[1], eu[2] * ev[0] - eu[0] * ev[2], eu[0] * ev[1] - eu[1] * ev[0]]
-            area = sum(c * c for c in cr) ** 0.5
-            centre = [light["corner"][i] + 0.5 * (eu[i] + ev[i]) for i in range(3)]
-            extra.append({"type": "point", "position": centre, "intensity": area * light["radiance"] / 4})
-        elif light["type"] == "environment":
-            s["ambient"] = SKY_MEAN
-            if "file" in light:
-                light["file"] = os.path.join(ROOT, "scenes", "bench", light["file"])
-    s["lights"] += extra
-    path = os.path.join(out, f"report_{name}_local.json")
-    write_scene(path, s)
-    return path
-
-
 def scene_entries(name, scene, out, img_dir, spp, ref_spp, quick):
     ref = os.path.join(out, f"report_ref_{name}.exr")
     if not os.path.exists(ref):
@@ -66,8 +39,9 @@ def scene_entries(name, scene, out, img_dir, spp, ref_spp, quick):
     items = []
     methods = [(f"{e} {spp} spp", ["--estimator", e, "--spp", spp]) for e in ESTIMATORS]
     if not quick:
-        stand_in = local_stand_in(scene, out, name)
-        methods += [(f"local model ({m} shading)", ["--shading", m, "--spp", 16], stand_in) for m in ("gouraud", "phong")]
+        # The classic modes light the scene with their built-in stand-ins for
+        # extended lights (docs/shading_modes.md).
+        methods += [(f"local model ({m} shading)", ["--shading", m, "--spp", 16]) for m in ("gouraud", "phong")]
     exrs = []
     for method in methods:
         label, flags = method[0], method[1]

@@ -111,6 +111,10 @@ bool visible_now(const Scene& scene, const ShadingPoint& sp, Vec3 wi, float dist
 // their contributions go there instead of being traced.
 Rgb delta_lights_radiance(const Scene& scene, const ShadingPoint& sp, const Frame& frame, Vec3 wo_world,
                           const Bsdf& bsdf, bool shadows, DeferredShadows* deferred = nullptr);
+// One delta light's term of that sum (a scene light or a classic stand-in),
+// wo in the local frame.
+Rgb delta_light_radiance(const Scene& scene, const Light& light, const ShadingPoint& sp, const Frame& frame, Vec3 wo,
+                         const Bsdf& bsdf, bool shadows, DeferredShadows* deferred = nullptr);
 
 // Radiance of the lights a ray sees directly: the emitter it hit, or every
 // environment when it escaped.

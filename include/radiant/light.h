@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace radiant {
 
@@ -55,6 +56,8 @@ std::optional<LightSample> sample_from_area(const ShadingPoint& sp, Vec3 point, 
 // light allows it) or plain uniform area sampling (`--estimator light-area`).
 enum class LightStrategy { Best, Area };
 
+struct StandIn;
+
 class Light {
  public:
   virtual ~Light() = default;
@@ -77,6 +80,19 @@ class Light {
   // Called once the scene's bounding sphere is known (environments need it
   // for their power).
   virtual void set_scene_bounds(Vec3 center, float radius) {}
+  // What the classic local models (docs/shading_modes.md) evaluate in place
+  // of this light. Delta lights need none (empty); every extended light
+  // gives point lights with its far-field intensity, or an ambient radiance.
+  virtual StandIn stand_in() const;
+};
+
+// An extended light's stand-in for the classic modes: delta lights and a
+// radiance (W/(m^2 sr)) added to the ambient term, with a description for
+// the warning and the EXR header ("cosine point light at its centre").
+struct StandIn {
+  std::vector<std::unique_ptr<Light>> lights;
+  Rgb ambient{0.0f};
+  std::string description;
 };
 
 }  // namespace radiant

@@ -80,6 +80,11 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
 std::map<std::string, std::string> render_metadata(const Scene& scene, const RenderOptions& options,
                                                    const Film& film, RenderEnd end, const RenderStats& stats);
 
+// What a render with these options should warn about before it starts, one
+// line each (without "warning: "): the stand-ins a classic mode uses for
+// extended lights (docs/shading_modes.md), a scene without any light.
+std::vector<std::string> render_warnings(const Scene& scene, const RenderOptions& options);
+
 // A plain render: every pixel gets options.spp samples. The result has
 // channels R, G, B and the requested AOVs, and metadata for the EXR header.
 Image render(const Scene& scene, const RenderOptions& options, const std::vector<std::string>& aovs,

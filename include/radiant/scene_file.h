@@ -94,9 +94,16 @@ SceneDescription parse_scene_file(const std::string& path);
 SceneDescription parse_scene_text(const std::string& text, const std::string& file,
                                   const std::filesystem::path& dir);
 
+// How strict building is. strict_energy (--strict-energy): a material that
+// reflects more than it receives is an InputError; without it, a warning in
+// Scene::warnings and the material as written (docs/materials.md).
+struct BuildOptions {
+  bool strict_energy = false;
+};
+
 // Builds every camera, material, shape and light (loading meshes and images)
 // and commits the scene. Throws InputError for bad parameters.
-Scene build_scene(const SceneDescription& desc);
+Scene build_scene(const SceneDescription& desc, const BuildOptions& options = {});
 
 // Prints the scene's warnings on stderr, one "warning: ..." line each.
 void print_warnings(const Scene& scene);

@@ -39,7 +39,7 @@ const char* kUsage =
     "                      [--light-selection all|uniform|power] [--light-samples N] [--bsdf-samples N]\n"
     "                      [--resolution W H] [--aov LIST] [--exposure STOPS] [--stats-json FILE]\n"
     "                      [--time-limit S] [--target-error E] [--min-spp N] [--checkpoint S]\n"
-    "                      [--keep-state] [--quiet]\n"
+    "                      [--keep-state] [--strict-energy] [--quiet]\n"
     "       radiant render --resume OUT.exr [-o OUT] [--spp N] [--time-limit S] [--target-error E] ...\n"
     "       radiant compare|converge|lobe ...   (see docs/)\n"
     "       radiant --help | --version\n";
@@ -99,6 +99,7 @@ struct RenderCommand {
   RenderControl control;  // time limit, target error, min spp
   double checkpoint_seconds = 60.0;
   bool keep_state = false;
+  bool strict_energy = false;  // the energy rule as an error (docs/materials.md)
   bool help = false;
 };
 
@@ -126,6 +127,8 @@ RenderCommand parse_render_command(Args& args) {
       cmd.given.seed = true;
     } else if (a == "--threads") {
       cmd.flags.threads = args.integer(a, 0, 4096);
+    } else if (a == "--strict-energy") {
+      cmd.strict_energy = true;
     } else if (a == "--no-shadows") {
       cmd.flags.shadows = false;
       cmd.given.shadows = true;
@@ -305,7 +308,7 @@ int run_render(Args& args) {
   if (!stats_path.empty()) check_stats_path(stats_path);
   RenderControl control = cmd.control;
   const RenderOptions options = merge_options(cmd, desc, resumed ? &*resumed : nullptr, control);
-  Scene scene = build_scene(desc);
+  Scene scene = build_scene(desc, {.strict_energy = cmd.strict_energy});
   // Loading frees as much as it keeps (the OBJ parser's copy of the file);
   // hand that back to the system before rendering.
   malloc_trim(0);
@@ -324,6 +327,7 @@ int run_render(Args& args) {
                       resumed ? resume_path : cmd.flags.resolution ? "--resolution" : desc.file + ": camera.resolution");
   // Warnings wait until the scene has passed every check, so that bad input
   // still prints exactly one line.
+  for (std::string& w : render_warnings(scene, options)) scene.warnings.push_back(std::move(w));
   print_warnings(scene);
 
   RenderSettings settings;

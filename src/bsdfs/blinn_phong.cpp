@@ -57,13 +57,13 @@ BlinnPhong::BlinnPhong(Rgb diffuse, Rgb specular, float exponent, PhongVariant v
     : DiffuseLobeBsdf(diffuse, specular, exponent, variant, normalization(exponent, variant),
                       normal_lobe_albedo(exponent, variant)) {}
 
-std::unique_ptr<Bsdf> BlinnPhong::create(const ParamSet& params) {
+std::unique_ptr<Bsdf> BlinnPhong::create(const ParamSet& params, SceneBuilder& builder) {
   const Rgb kd = params.get_albedo("diffuse", Rgb(0.5f));
   const Rgb ks = params.get_albedo("specular", Rgb(0.3f));
   const float p = params.get_non_negative("exponent", 20.0f);
   const PhongVariant variant = parse_phong_variant(params, "variant");
   if (!is_black(ks)) {
-    check_energy(params, kd, ks, max_lobe_albedo(p, variant), "blinn_phong/" + to_string(variant));
+    check_energy(params, kd, ks, max_lobe_albedo(p, variant), "blinn_phong/" + to_string(variant), builder);
   }
   return std::make_unique<BlinnPhong>(kd, ks, p, variant);
 }

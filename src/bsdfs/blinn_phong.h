@@ -17,13 +17,15 @@
 
 namespace radiant {
 
+class SceneBuilder;
+
 class BlinnPhong final : public DiffuseLobeBsdf {
  public:
   BlinnPhong(Rgb diffuse, Rgb specular, float exponent, PhongVariant variant);
   // Scene type "blinn_phong": diffuse, specular, exponent, variant (default
   // normalized). Throws InputError when the material would reflect more than
   // it receives (see max_lobe_albedo).
-  static std::unique_ptr<Bsdf> create(const ParamSet& params);
+  static std::unique_ptr<Bsdf> create(const ParamSet& params, SceneBuilder& builder);  // builder: the energy rule
 
   // The lobe's directional albedo with ks = 1 at normal incidence (closed
   // form), and its largest value over viewing angles 0..89 degrees (numerical

@@ -2,6 +2,8 @@
 
 #include <radiant/scene_file.h>
 
+#include "io/scene_builder.h"
+
 #include <sstream>
 
 namespace radiant {
@@ -11,13 +13,16 @@ namespace {
 constexpr float kEnergySlack = 1e-5f;
 }  // namespace
 
-void check_energy(const ParamSet& params, Rgb kd, Rgb ks, float lobe_albedo, const std::string& model) {
+void check_energy(const ParamSet& params, Rgb kd, Rgb ks, float lobe_albedo, const std::string& model,
+                  SceneBuilder& builder) {
   const float bound = energy_bound(kd, ks, lobe_albedo);
   if (bound <= 1.0f + kEnergySlack) return;
   std::ostringstream os;
   os << model << " reflects more than it receives: diffuse + specular * " << lobe_albedo
-     << " (the lobe's largest albedo) reaches " << bound << " > 1; lower diffuse or specular";
-  params.fail("specular", os.str());
+     << " (the lobe's largest albedo) reaches " << bound << " > 1";
+  if (builder.strict_energy()) params.fail("specular", os.str() + "; lower diffuse or specular");
+  builder.warn(params.file() + ": " + params.path_of("specular") + ": " + os.str() +
+               "; rendered as written (--strict-energy refuses it)");
 }
 
 bool clamp_energy(Rgb kd, Rgb& ks, float lobe_albedo, std::string& message) {

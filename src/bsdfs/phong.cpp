@@ -21,12 +21,12 @@ Phong::Phong(Rgb diffuse, Rgb specular, float exponent, PhongVariant variant)
                       variant == PhongVariant::Normalized ? (exponent + 2.0f) * kInvTwoPi : 1.0f,
                       max_lobe_albedo(exponent, variant)) {}
 
-std::unique_ptr<Bsdf> Phong::create(const ParamSet& params) {
+std::unique_ptr<Bsdf> Phong::create(const ParamSet& params, SceneBuilder& builder) {
   const Rgb kd = params.get_albedo("diffuse", Rgb(0.5f));
   const Rgb ks = params.get_albedo("specular", Rgb(0.3f));
   const float p = params.get_non_negative("exponent", 20.0f);
   const PhongVariant variant = parse_phong_variant(params, "variant");
-  check_energy(params, kd, ks, max_lobe_albedo(p, variant), "phong/" + to_string(variant));
+  check_energy(params, kd, ks, max_lobe_albedo(p, variant), "phong/" + to_string(variant), builder);
   return std::make_unique<Phong>(kd, ks, p, variant);
 }
 

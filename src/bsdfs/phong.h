@@ -18,13 +18,15 @@
 
 namespace radiant {
 
+class SceneBuilder;
+
 class Phong final : public DiffuseLobeBsdf {
  public:
   Phong(Rgb diffuse, Rgb specular, float exponent, PhongVariant variant);
   // Scene type "phong": diffuse, specular, exponent, variant (default
   // normalized). Throws InputError when the material would reflect more than
   // it receives (see max_lobe_albedo).
-  static std::unique_ptr<Bsdf> create(const ParamSet& params);
+  static std::unique_ptr<Bsdf> create(const ParamSet& params, SceneBuilder& builder);  // builder: the energy rule
 
   // The largest directional albedo of the lobe with ks = 1 over all viewing
   // directions (at normal incidence): normalized 1, modified 2 pi / (p + 2),

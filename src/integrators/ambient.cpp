@@ -39,13 +39,16 @@ float radical_inverse_2(uint32_t i) {
 
 // The diffuse radiance leaving both faces of the point p (shading normal n,
 // geometric normal ng), lit by the delta lights with shadow rays.
-Rgb both_faces(const Scene& scene, Vec3 p, Vec3 n, Vec3 ng, const Bsdf& bsdf) {
+Rgb both_faces(const Scene& scene, std::span<const Light* const> lights, Vec3 p, Vec3 n, Vec3 ng, const Bsdf& bsdf) {
   const DiffusePart diffuse(bsdf);
   Rgb sum(0.0f);
   for (const float side : {1.0f, -1.0f}) {
     const Vec3 ns = side * n, gs = side * ng;
     // Viewed along the normal: the diffuse part does not depend on wo.
-    sum += delta_lights_radiance(scene, ShadingPoint{p, ns, gs}, Frame::from_normal(ns), ns, diffuse, true);
+    const Frame frame = Frame::from_normal(ns);
+    const Vec3 wo = frame.to_local(ns);
+    for (const Light* light : lights)
+      sum += delta_light_radiance(scene, *light, ShadingPoint{p, ns, gs}, frame, wo, diffuse, true);
   }
   return sum;
 }
@@ -57,6 +60,13 @@ Vec2 stratified_point(int j, int n) { return Vec2((float(j) + 0.5f) / float(n), 
 }  // namespace
 
 Rgb auto_ambient(const Scene& scene, int point_budget) {
+  std::vector<const Light*> lights;
+  for (const auto& light : scene.lights)
+    if (light->is_delta()) lights.push_back(light.get());
+  return auto_ambient(scene, lights, point_budget);
+}
+
+Rgb auto_ambient(const Scene& scene, std::span<const Light* const> lights, int point_budget) {
   // The area of every surface that has a material.
   std::vector<double> areas(scene.surfaces.size(), 0.0);
   double total_area = 0.0;
@@ -83,7 +93,7 @@ Rgb auto_ambient(const Scene& scene, int point_budget) {
       const Bsdf& bsdf = *scene.bsdfs[surface.bsdf_of(0)];
       for (int j = 0; j < n; ++j) {
         const Vec3 d = square_to_uniform_sphere(stratified_point(j, n));
-        sum += Vec3d(both_faces(scene, surface.center + surface.radius * d, d, d, bsdf));
+        sum += Vec3d(both_faces(scene, lights, surface.center + surface.radius * d, d, d, bsdf));
       }
     } else {
       // Triangles by area, then uniform within the triangle.
@@ -106,7 +116,7 @@ Rgb auto_ambient(const Scene& scene, int point_budget) {
           if (glm::length(m) > 0.0f) ns = glm::normalize(m);
           if (glm::dot(ns, ng) < 0.0f) ns = -ns;
         }
-        sum += Vec3d(both_faces(scene, p, ns, ng, *scene.bsdfs[surface.bsdf_of(unsigned(t))]));
+        sum += Vec3d(both_faces(scene, lights, p, ns, ng, *scene.bsdfs[surface.bsdf_of(unsigned(t))]));
       }
     }
     integral += areas[s] * (sum / double(n));

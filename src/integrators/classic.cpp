@@ -14,11 +14,26 @@ constexpr float kMinVertexViewCos = 1e-3f;
 
 ClassicIntegrator::ClassicIntegrator(const Scene& scene, const RenderOptions& options)
     : m_scene(scene), m_options(options) {
+  // The lights the local models evaluate, stand-ins for the extended ones.
+  Rgb stand_in_ambient(0.0f);
+  for (const auto& light : scene.lights) {
+    if (light->is_delta()) {
+      m_lights.push_back(light.get());
+      continue;
+    }
+    StandIn s = light->stand_in();
+    stand_in_ambient += s.ambient;
+    for (auto& l : s.lights) {
+      m_lights.push_back(l.get());
+      m_stand_ins.push_back(std::move(l));
+    }
+  }
   switch (scene.ambient.mode) {
     case AmbientMode::None: break;
     case AmbientMode::Constant: m_ambient = scene.ambient.value; break;
-    case AmbientMode::Auto: m_ambient = auto_ambient(scene); break;
+    case AmbientMode::Auto: m_ambient = auto_ambient(scene, m_lights); break;
   }
+  m_ambient += stand_in_ambient;
 }
 
 Vec3 ClassicIntegrator::view_direction(Vec3 p) const {
@@ -30,7 +45,11 @@ Vec3 ClassicIntegrator::view_direction(Vec3 p) const {
 
 Rgb ClassicIntegrator::local_model(Vec3 p, Vec3 n, Vec3 ng, Vec3 tangent, Vec3 wo, const Bsdf& bsdf) const {
   const Frame frame = Frame::from_normal_tangent(n, tangent);
-  return delta_lights_radiance(m_scene, ShadingPoint{p, n, ng}, frame, wo, bsdf, m_options.shadows);
+  const ShadingPoint sp{p, n, ng};
+  const Vec3 wo_local = frame.to_local(wo);
+  Rgb sum(0.0f);
+  for (const Light* light : m_lights) sum += delta_light_radiance(m_scene, *light, sp, frame, wo_local, bsdf, m_options.shadows);
+  return sum;
 }
 
 Rgb ClassicIntegrator::li(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler&) const {
@@ -81,6 +100,24 @@ Rgb ClassicIntegrator::shade_gouraud(const Ray& ray, const SurfaceHit& hit) cons
   // Blended with Embree's barycentrics: p = (1-u-v) v0 + u v1 + v v2.
   const float u = hit.bary.x, v = hit.bary.y;
   return (1.0f - u - v) * colour[0] + u * colour[1] + v * colour[2];
+}
+
+std::string stand_in_summary(const Scene& scene) {
+  // Each description once, in order, with how many lights use it.
+  std::vector<std::pair<std::string, int>> used;
+  for (const auto& light : scene.lights) {
+    if (light->is_delta()) continue;
+    const std::string d = light->stand_in().description;
+    auto it = std::find_if(used.begin(), used.end(), [&](const auto& u) { return u.first == d; });
+    if (it == used.end()) used.emplace_back(d, 1);
+    else ++it->second;
+  }
+  std::string s;
+  for (const auto& [description, count] : used) {
+    if (!s.empty()) s += "; ";
+    s += (count > 1 ? std::to_string(count) + " x " : std::string()) + description;
+  }
+  return s;
 }
 
 Rgb ClassicIntegrator::shade_phong(const Ray& ray, const SurfaceHit& hit) const {

@@ -10,14 +10,21 @@
 //   toon:    non-photorealistic (Lake et al. 2000, "Stylized rendering
 //            techniques for scalable real-time 3D animation"): n.l quantised
 //            into bands, a hard specular highlight, dark silhouette edges.
-// These models know only delta lights and the ambient term: extended lights
-// do not light surfaces here, they are only seen directly by camera rays
+// These models know only delta lights and the ambient term: an extended
+// light lights surfaces through its stand-in (Light::stand_in(): point
+// lights with its far-field intensity, or an environment's mean radiance in
+// the ambient term) and is seen directly by camera rays as itself
 // (emitted_radiance). True (untessellated) spheres have no triangles: flat
 // and gouraud shade them per pixel, as phong does. All quantities are
 // radiance in W/(m^2 sr); positions and directions are in world space.
 #pragma once
 
 #include <radiant/integrator.h>
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
 
 namespace radiant {
 
@@ -32,7 +39,9 @@ struct ToonStyle {
 
 class ClassicIntegrator final : public Integrator {
  public:
-  // Resolves the ambient term once (Scene::ambient; Auto: auto_ambient()).
+  // Builds the extended lights' stand-ins and resolves the ambient term once
+  // (Scene::ambient; Auto: auto_ambient() over lights(); plus the
+  // environments' stand-ins).
   ClassicIntegrator(const Scene& scene, const RenderOptions& options);
   // Deterministic: the sampler is not used (the camera's jitter still varies
   // the hit point inside a pixel, as for the reference).
@@ -44,8 +53,11 @@ class ClassicIntegrator final : public Integrator {
   Rgb ambient() const { return m_ambient; }
   // The direction towards the camera from p (orthographic: -forward).
   Vec3 view_direction(Vec3 p) const;
+  // The delta lights the local models evaluate: the scene's own and the
+  // extended lights' stand-ins.
+  std::span<const Light* const> lights() const { return m_lights; }
 
-  // The local model at one point: delta lights at p with shading normal n
+  // The local model at one point: lights() at p with shading normal n
   // and geometric normal ng (both on the viewer's side), seen from wo.
   Rgb local_model(Vec3 p, Vec3 n, Vec3 ng, Vec3 tangent, Vec3 wo, const Bsdf& bsdf) const;
 
@@ -57,6 +69,8 @@ class ClassicIntegrator final : public Integrator {
 
   const Scene& m_scene;
   RenderOptions m_options;
+  std::vector<std::unique_ptr<Light>> m_stand_ins;
+  std::vector<const Light*> m_lights;
   Rgb m_ambient{0.0f};
   ToonStyle m_toon;
 };
@@ -72,8 +86,14 @@ float toon_band(float cos_theta, int bands);
 // side counts once; the inside of a closed object lies in shadow). Points are
 // deterministic and stratified over each surface's area (about
 // `point_budget` in all, at least 64 per surface); shadow rays are always
-// traced; extended lights do not take part. Emitters' own surfaces are
-// skipped (they have no material).
+// traced. `lights` are the delta lights that take part (the classic modes
+// pass their lights(), stand-ins included); without it, the scene's delta
+// lights. Emitters' own surfaces are skipped (they have no material).
+Rgb auto_ambient(const Scene& scene, std::span<const Light* const> lights, int point_budget = 1 << 15);
 Rgb auto_ambient(const Scene& scene, int point_budget = 1 << 15);
+
+// "lights[k] quad -> point light at its centre, ...; ..." for every extended
+// light of the scene (the stand-ins the classic modes use), or "".
+std::string stand_in_summary(const Scene& scene);
 
 }  // namespace radiant

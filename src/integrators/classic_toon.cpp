@@ -31,8 +31,7 @@ Rgb ClassicIntegrator::shade_toon(const Ray& ray, const SurfaceHit& hit) const {
   const Frame frame = Frame::from_normal_tangent(hit.ns, hit.dpdu);
   const Vec3 wo = frame.to_local(wo_world);
   Rgb sum = bsdf.diffuse_albedo() * m_ambient;
-  for (const auto& light : m_scene.lights) {
-    if (!light->is_delta()) continue;
+  for (const Light* light : m_lights) {
     const auto ls = light->sample_li(sp, Vec2(0.5f), LightStrategy::Best);
     if (!ls || is_black(ls->li)) continue;
     if (glm::dot(ls->wi, sp.ng) <= 0.0f) continue;

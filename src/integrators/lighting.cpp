@@ -19,19 +19,23 @@ Rgb delta_lights_radiance(const Scene& scene, const ShadingPoint& sp, const Fram
   Rgb sum(0.0f);
   const Vec3 wo = frame.to_local(wo_world);
   for (const auto& light : scene.lights) {
-    if (!light->is_delta()) continue;
-    const auto ls = light->sample_li(sp, Vec2(0.5f), LightStrategy::Best);
-    if (!ls || is_black(ls->li)) continue;
-    // Below the geometric horizon nothing arrives (SPEC.md).
-    if (glm::dot(ls->wi, sp.ng) <= 0.0f) continue;
-    const Vec3 wi = frame.to_local(ls->wi);
-    const Rgb f = bsdf.eval(wo, wi);
-    if (is_black(f)) continue;
-    const Rgb contribution = f * ls->li * wi.z;
-    if (shadows && !visible_now(scene, sp, ls->wi, ls->dist, contribution, deferred)) continue;
-    sum += contribution;
+    if (light->is_delta()) sum += delta_light_radiance(scene, *light, sp, frame, wo, bsdf, shadows, deferred);
   }
   return sum;
+}
+
+Rgb delta_light_radiance(const Scene& scene, const Light& light, const ShadingPoint& sp, const Frame& frame, Vec3 wo,
+                         const Bsdf& bsdf, bool shadows, DeferredShadows* deferred) {
+  const auto ls = light.sample_li(sp, Vec2(0.5f), LightStrategy::Best);
+  if (!ls || is_black(ls->li)) return Rgb(0.0f);
+  // Below the geometric horizon nothing arrives (SPEC.md).
+  if (glm::dot(ls->wi, sp.ng) <= 0.0f) return Rgb(0.0f);
+  const Vec3 wi = frame.to_local(ls->wi);
+  const Rgb f = bsdf.eval(wo, wi);
+  if (is_black(f)) return Rgb(0.0f);
+  const Rgb contribution = f * ls->li * wi.z;
+  if (shadows && !visible_now(scene, sp, ls->wi, ls->dist, contribution, deferred)) return Rgb(0.0f);
+  return contribution;
 }
 
 Rgb emitted_radiance(const Scene& scene, const Ray& ray, const std::optional<SurfaceHit>& hit) {

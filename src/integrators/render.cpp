@@ -1,6 +1,8 @@
 #include <radiant/error.h>
 #include <radiant/render.h>
 
+#include "integrators/classic.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -341,7 +343,26 @@ std::map<std::string, std::string> render_metadata(const Scene& scene, const Ren
       {"render_end", to_string(end)},
   };
   if (options.estimator == Estimator::Analytic) m["analytic"] = "unshadowed closed form";
+  if (options.shading != ShadingMode::Reference) {
+    const std::string stand_ins = stand_in_summary(scene);
+    m["stand_ins"] = stand_ins.empty() ? "none" : stand_ins;
+  }
   return m;
+}
+
+std::vector<std::string> render_warnings(const Scene& scene, const RenderOptions& options) {
+  const bool classic = options.shading != ShadingMode::Reference;
+  if (scene.lights.empty()) {
+    const bool ambient = classic && scene.ambient.mode == AmbientMode::Constant && !is_black(scene.ambient.value);
+    return {scene.source + ": the scene has no light: " +
+            (ambient ? "only the ambient term lights it" : "the render is black")};
+  }
+  if (!classic) return {};
+  const std::string stand_ins = stand_in_summary(scene);
+  if (stand_ins.empty()) return {};
+  return {scene.source + ": --shading " + to_string(options.shading) +
+          ": the local models stand in for extended lights with " + stand_ins +
+          " (docs/shading_modes.md; header: stand_ins)"};
 }
 
 Image render(const Scene& scene, const RenderOptions& options, const std::vector<std::string>& aovs,

@@ -86,15 +86,16 @@ std::unique_ptr<TriangleMesh> SceneBuilder::quad_mesh(Vec3 corner, Vec3 edge_u, 
 
 namespace {
 
-using BsdfFactory = std::function<std::unique_ptr<Bsdf>(const ParamSet&)>;
+// Material factories get the builder for the energy rule (strict or a warning).
+using BsdfFactory = std::function<std::unique_ptr<Bsdf>(const ParamSet&, SceneBuilder&)>;
 using LightFactory = std::function<std::unique_ptr<Light>(const ParamSet&, SceneBuilder&)>;
 
 const std::map<std::string, BsdfFactory>& bsdf_factories() {
   static const std::map<std::string, BsdfFactory> table = {
-      {"ashikhmin_shirley", &AshikhminShirley::create},
+      {"ashikhmin_shirley", [](const ParamSet& p, SceneBuilder&) { return AshikhminShirley::create(p); }},
       {"blinn_phong", &BlinnPhong::create},
-      {"ggx", &Ggx::create},
-      {"lambert", &Lambert::create},
+      {"ggx", [](const ParamSet& p, SceneBuilder&) { return Ggx::create(p); }},
+      {"lambert", [](const ParamSet& p, SceneBuilder&) { return Lambert::create(p); }},
       {"phong", &Phong::create},
   };
   return table;
@@ -304,11 +305,11 @@ std::unique_ptr<Bsdf> bsdf_from_mtl(const ObjMaterial& m, const std::string& whe
 
 }  // namespace
 
-Scene build_scene(const SceneDescription& desc) {
+Scene build_scene(const SceneDescription& desc, const BuildOptions& options) {
   Scene scene;
   scene.source = desc.file;
   scene.camera = Camera(build_camera(desc.camera));
-  SceneBuilder builder(scene);
+  SceneBuilder builder(scene, options.strict_energy);
 
   // Materials, by name.
   std::map<std::string, int> names;
@@ -317,7 +318,7 @@ Scene build_scene(const SceneDescription& desc) {
     if (it == bsdf_factories().end()) {
       m.params.fail("", "unknown material type \"" + m.type + "\" (expected " + known_names(bsdf_factories()) + ")");
     }
-    scene.bsdfs.push_back(it->second(m.params));
+    scene.bsdfs.push_back(it->second(m.params, builder));
     scene.bsdf_names.push_back(m.name);
     names[m.name] = static_cast<int>(scene.bsdfs.size() - 1);
     m.params.check_unused();

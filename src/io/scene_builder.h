@@ -14,10 +14,13 @@ class ParamSet;
 
 class SceneBuilder {
  public:
-  explicit SceneBuilder(Scene& scene) : m_scene(scene) {}
+  explicit SceneBuilder(Scene& scene, bool strict_energy = false) : m_scene(scene), m_strict_energy(strict_energy) {}
 
   // Records a warning in Scene::warnings (printed by build_scene's caller).
   void warn(const std::string& message) { m_scene.warnings.push_back(message); }
+  // --strict-energy: a material that breaks the energy rule is an error, not
+  // a warning (bsdfs/energy.h).
+  bool strict_energy() const { return m_strict_energy; }
 
   // The index the light being created will have in Scene::lights.
   int next_light_index() const { return static_cast<int>(m_scene.lights.size()); }
@@ -35,6 +38,7 @@ class SceneBuilder {
 
  private:
   Scene& m_scene;
+  bool m_strict_energy = false;
 };
 
 }  // namespace radiant

@@ -155,4 +155,11 @@ float EnvironmentLight::pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit&,
   return m_distribution.pdf(direction_to_uv(wi)) / (2.0f * kPi * kPi * sin_theta);
 }
 
+StandIn EnvironmentLight::stand_in() const {
+  StandIn s;
+  s.ambient = m_mean;
+  s.description = "environment -> its mean radiance in the ambient term";
+  return s;
+}
+
 }  // namespace radiant

@@ -45,6 +45,8 @@ class EnvironmentLight final : public Light {
   // radius (the power crossing the scene's bounding disk).
   float power() const override;
   std::string name() const override { return "environment"; }
+  // Its mean radiance over the sphere, in the ambient term.
+  StandIn stand_in() const override;
   void set_scene_bounds(Vec3, float radius) override { m_scene_radius = radius; }
 
   bool is_constant() const { return m_texels.empty(); }

@@ -2,6 +2,8 @@
 
 namespace radiant {
 
+StandIn Light::stand_in() const { return {}; }
+
 std::optional<LightSample> sample_from_area(const ShadingPoint& sp, Vec3 point, Vec3 n, Rgb li, float pdf_area) {
   const Vec3 d = point - sp.p;
   const float dist = glm::length(d);

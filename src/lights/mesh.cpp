@@ -6,6 +6,7 @@
 
 #include "io/obj_mesh.h"
 #include "io/scene_builder.h"
+#include "lights/stand_in.h"
 
 namespace radiant {
 
@@ -137,6 +138,63 @@ float MeshLight::pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit& hit, Li
 Rgb MeshLight::le(Vec3 wi, const LightHit& hit) const {
   if (hit.prim < 0 || size_t(hit.prim) >= m_area.size()) return Rgb(0.0f);
   return glm::dot(m_normal[hit.prim], wi) < 0.0f ? triangle_radiance(hit.prim) : Rgb(0.0f);
+}
+
+namespace {
+
+// Adds L A max(0, n.w) of one triangle to the faces, merging equal normals.
+void add_face(std::vector<StandInPointLight::Face>& faces, Vec3 n, Rgb radiance_area) {
+  for (auto& f : faces) {
+    if (glm::dot(f.n, n) > 1.0f - 1e-6f) {
+      f.radiance_area += radiance_area;
+      return;
+    }
+  }
+  faces.push_back({n, radiance_area});
+}
+
+}  // namespace
+
+StandIn MeshLight::stand_in() const {
+  // Runs of consecutive emitting triangles of about equal area.
+  std::vector<size_t> emitting;
+  double total = 0.0;
+  for (size_t t = 0; t < m_area.size(); ++t) {
+    if (!(m_area[t] > 0.0f) || is_black(triangle_radiance(t))) continue;
+    emitting.push_back(t);
+    total += m_area[t];
+  }
+  const int groups = static_cast<int>(std::min<size_t>(emitting.size(), kMaxStandIns));
+  std::vector<std::vector<size_t>> runs(groups);
+  double before = 0.0;
+  for (size_t t : emitting) {
+    runs[std::min(groups - 1, static_cast<int>(before / total * groups))].push_back(t);
+    before += m_area[t];
+  }
+
+  StandIn s;
+  const auto centroid = [&](size_t t) { return (m_mesh->vertex(t, 0) + m_mesh->vertex(t, 1) + m_mesh->vertex(t, 2)) / 3.0f; };
+  for (const auto& run : runs) {
+    if (run.empty()) continue;
+    // The run's area-weighted centroid, moved onto its nearest triangle
+    // centroid so that the point lies on the emitter.
+    Vec3d c(0.0);
+    double area = 0.0;
+    std::vector<StandInPointLight::Face> faces;
+    for (size_t t : run) {
+      c += double(m_area[t]) * Vec3d(centroid(t));
+      area += m_area[t];
+      add_face(faces, m_normal[t], triangle_radiance(t) * m_area[t]);
+    }
+    const Vec3 target(c / area);
+    size_t nearest = run[0];
+    for (size_t t : run)
+      if (glm::length(centroid(t) - target) < glm::length(centroid(nearest) - target)) nearest = t;
+    s.lights.push_back(std::make_unique<StandInPointLight>(centroid(nearest), Rgb(0.0f), std::move(faces), 0.0f));
+  }
+  s.description = "mesh -> " + std::to_string(s.lights.size()) +
+                  " point light(s) on its triangles, intensity sum L A max(0, cos(theta))";
+  return s;
 }
 
 }  // namespace radiant

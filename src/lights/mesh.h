@@ -43,6 +43,11 @@ class MeshLight final : public Light {
   // pi * sum_i area_i * luminance(L_i).
   float power() const override { return m_power; }
   std::string name() const override { return "mesh"; }
+  // Up to kMaxStandIns point lights, one per run of consecutive triangles of
+  // about equal area, each on the triangle nearest the run's centroid with
+  // the run's far-field intensity sum_i L_i A_i max(0, n_i.w) (stand_in.h).
+  StandIn stand_in() const override;
+  static constexpr int kMaxStandIns = 16;
 
   const TriangleMesh& mesh() const { return *m_mesh; }
   Rgb triangle_radiance(size_t tri) const { return m_radiance.size() == 1 ? m_radiance[0] : m_radiance[tri]; }

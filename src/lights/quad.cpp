@@ -4,6 +4,7 @@
 #include <radiant/spherical.h>
 
 #include "io/scene_builder.h"
+#include "lights/stand_in.h"
 
 namespace radiant {
 
@@ -131,6 +132,15 @@ float QuadLight::pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit& hit, Li
 
 Rgb QuadLight::le(Vec3 wi, const LightHit& hit) const {
   return glm::dot(hit.n, wi) < 0.0f ? m_radiance : Rgb(0.0f);
+}
+
+StandIn QuadLight::stand_in() const {
+  StandIn s;
+  const Vec3 centre = m_corner + 0.5f * (m_edge_u + m_edge_v);
+  s.lights.push_back(std::make_unique<StandInPointLight>(
+      centre, Rgb(0.0f), std::vector<StandInPointLight::Face>{{m_normal, m_radiance * m_area}}, 0.0f));
+  s.description = "quad -> point light at its centre, intensity L A cos(theta)";
+  return s;
 }
 
 }  // namespace radiant

@@ -33,6 +33,8 @@ class QuadLight final : public Light {
   bool is_delta() const override { return false; }
   float power() const override { return kPi * m_area * luminance(m_radiance); }
   std::string name() const override { return "quad"; }
+  // A point light at the centre with intensity L A max(0, n.w) (stand_in.h).
+  StandIn stand_in() const override;
 
   Vec3 corner() const { return m_corner; }
   Vec3 edge_u() const { return m_edge_u; }

@@ -4,6 +4,7 @@
 #include <radiant/scene_file.h>
 
 #include "io/scene_builder.h"
+#include "lights/stand_in.h"
 
 namespace radiant {
 
@@ -96,6 +97,14 @@ float SphereLight::pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit& hit, 
 
 Rgb SphereLight::le(Vec3 wi, const LightHit& hit) const {
   return glm::dot(hit.n, wi) < 0.0f ? m_radiance : Rgb(0.0f);
+}
+
+StandIn SphereLight::stand_in() const {
+  StandIn s;
+  s.lights.push_back(
+      std::make_unique<StandInPointLight>(m_center, m_radiance * (kPi * m_radius * m_radius), std::vector<StandInPointLight::Face>{}, m_radius));
+  s.description = "sphere -> isotropic point light at its centre, intensity L pi r^2";
+  return s;
 }
 
 }  // namespace radiant

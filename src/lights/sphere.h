@@ -35,6 +35,9 @@ class SphereLight final : public Light {
   // pi * area * luminance(L) = 4 pi^2 r^2 luminance(L).
   float power() const override;
   std::string name() const override { return "sphere"; }
+  // An isotropic point light of intensity L pi r^2 at the centre, shadow
+  // rays ending on the sphere (stand_in.h).
+  StandIn stand_in() const override;
 
   Vec3 center() const { return m_center; }
   float radius() const { return m_radius; }

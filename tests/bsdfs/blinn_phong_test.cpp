@@ -111,7 +111,8 @@ TEST(BlinnPhong, DirectionalAlbedoAtMostOneUpTo89Degrees) {
   const BlinnPhong bright(Rgb(0.0f), Rgb(1.0f), 10.0f, PhongVariant::Normalized);
   EXPECT_GT(test::directional_albedo(bright, Vec3(0, 0, 1), Vec3(0, 0, 1), 512, 128).x, 1.05);
   const auto build = [](const std::string& m) {
-    return test::scene_from_json(R"({"camera": {"resolution": [1, 1]}, "materials": {"m": )" + m + "}}");
+    return test::scene_from_json(R"({"camera": {"resolution": [1, 1]}, "materials": {"m": )" + m + "}}",
+                                 {.strict_energy = true});
   };
   EXPECT_THROW(build(R"({"type": "blinn_phong", "diffuse": 0, "specular": 1, "exponent": 10})"), InputError);
   EXPECT_NO_THROW(build(R"({"type": "blinn_phong", "diffuse": 0, "specular": 0.9, "exponent": 10})"));

@@ -269,8 +269,10 @@ TEST(Phong, WhiteFurnaceRenderMatchesClosedFormAlbedo) {
 }
 
 TEST(Phong, EnergyRuleRejectsBrightMaterials) {
+  // Under --strict-energy (the default only warns: EnergyRuleWarnsByDefault).
   const auto build = [](const std::string& material) {
-    return test::scene_from_json(R"({"camera": {"resolution": [1, 1]}, "materials": {"m": )" + material + "}}");
+    return test::scene_from_json(R"({"camera": {"resolution": [1, 1]}, "materials": {"m": )" + material + "}}",
+                                 {.strict_energy = true});
   };
   EXPECT_NO_THROW(build(R"({"type": "phong", "diffuse": 0.5, "specular": 0.5, "exponent": 10})"));
   EXPECT_THROW(build(R"({"type": "phong", "diffuse": [0.2, 0.6, 0.2], "specular": 0.5, "exponent": 10})"), InputError);
@@ -286,6 +288,24 @@ TEST(Phong, EnergyRuleRejectsBrightMaterials) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("materials.m.specular"), std::string::npos) << e.what();
   }
+}
+
+TEST(Phong, EnergyRuleWarnsByDefaultAndKeepsTheMaterial) {
+  const Scene scene = test::scene_from_json(
+      R"({"camera": {"resolution": [1, 1]}, "materials": {"m": {"type": "phong", "diffuse": 0.7, "specular": 0.5}}})");
+  ASSERT_EQ(scene.warnings.size(), 1u);
+  const std::string& w = scene.warnings[0];
+  EXPECT_NE(w.find("test.json: materials.m.specular: phong/normalized reflects more than it receives"),
+            std::string::npos) << w;
+  EXPECT_NE(w.find("reaches 1.2 > 1"), std::string::npos) << w;
+  const auto* phong = dynamic_cast<const Phong*>(scene.bsdfs.at(0).get());
+  ASSERT_NE(phong, nullptr);
+  EXPECT_EQ(phong->specular(), Rgb(0.5f));
+  EXPECT_EQ(phong->diffuse(), Rgb(0.7f));
+  // Within the rule: no warning.
+  EXPECT_TRUE(test::scene_from_json(R"({"camera": {"resolution": [1, 1]}, "materials": {"m": )"
+                                    R"({"type": "phong", "diffuse": 0.5, "specular": 0.5}}})")
+                  .warnings.empty());
 }
 
 TEST(Phong, MtlWithSpecularBecomesNormalizedPhongScaledToConserveEnergy) {

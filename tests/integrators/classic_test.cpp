@@ -207,9 +207,11 @@ TEST(ClassicShading, TrueSphereIsShadedPerPixelInEveryClassicMode) {
   }
 }
 
-TEST(ClassicShading, ExtendedLightsAreSeenButDoNotLight) {
-  // A quad light next to a Lambert floor: the classic modes show the light's
-  // own radiance where the camera sees it, and leave the floor black.
+TEST(ClassicShading, ExtendedLightsAreSeenAndOneSidedStandInsLightOnlyTheirFront) {
+  // A quad light above a Lambert floor, emitting upwards (+y): the classic
+  // modes show the light's own radiance where the camera sees it, and its
+  // stand-in (intensity L A max(0, cos), classic_stand_in_test.cpp) leaves
+  // the floor behind it black.
   const Scene scene = test::scene_from_json(R"({
     "camera": {"type": "orthographic", "position": [0, 3, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "height": 4,
                "resolution": [8, 8]},

@@ -4,6 +4,7 @@
 
 #include <radiant/render.h>
 #include <radiant/scene.h>
+#include <radiant/scene_file.h>
 
 #include "support/stats.h"
 
@@ -13,7 +14,7 @@ namespace radiant::test {
 
 // Parses and builds a scene from JSON text (relative files resolve against
 // the source tree's scenes/ folder).
-Scene scene_from_json(const std::string& json);
+Scene scene_from_json(const std::string& json, const BuildOptions& options = {});
 
 // Renders the scene (whatever its resolution) and returns pixel (x, y)'s
 // luminance-free channel `channel` (0 = R) as an Estimate from the per-pixel
