@@ -1,6 +1,8 @@
 // The image being rendered. A Film holds, per pixel, the running statistics of
 // its samples (Welford's mean and sum of squared deviations, in double, and
-// the count) and the sums of the AOVs. Every pixel carries its own sample
+// the count), the sums of the AOVs and, with R > 1 replicates (sampler.h),
+// the sum of each replicate's samples, from which the standard error is
+// computed (docs/estimators.md). Every pixel carries its own sample
 // count, so a render can stop anywhere (a time limit, a signal, adaptive
 // sampling) and continue later from exactly the same state: the state is
 // saved into the EXR as exact 32-bit unsigned channels (docs/long_renders.md).
@@ -26,14 +28,6 @@ struct PixelStats {
     mean += d / double(n);
     m2 += d * (Vec3d(x) - mean);
   }
-  // Standard error of the mean: sqrt(sample variance / n).
-  Vec3d standard_error() const {
-    if (n < 2) return Vec3d(0.0);
-    return glm::sqrt(m2 / (double(n) * double(n - 1)));
-  }
-  // luminance(standard error) / luminance(mean); negative when the mean's
-  // luminance is at most 1e-6 (black pixels have no relative error).
-  double relative_error() const;
 };
 
 // A float image with named channels ("R", "G", "B", "stderr.R", ...), stored
@@ -68,8 +62,10 @@ struct PixelState {
 
 class Film {
  public:
-  // `aovs` as parse_aov_list() returns them ("albedo", "normal", "depth", "stderr").
-  Film(int width, int height, std::vector<std::string> aovs);
+  // `aovs` as parse_aov_list() returns them ("albedo", "normal", "depth",
+  // "stderr"); `replicates` as effective_replicates() gives it for the
+  // sampler (1: the samples are taken as independent).
+  Film(int width, int height, std::vector<std::string> aovs, int replicates = 1);
 
   int width() const { return m_width; }
   int height() const { return m_height; }
@@ -80,26 +76,52 @@ class Film {
   PixelState& pixel(size_t i) { return m_pixels[i]; }
   const PixelState& pixel(size_t i) const { return m_pixels[i]; }
   size_t pixel_count() const { return m_pixels.size(); }
+  int replicates() const { return m_replicates; }
 
+  // Adds the pixel's next sample (number pixel(i).radiance.n, so of
+  // replicate n % R) to pixel i.
+  void add_sample(size_t i, Rgb value);
+  // The sum of replicate r's samples of pixel i (R > 1 only).
+  const Vec3d& replicate_sum(size_t i, int r) const { return m_replicate_sums[i * m_replicates + r]; }
+
+  // The standard error of pixel i's mean. R = 1: sqrt(sample variance / n).
+  // R > 1: with c_r the samples and m_r the mean of replicate r, w_r = c_r / n,
+  // k the replicates that have a sample and m the pixel's mean,
+  //   stderr^2 = k / (k - 1) * sum_r w_r^2 (m_r - m)^2,
+  // which is the spread of the replicate means over sqrt(k) when every
+  // replicate has the same count. Unknown (+infinity) with fewer than 2
+  // samples: an error is never claimed to be 0 from one sample.
+  Vec3d standard_error(size_t i) const;
+  bool error_known(size_t i) const { return m_pixels[i].radiance.n >= 2; }
+  // luminance(standard error) / luminance(mean); +infinity when the error is
+  // unknown; negative when the mean's luminance is at most 1e-6 (black
+  // pixels have no relative error).
+  double relative_error(size_t i) const;
   // Mean of the pixels' relative errors over the pixels that have one (the
-  // stopping rule of --target-error), 0 when none has.
+  // stopping rule of --target-error); +infinity when any pixel's error is
+  // unknown, 0 when every pixel is black.
   double mean_relative_error() const;
   uint64_t total_samples() const;
   uint32_t min_samples() const;
   uint32_t max_samples() const;
 
   // The image: R, G, B (each pixel's mean) and the requested AOVs (means of
-  // the AOV samples, stderr the standard error of the mean); with
-  // `with_state`, also the exact state channels that from_image() reads.
+  // the AOV samples, stderr the standard error of the mean, -1 where it is
+  // unknown); with `with_state`, also the exact state channels that
+  // from_image() reads.
   Image to_image(bool with_state) const;
-  // Rebuilds a film from an image written with its state. Throws InputError
-  // naming `file` and the channel when the state is missing or inconsistent.
-  static Film from_image(const Image& image, const std::vector<std::string>& aovs, const std::string& file);
+  // Rebuilds a film of `replicates` replicates from an image written with
+  // its state. Throws InputError naming `file` and the channel when the
+  // state is missing or inconsistent.
+  static Film from_image(const Image& image, const std::vector<std::string>& aovs, const std::string& file,
+                         int replicates = 1);
 
  private:
   int m_width, m_height;
   std::vector<std::string> m_aovs;
+  int m_replicates;
   std::vector<PixelState> m_pixels;
+  std::vector<Vec3d> m_replicate_sums;  // pixel i's replicate r at i * R + r (R > 1 only)
 };
 
 }  // namespace radiant

@@ -22,10 +22,14 @@ enum class Estimator { Uniform, Cosine, Bsdf, Light, LightArea, Mis, Analytic };
 enum class ShadingMode { Reference, Flat, Gouraud, Phong, Toon };
 enum class LightSelection { All, Uniform, Power };
 
+// --replicates lies in [1, kMaxReplicates].
+inline constexpr int kMaxReplicates = 64;
+
 struct RenderOptions {
   int spp = 16;
   Estimator estimator = Estimator::Mis;
   SamplerType sampler = SamplerType::Sobol;
+  int replicates = 8;      // randomised replicates per pixel (quasi-random samplers; sampler.h)
   uint64_t seed = 0;
   bool shadows = true;
   ShadingMode shading = ShadingMode::Reference;

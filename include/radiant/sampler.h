@@ -4,6 +4,7 @@
 // visited in, so a render is the same for any thread count.
 #pragma once
 
+#include <radiant/hash.h>
 #include <radiant/math.h>
 
 #include <glm/vec2.hpp>
@@ -34,8 +35,39 @@ class Sampler {
 
 enum class SamplerType { Independent, Stratified, Sobol };
 
-// Creates the named sampler for spp samples per pixel.
-std::unique_ptr<Sampler> make_sampler(SamplerType type, int spp, uint64_t seed);
+// Replicates (randomised quasi-Monte Carlo, docs/estimators.md): the
+// quasi-random samplers split a pixel's samples into R independently
+// randomised replicates, interleaved: sample n of a pixel is sample n / R of
+// replicate n % R. Each replicate is a quasi-random point set of its own
+// (its own Owen scramble for sobol, its own strata permutation and jitter
+// for stratified), so the replicate means are independent and their spread
+// is the error of the pixel. R = 1 is one randomisation (the sampler as it
+// was before replicates). The independent sampler has no replicates: its
+// samples are independent already.
+struct ReplicateIndex {
+  uint32_t replicate;  // in [0, R)
+  uint32_t index;      // the sample's number within its replicate
+};
+inline ReplicateIndex replicate_index(uint32_t n, uint32_t replicates) {
+  return {n % replicates, n / replicates};
+}
+// How many of a pixel's first n samples fall in replicate r (of R).
+inline uint32_t replicate_samples(uint32_t n, uint32_t r, uint32_t replicates) {
+  return n > r ? (n - r - 1) / replicates + 1 : 0;
+}
+// The key of replicate r's randomisation from a pixel's key: replicate 0
+// keeps the pixel's key (so R = 1 is the sampler without replicates), the
+// others get independent hashes of it.
+inline uint64_t replicate_key(uint64_t pixel_key, uint32_t r) {
+  return r == 0 ? pixel_key : mix_bits(pixel_key ^ (0x9e3779b97f4a7c15ULL * r));
+}
+// The replicates a sampler of this type uses for the requested R: 1 for the
+// independent sampler, R otherwise.
+int effective_replicates(SamplerType type, int replicates);
+
+// Creates the named sampler for spp samples per pixel, split into
+// `replicates` replicates (ignored by the independent sampler).
+std::unique_ptr<Sampler> make_sampler(SamplerType type, int spp, uint64_t seed, int replicates = 1);
 // Parses "independent", "stratified" or "sobol"; throws InputError otherwise.
 SamplerType parse_sampler_type(const std::string& name);
 std::string to_string(SamplerType type);

@@ -35,10 +35,10 @@ namespace {
 
 const char* kUsage =
     "usage: radiant render SCENE.json [-o OUT] [--preview PNG] [--spp N] [--estimator E]\n"
-    "                      [--sampler S] [--seed N] [--threads N] [--no-shadows] [--shading M]\n"
-    "                      [--light-selection all|uniform|power] [--light-samples N] [--bsdf-samples N]\n"
-    "                      [--resolution W H] [--aov LIST] [--exposure STOPS] [--stats-json FILE]\n"
-    "                      [--time-limit S] [--target-error E] [--min-spp N] [--checkpoint S]\n"
+    "                      [--sampler S] [--replicates R] [--seed N] [--threads N] [--no-shadows]\n"
+    "                      [--shading M] [--light-selection all|uniform|power] [--light-samples N]\n"
+    "                      [--bsdf-samples N] [--resolution W H] [--aov LIST] [--exposure STOPS]\n"
+    "                      [--stats-json FILE] [--time-limit S] [--target-error E] [--min-spp N] [--checkpoint S]\n"
     "                      [--keep-state] [--quiet]\n"
     "       radiant render --resume OUT.exr [-o OUT] [--spp N] [--time-limit S] [--target-error E] ...\n"
     "       radiant compare|converge|lobe ...   (see docs/)\n"
@@ -91,7 +91,7 @@ struct RenderCommand {
   RenderOptions flags;
   // Flags override the scene's render block, so remember which were given.
   struct Given {
-    bool spp = false, estimator = false, sampler = false, seed = false, shadows = false, shading = false,
+    bool spp = false, estimator = false, sampler = false, replicates = false, seed = false, shadows = false, shading = false,
          selection = false, light_samples = false, bsdf_samples = false, exposure = false, aovs = false,
          resolution = false, target_error = false, min_spp = false;
   } given;
@@ -121,6 +121,9 @@ RenderCommand parse_render_command(Args& args) {
     } else if (a == "--sampler") {
       cmd.flags.sampler = args.named(a, parse_sampler_type);
       cmd.given.sampler = true;
+    } else if (a == "--replicates") {
+      cmd.flags.replicates = args.integer(a, 1, kMaxReplicates);
+      cmd.given.replicates = true;
     } else if (a == "--seed") {
       cmd.flags.seed = static_cast<uint64_t>(args.integer(a, 0, 2147483647));
       cmd.given.seed = true;
@@ -210,6 +213,7 @@ RenderOptions merge_options(const RenderCommand& cmd, const SceneDescription& de
     if (given.spp) options.spp = flags.spp;
     if (given.estimator) options.estimator = flags.estimator;
     if (given.sampler) options.sampler = flags.sampler;
+    if (given.replicates) options.replicates = flags.replicates;
     if (given.seed) options.seed = flags.seed;
     if (given.shadows) options.shadows = flags.shadows;
     if (given.shading) options.shading = flags.shading;
@@ -243,6 +247,7 @@ nlohmann::json stats_json(const std::string& scene_path, const Scene& scene, con
       {"spp", options.spp},
       {"estimator", to_string(options.estimator)},
       {"sampler", to_string(options.sampler)},
+      {"replicates", result.film.replicates()},
       {"threads", threads},
       {"triangles", triangles},
       {"load_seconds", std::max(0.0, load_and_build - bvh)},
@@ -282,7 +287,8 @@ int run_render(Args& args) {
   if (!resume_path.empty()) {
     if (!scene_path.empty()) throw InputError("--resume: the scene comes from the checkpoint; give no SCENE.json");
     const std::pair<bool, const char*> fixed[] = {
-        {given.estimator, "--estimator"}, {given.sampler, "--sampler"}, {given.seed, "--seed"},
+        {given.estimator, "--estimator"}, {given.sampler, "--sampler"}, {given.replicates, "--replicates"},
+        {given.seed, "--seed"},
         {given.shadows, "--no-shadows"}, {given.shading, "--shading"}, {given.selection, "--light-selection"},
         {given.light_samples, "--light-samples"}, {given.bsdf_samples, "--bsdf-samples"},
         {given.resolution, "--resolution"}, {given.aovs, "--aov"}, {given.min_spp, "--min-spp"}};
@@ -338,7 +344,9 @@ int run_render(Args& args) {
   }
   settings.target_error = control.target_error;
   settings.min_spp = control.min_spp;
-  Film film = resumed ? std::move(resumed->film) : Film(scene.camera.width(), scene.camera.height(), settings.aovs);
+  Film film = resumed ? std::move(resumed->film)
+                      : Film(scene.camera.width(), scene.camera.height(), settings.aovs,
+                             effective_replicates(options.sampler, options.replicates));
   resumed.reset();
 
   std::vector<std::string> outputs = {out_path};

@@ -1,18 +1,14 @@
 #include <radiant/error.h>
 #include <radiant/film.h>
+#include <radiant/sampler.h>
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <functional>
+#include <limits>
 
 namespace radiant {
-
-double PixelStats::relative_error() const {
-  const double mean_lum = luminance(Rgb(mean));
-  if (!(mean_lum > 1e-6)) return -1.0;
-  return luminance(Rgb(standard_error())) / mean_lum;
-}
 
 Image::Image(int w, int h, std::vector<std::string> names) : width(w), height(h), channels(std::move(names)) {
   planes.assign(channels.size(), std::vector<float>(size_t(w) * h, 0.0f));
@@ -35,8 +31,47 @@ Rgb Image::rgb(int x, int y) const {
   return {r >= 0 ? at(r, x, y) : 0.0f, g >= 0 ? at(g, x, y) : 0.0f, b >= 0 ? at(b, x, y) : 0.0f};
 }
 
-Film::Film(int width, int height, std::vector<std::string> aovs)
-    : m_width(width), m_height(height), m_aovs(std::move(aovs)), m_pixels(size_t(width) * height) {}
+Film::Film(int width, int height, std::vector<std::string> aovs, int replicates)
+    : m_width(width),
+      m_height(height),
+      m_aovs(std::move(aovs)),
+      m_replicates(std::max(1, replicates)),
+      m_pixels(size_t(width) * height) {
+  if (m_replicates > 1) m_replicate_sums.assign(m_pixels.size() * size_t(m_replicates), Vec3d(0.0));
+}
+
+void Film::add_sample(size_t i, Rgb value) {
+  PixelStats& s = m_pixels[i].radiance;
+  if (m_replicates > 1) m_replicate_sums[i * m_replicates + s.n % uint32_t(m_replicates)] += Vec3d(value);
+  s.add(value);
+}
+
+Vec3d Film::standard_error(size_t i) const {
+  const PixelStats& s = m_pixels[i].radiance;
+  if (!error_known(i)) return Vec3d(std::numeric_limits<double>::infinity());
+  if (m_replicates == 1) return glm::sqrt(s.m2 / (double(s.n) * double(s.n - 1)));
+  // Randomised QMC: the replicate means' spread about the pixel's mean,
+  // each weighted by its share of the samples.
+  const uint32_t R = static_cast<uint32_t>(m_replicates);
+  const uint32_t k = std::min(s.n, R);
+  Vec3d total(0.0);
+  for (uint32_t r = 0; r < k; ++r) total += replicate_sum(i, int(r));
+  const Vec3d mean = total / double(s.n);
+  Vec3d sum2(0.0);
+  for (uint32_t r = 0; r < k; ++r) {
+    const double c = replicate_samples(s.n, r, R);
+    const Vec3d d = replicate_sum(i, int(r)) / c - mean;
+    sum2 += (c * c) * d * d;
+  }
+  return glm::sqrt(sum2 * (double(k) / (double(k - 1) * double(s.n) * double(s.n))));
+}
+
+double Film::relative_error(size_t i) const {
+  if (!error_known(i)) return std::numeric_limits<double>::infinity();
+  const double mean_lum = luminance(Rgb(m_pixels[i].radiance.mean));
+  if (!(mean_lum > 1e-6)) return -1.0;
+  return luminance(Rgb(standard_error(i))) / mean_lum;
+}
 
 bool Film::has_aov(const std::string& name) const {
   return std::find(m_aovs.begin(), m_aovs.end(), name) != m_aovs.end();
@@ -45,8 +80,9 @@ bool Film::has_aov(const std::string& name) const {
 double Film::mean_relative_error() const {
   double sum = 0.0;
   size_t n = 0;
-  for (const PixelState& p : m_pixels) {
-    const double r = p.radiance.relative_error();
+  for (size_t i = 0; i < m_pixels.size(); ++i) {
+    if (!error_known(i)) return std::numeric_limits<double>::infinity();
+    const double r = relative_error(i);
     if (r >= 0.0) {
       sum += r;
       ++n;
@@ -96,6 +132,43 @@ std::vector<std::pair<std::string, Field>> state_fields(const Film& film) {
   return f;
 }
 
+// The name of replicate r's sum of channel c ("state.replicate3.G").
+std::string replicate_channel(int r, int c) {
+  const char* rgb[3] = {"R", "G", "B"};
+  return "state.replicate" + std::to_string(r) + "." + rgb[c];
+}
+
+void put_double_plane(Image& image, const std::string& name, size_t count, const std::function<double(size_t)>& value) {
+  std::vector<uint32_t> hi(count), lo(count);
+  for (size_t i = 0; i < count; ++i) {
+    const uint64_t bits = std::bit_cast<uint64_t>(value(i));
+    hi[i] = static_cast<uint32_t>(bits >> 32);
+    lo[i] = static_cast<uint32_t>(bits);
+  }
+  image.uint_channels.push_back(name + ".hi");
+  image.uint_planes.push_back(std::move(hi));
+  image.uint_channels.push_back(name + ".lo");
+  image.uint_planes.push_back(std::move(lo));
+}
+
+// Reads the plane `name` written by put_double_plane, calling set(i, v) for
+// every pixel; throws naming the file and the channel where it is missing or
+// a value is not finite (or negative, with `non_negative`).
+void get_double_plane(const Image& image, const std::string& name, const std::string& file, bool non_negative,
+                      const std::function<void(size_t, double)>& set) {
+  const int hi = image.uint_channel(name + ".hi"), lo = image.uint_channel(name + ".lo");
+  if (hi < 0 || lo < 0) throw InputError(file + ": channel " + name + ": missing from the checkpoint");
+  const size_t count = size_t(image.width) * image.height;
+  for (size_t i = 0; i < count; ++i) {
+    const uint64_t bits = (uint64_t(image.uint_planes[hi][i]) << 32) | image.uint_planes[lo][i];
+    const double v = std::bit_cast<double>(bits);
+    if (!std::isfinite(v) || (non_negative && v < 0.0))
+      throw InputError(file + ": channel " + name + ": invalid value at pixel (" + std::to_string(i % image.width) +
+                       ", " + std::to_string(i / image.width) + ")");
+    set(i, v);
+  }
+}
+
 constexpr const char* kCountChannel = "state.n";
 constexpr const char* kTargetChannel = "state.target";
 
@@ -114,7 +187,7 @@ Image Film::to_image(bool with_state) const {
     const PixelState& p = m_pixels[i];
     for (int c = 0; c < 3; ++c) image.planes[c][i] = static_cast<float>(p.radiance.mean[c]);
     if (c_stderr >= 0) {
-      const Vec3d se = p.radiance.standard_error();
+      const Vec3d se = error_known(i) ? standard_error(i) : Vec3d(-1.0);
       for (int c = 0; c < 3; ++c) image.planes[c_stderr + c][i] = static_cast<float>(se[c]);
     }
     const double inv = p.radiance.n ? 1.0 / p.radiance.n : 0.0;
@@ -132,25 +205,23 @@ Image Film::to_image(bool with_state) const {
     image.uint_channels.push_back(kTargetChannel);
     image.uint_planes.emplace_back(count);
     for (size_t i = 0; i < count; ++i) image.uint_planes.back()[i] = m_pixels[i].pass_target;
-    for (const auto& [name, field] : state_fields(*this)) {
-      std::vector<uint32_t> hi(count), lo(count);
-      for (size_t i = 0; i < count; ++i) {
+    for (const auto& [name, field] : state_fields(*this))
+      put_double_plane(image, name, count, [this, &field](size_t i) {
         PixelState p = m_pixels[i];
-        const uint64_t bits = std::bit_cast<uint64_t>(field(p));
-        hi[i] = static_cast<uint32_t>(bits >> 32);
-        lo[i] = static_cast<uint32_t>(bits);
-      }
-      image.uint_channels.push_back(name + ".hi");
-      image.uint_planes.push_back(std::move(hi));
-      image.uint_channels.push_back(name + ".lo");
-      image.uint_planes.push_back(std::move(lo));
-    }
+        return field(p);
+      });
+    if (m_replicates > 1)
+      for (int r = 0; r < m_replicates; ++r)
+        for (int c = 0; c < 3; ++c)
+          put_double_plane(image, replicate_channel(r, c), count,
+                           [this, r, c](size_t i) { return replicate_sum(i, r)[c]; });
   }
   return image;
 }
 
-Film Film::from_image(const Image& image, const std::vector<std::string>& aovs, const std::string& file) {
-  Film film(image.width, image.height, aovs);
+Film Film::from_image(const Image& image, const std::vector<std::string>& aovs, const std::string& file,
+                      int replicates) {
+  Film film(image.width, image.height, aovs, replicates);
   const int count = image.uint_channel(kCountChannel);
   if (count < 0) throw InputError(file + ": no channel " + kCountChannel + " (not a checkpoint written by radiant render)");
   const int target = image.uint_channel(kTargetChannel);
@@ -160,18 +231,15 @@ Film Film::from_image(const Image& image, const std::vector<std::string>& aovs, 
     film.m_pixels[i].pass_target = image.uint_planes[target][i];
   }
   for (const auto& [name, field] : state_fields(film)) {
-    const int hi = image.uint_channel(name + ".hi"), lo = image.uint_channel(name + ".lo");
-    if (hi < 0 || lo < 0) throw InputError(file + ": channel " + name + ": missing from the checkpoint");
     const bool non_negative = name.find(".m2.") != std::string::npos || name == "state.depth.Z";
-    for (size_t i = 0; i < film.m_pixels.size(); ++i) {
-      const uint64_t bits = (uint64_t(image.uint_planes[hi][i]) << 32) | image.uint_planes[lo][i];
-      const double v = std::bit_cast<double>(bits);
-      if (!std::isfinite(v) || (non_negative && v < 0.0))
-        throw InputError(file + ": channel " + name + ": invalid value at pixel (" +
-                         std::to_string(i % image.width) + ", " + std::to_string(i / image.width) + ")");
-      field(film.m_pixels[i]) = v;
-    }
+    get_double_plane(image, name, file, non_negative, [&film, &field](size_t i, double v) { field(film.m_pixels[i]) = v; });
   }
+  const int R = film.m_replicates;
+  if (R > 1)
+    for (int r = 0; r < R; ++r)
+      for (int c = 0; c < 3; ++c)
+        get_double_plane(image, replicate_channel(r, c), file, false,
+                         [&film, R, r, c](size_t i, double v) { film.m_replicate_sums[i * R + r][c] = v; });
   return film;
 }
 

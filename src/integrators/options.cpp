@@ -74,6 +74,10 @@ void apply_render_block(const ParamSet& r, RenderOptions& o) {
   }
   if (r.has("estimator")) o.estimator = named("estimator", parse_estimator);
   if (r.has("sampler")) o.sampler = named("sampler", parse_sampler_type);
+  if (r.has("replicates")) {
+    o.replicates = r.get_int("replicates", o.replicates);
+    if (o.replicates < 1 || o.replicates > kMaxReplicates) r.fail("replicates", "must lie in [1, 64]");
+  }
   if (r.has("shading")) o.shading = named("shading", parse_shading_mode);
   if (r.has("light_selection")) o.light_selection = named("light_selection", parse_light_selection);
   if (r.has("seed")) {

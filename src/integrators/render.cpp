@@ -71,7 +71,13 @@ bool plan_next_pass(Film& film, const RenderOptions& options, const RenderContro
   const uint32_t cap = static_cast<uint32_t>(options.spp);
   const size_t count = film.pixel_count();
   if (control.target_error > 0.0) {
-    const uint32_t first = std::min<uint32_t>(cap, static_cast<uint32_t>(std::max(1, control.min_spp)));
+    // Adaptive targets are whole rounds of the replicates (R samples, one
+    // per replicate), so that every stopping decision sees balanced ones.
+    const uint32_t R = static_cast<uint32_t>(film.replicates());
+    const auto round = [cap, R](uint64_t n) {
+      return static_cast<uint32_t>(std::min<uint64_t>(cap, (n + R - 1) / R * R));
+    };
+    const uint32_t first = round(static_cast<uint32_t>(std::max(1, control.min_spp)));
     bool any = false;
     if (film.min_samples() < first) {
       for (size_t i = 0; i < count; ++i) {
@@ -85,9 +91,10 @@ bool plan_next_pass(Film& film, const RenderOptions& options, const RenderContro
       PixelState& p = film.pixel(i);
       const uint32_t n = p.radiance.n;
       p.pass_target = n;
-      if (n >= cap || p.radiance.relative_error() <= control.target_error) continue;
-      const uint32_t more = std::max(first, n / 4);
-      p.pass_target = static_cast<uint32_t>(std::min<uint64_t>(cap, uint64_t(n) + more));
+      // A pixel whose error is unknown (fewer than 2 samples) is never done.
+      if (n >= cap || film.relative_error(i) <= control.target_error) continue;
+      const uint32_t more = std::max({first, n / 4, 1u});
+      p.pass_target = std::max(n + 1, round(uint64_t(n) + more));
       any = true;
     }
     return any;
@@ -127,7 +134,11 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
              aov_depth = film.has_aov("depth");
 
   const std::unique_ptr<Integrator> integrator = make_integrator(scene, options);
-  const std::unique_ptr<Sampler> prototype = make_sampler(options.sampler, options.spp, options.seed);
+  if (film.replicates() != effective_replicates(options.sampler, options.replicates))
+    throw RenderError("render: the film has " + std::to_string(film.replicates()) + " replicates, the sampler " +
+                      std::to_string(effective_replicates(options.sampler, options.replicates)));
+  const std::unique_ptr<Sampler> prototype =
+      make_sampler(options.sampler, options.spp, options.seed, options.replicates);
 
   const int workers = std::max(1, options.threads > 0 ? std::min(options.threads, tbb::this_task_arena::max_concurrency())
                                                      : tbb::this_task_arena::max_concurrency());
@@ -257,13 +268,14 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
           // order of their numbers; a non-finite sample is counted and
           // replaced by 0, never written.
           for (size_t i = 0; i < active.size(); ++i) {
-            PixelState& p = film.pixel(active[i].pixel.x, active[i].pixel.y);
+            const size_t index = size_t(active[i].pixel.y) * width + active[i].pixel.x;
+            PixelState& p = film.pixel(index);
             Rgb L = values[i];
             if (!is_finite(L)) {
               nonfinite.fetch_add(1, std::memory_order_relaxed);
               L = Rgb(0.0f);
             }
-            p.radiance.add(L);
+            film.add_sample(index, L);
             if (hits[i]) {
               if (aov_albedo && hits[i]->bsdf) p.albedo += Vec3d(hits[i]->bsdf->diffuse_albedo());
               if (aov_normal) p.normal += Vec3d(hits[i]->ns);
@@ -324,6 +336,7 @@ std::map<std::string, std::string> render_metadata(const Scene& scene, const Ren
       {"spp", std::to_string(options.spp)},
       {"estimator", to_string(options.estimator)},
       {"sampler", to_string(options.sampler)},
+      {"replicates", std::to_string(film.replicates())},
       {"seed", std::to_string(options.seed)},
       {"shading", to_string(options.shading)},
       {"shadows", options.shadows ? "on" : "off"},
@@ -349,7 +362,10 @@ Image render(const Scene& scene, const RenderOptions& options, const std::vector
   RenderControl control;
   if (progress) control.progress = [&progress](double f, uint64_t) { progress(f); };
   const RenderResult result =
-      render_film(scene, options, Film(scene.camera.width(), scene.camera.height(), aovs), control);
+      render_film(scene, options,
+                  Film(scene.camera.width(), scene.camera.height(), aovs,
+                       effective_replicates(options.sampler, options.replicates)),
+                  control);
   Image image = result.film.to_image(false);
   image.metadata = render_metadata(scene, options, result.film, result.end, result.stats);
   if (stats) *stats = result.stats;

@@ -127,6 +127,9 @@ Checkpoint read_checkpoint(const std::string& path) {
   if (o.spp < 1) h.fail("spp", "must be at least 1");
   o.estimator = h.named("estimator", parse_estimator);
   o.sampler = h.named("sampler", parse_sampler_type);
+  // Checkpoints from before replicates have none: one randomisation.
+  o.replicates = image.metadata.count("replicates") ? static_cast<int>(h.integer("replicates", kMaxReplicates)) : 1;
+  if (o.replicates < 1) h.fail("replicates", "must be at least 1");
   o.seed = h.integer("seed", 2147483647u);
   o.shading = h.named("shading", parse_shading_mode);
   const std::string& shadows = h.text("shadows");
@@ -150,7 +153,7 @@ Checkpoint read_checkpoint(const std::string& path) {
   }
   if (digest != s.scene_digest)
     h.fail("scene_digest", "the scene file " + s.scene_path + " has changed since the checkpoint was written");
-  Film film = Film::from_image(image, s.aovs, path);
+  Film film = Film::from_image(image, s.aovs, path, effective_replicates(o.sampler, o.replicates));
   return {std::move(s), std::move(film)};
 }
 

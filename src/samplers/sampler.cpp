@@ -1,17 +1,24 @@
 #include <radiant/error.h>
 #include <radiant/sampler.h>
 
+#include <algorithm>
+
 #include "samplers/independent.h"
 #include "samplers/sobol.h"
 #include "samplers/stratified.h"
 
 namespace radiant {
 
-std::unique_ptr<Sampler> make_sampler(SamplerType type, int spp, uint64_t seed) {
+int effective_replicates(SamplerType type, int replicates) {
+  return type == SamplerType::Independent ? 1 : std::max(1, replicates);
+}
+
+std::unique_ptr<Sampler> make_sampler(SamplerType type, int spp, uint64_t seed, int replicates) {
+  replicates = effective_replicates(type, replicates);
   switch (type) {
     case SamplerType::Independent: return std::make_unique<IndependentSampler>(spp, seed);
-    case SamplerType::Stratified: return std::make_unique<StratifiedSampler>(spp, seed);
-    case SamplerType::Sobol: return std::make_unique<SobolSampler>(spp, seed);
+    case SamplerType::Stratified: return std::make_unique<StratifiedSampler>(spp, seed, replicates);
+    case SamplerType::Sobol: return std::make_unique<SobolSampler>(spp, seed, replicates);
   }
   return nullptr;
 }

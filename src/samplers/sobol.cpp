@@ -88,14 +88,16 @@ void SobolSampler::start_pixel_sample(Pixel pixel, uint32_t index, uint32_t dime
     m_has_key = true;
   }
   m_pixel = pixel;
-  m_index = index;
-  m_index_reversed = reverse_bits(index);
+  const ReplicateIndex ri = replicate_index(index, m_replicates);
+  m_request_base = replicate_key(m_pixel_key, ri.replicate);
+  m_index = ri.index;
+  m_index_reversed = reverse_bits(ri.index);
   m_dimension = dimension;
 }
 
 uint64_t SobolSampler::request_key() const {
-  // One mix of the per-(pixel, seed) key with the dimension.
-  return mix_bits(m_pixel_key ^ (0xd1b54a32d192ed03ULL * (uint64_t(m_dimension) + 1)));
+  // One mix of the per-(pixel, replicate, seed) key with the dimension.
+  return mix_bits(m_request_base ^ (0xd1b54a32d192ed03ULL * (uint64_t(m_dimension) + 1)));
 }
 
 // The requests below compute owen_scramble(sobol_dimension(shuffle_index(

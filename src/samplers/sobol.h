@@ -14,9 +14,15 @@
 // The first 2^k samples of a pixel therefore have exactly one point in every
 // elementary interval of area 2^-k, for every request. Values are 24-bit
 // floats, so the structure holds up to 2^24 samples per pixel.
+//
+// With R replicates, sample n of a pixel is sample n / R of replicate n % R
+// (sampler.h), and every replicate hashes its own keys: R independent Owen
+// scrambles, each replicate's first 2^k samples a (0,k,2)-net of its own.
 #pragma once
 
 #include <radiant/sampler.h>
+
+#include <algorithm>
 
 namespace radiant {
 
@@ -37,7 +43,8 @@ uint32_t shuffle_index(uint32_t index, uint32_t seed);
 
 class SobolSampler final : public Sampler {
  public:
-  SobolSampler(int spp, uint64_t seed) : m_spp(spp), m_seed(seed) {}
+  SobolSampler(int spp, uint64_t seed, int replicates = 1)
+      : m_spp(spp), m_replicates(static_cast<uint32_t>(std::max(1, replicates))), m_seed(seed) {}
 
   void start_pixel_sample(Pixel pixel, uint32_t index, uint32_t dimension) override;
   float get_1d() override;
@@ -49,11 +56,13 @@ class SobolSampler final : public Sampler {
   uint64_t request_key() const;
 
   int m_spp;
+  uint32_t m_replicates;
   uint64_t m_seed;
-  uint64_t m_pixel_key = 0;  // hash of (pixel, seed)
+  uint64_t m_pixel_key = 0;    // hash of (pixel, seed)
+  uint64_t m_request_base = 0;  // the current replicate's key
   bool m_has_key = false;
   Pixel m_pixel{0, 0};
-  uint32_t m_index = 0;
+  uint32_t m_index = 0;            // within the replicate
   uint32_t m_index_reversed = 0;  // reverse_bits(m_index)
   uint32_t m_dimension = 0;
 };

@@ -50,8 +50,13 @@ void stratified_grid(int n, int* nx, int* ny) {
   *ny = n / best;
 }
 
-StratifiedSampler::StratifiedSampler(int spp, uint64_t seed) : m_spp(std::max(spp, 1)), m_seed(seed) {
-  stratified_grid(m_spp, &m_nx, &m_ny);
+StratifiedSampler::StratifiedSampler(int spp, uint64_t seed, int replicates)
+    : m_spp(std::max(spp, 1)), m_replicates(static_cast<uint32_t>(std::max(1, replicates))), m_seed(seed) {
+  const uint32_t cap = static_cast<uint32_t>(m_spp);
+  m_more.n = std::max(1u, replicate_samples(cap, 0, m_replicates));
+  m_fewer.n = std::max(1u, replicate_samples(cap, m_replicates - 1, m_replicates));
+  stratified_grid(int(m_more.n), &m_more.nx, &m_more.ny);
+  stratified_grid(int(m_fewer.n), &m_fewer.nx, &m_fewer.ny);
 }
 
 void StratifiedSampler::start_pixel_sample(Pixel pixel, uint32_t index, uint32_t dimension) {
@@ -60,27 +65,32 @@ void StratifiedSampler::start_pixel_sample(Pixel pixel, uint32_t index, uint32_t
     m_has_key = true;
   }
   m_pixel = pixel;
-  m_index = index;
+  const ReplicateIndex ri = replicate_index(index, m_replicates);
+  m_request_base = replicate_key(m_pixel_key, ri.replicate);
+  m_in_more = replicate_samples(static_cast<uint32_t>(m_spp), ri.replicate, m_replicates) == m_more.n;
+  m_sample = index;
+  m_index = ri.index;
   m_dimension = dimension;
 }
 
 uint64_t StratifiedSampler::permutation_key() const {
-  return mix_bits(m_pixel_key ^ (0xd1b54a32d192ed03ULL * (uint64_t(m_dimension) + 1)));
+  return mix_bits(m_request_base ^ (0xd1b54a32d192ed03ULL * (uint64_t(m_dimension) + 1)));
 }
 
 float StratifiedSampler::jitter(uint32_t salt) const {
   const uint64_t d = uint64_t(m_dimension + salt) + 1;
-  const uint64_t h = mix_bits(m_pixel_key + mix_bits((uint64_t(m_index) << 32 | d) * 0x9e3779b97f4a7c15ULL));
+  const uint64_t h = mix_bits(m_pixel_key + mix_bits((uint64_t(m_sample) << 32 | d) * 0x9e3779b97f4a7c15ULL));
   return bits_to_unit_float(static_cast<uint32_t>(h >> 16));
 }
 
 float StratifiedSampler::get_1d() {
   float v;
-  if (m_index >= static_cast<uint32_t>(m_spp)) {
+  const uint32_t n = strata().n;
+  if (m_index >= n) {
     v = jitter(0);
   } else {
-    const uint32_t s = permute_index(m_index, m_spp, permutation_key());
-    v = std::min((float(s) + jitter(0)) / float(m_spp), kOneMinusEpsilon);
+    const uint32_t s = permute_index(m_index, n, permutation_key());
+    v = std::min((float(s) + jitter(0)) / float(n), kOneMinusEpsilon);
   }
   m_dimension += 1;
   return v;
@@ -88,13 +98,14 @@ float StratifiedSampler::get_1d() {
 
 Vec2 StratifiedSampler::get_2d() {
   Vec2 v;
-  if (m_index >= static_cast<uint32_t>(m_spp)) {
+  const auto& st = strata();
+  if (m_index >= st.n) {
     v = {jitter(0), jitter(1)};
   } else {
-    const uint32_t s = permute_index(m_index, m_spp, permutation_key());
-    const uint32_t sx = s % m_nx, sy = s / m_nx;
-    v = {std::min((float(sx) + jitter(0)) / float(m_nx), kOneMinusEpsilon),
-         std::min((float(sy) + jitter(1)) / float(m_ny), kOneMinusEpsilon)};
+    const uint32_t s = permute_index(m_index, st.n, permutation_key());
+    const uint32_t sx = s % st.nx, sy = s / st.nx;
+    v = {std::min((float(sx) + jitter(0)) / float(st.nx), kOneMinusEpsilon),
+         std::min((float(sy) + jitter(1)) / float(st.ny), kOneMinusEpsilon)};
   }
   m_dimension += 2;
   return v;

@@ -54,16 +54,24 @@ void expect_same_state(const Film& a, const Film& b) {
     }
     ASSERT_EQ(p.depth, q.depth) << i;
   }
+  ASSERT_EQ(a.replicates(), b.replicates());
+  if (a.replicates() > 1)
+    for (size_t i = 0; i < a.pixel_count(); ++i)
+      for (int r = 0; r < a.replicates(); ++r)
+        for (int c = 0; c < 3; ++c)
+          ASSERT_EQ(std::bit_cast<uint64_t>(a.replicate_sum(i, r)[c]), std::bit_cast<uint64_t>(b.replicate_sum(i, r)[c]))
+              << "pixel " << i << " replicate " << r;
 }
 
-Film fresh_film(const Scene& scene, const std::vector<std::string>& aovs = kAllAovs) {
-  return Film(scene.camera.width(), scene.camera.height(), aovs);
+// A film for a render with these options (its replicates).
+Film fresh_film(const Scene& scene, const RenderOptions& options, const std::vector<std::string>& aovs = kAllAovs) {
+  return Film(scene.camera.width(), scene.camera.height(), aovs, effective_replicates(options.sampler, options.replicates));
 }
 
 TEST(Progressive, PausesInterruptsAndTimeLimitsContinueToTheSamePixels) {
   const Scene scene = scene_from_json(kRoom);
   const RenderOptions options = room_options(24);
-  const RenderResult once = render_film(scene, options, fresh_film(scene));
+  const RenderResult once = render_film(scene, options, fresh_film(scene, options));
   ASSERT_EQ(once.end, RenderEnd::Complete);
   ASSERT_EQ(once.film.min_samples(), 24u);
   ASSERT_EQ(once.film.max_samples(), 24u);
@@ -77,7 +85,7 @@ TEST(Progressive, PausesInterruptsAndTimeLimitsContinueToTheSamePixels) {
       ++checkpoints;
       EXPECT_LT(f.total_samples(), once.film.total_samples());
     };
-    const RenderResult paused = render_film(scene, options, fresh_film(scene), control);
+    const RenderResult paused = render_film(scene, options, fresh_film(scene, options), control);
     EXPECT_EQ(paused.end, RenderEnd::Complete);
     EXPECT_GT(checkpoints, 10);
     expect_same_state(once.film, paused.film);
@@ -88,7 +96,7 @@ TEST(Progressive, PausesInterruptsAndTimeLimitsContinueToTheSamePixels) {
     RenderControl control;
     control.interrupt = &stop;
     control.progress = [&stop](double, uint64_t) { stop = true; };
-    RenderResult part = render_film(scene, options, fresh_film(scene), control);
+    RenderResult part = render_film(scene, options, fresh_film(scene, options), control);
     EXPECT_EQ(part.end, RenderEnd::Interrupted);
     EXPECT_GT(part.film.total_samples(), 0u);
     EXPECT_LT(part.film.total_samples(), once.film.total_samples());
@@ -102,7 +110,7 @@ TEST(Progressive, PausesInterruptsAndTimeLimitsContinueToTheSamePixels) {
   {
     RenderControl control;
     control.time_limit_seconds = 1e-3;
-    RenderResult part = render_film(scene, options, fresh_film(scene), control);
+    RenderResult part = render_film(scene, options, fresh_film(scene, options), control);
     EXPECT_EQ(part.end, RenderEnd::TimeLimit);
     EXPECT_LT(part.film.total_samples(), once.film.total_samples());
     const RenderResult rest = render_film(scene, options, std::move(part.film));
@@ -110,7 +118,7 @@ TEST(Progressive, PausesInterruptsAndTimeLimitsContinueToTheSamePixels) {
   }
   // 12 spp, then continued to 24.
   {
-    RenderResult part = render_film(scene, room_options(12), fresh_film(scene));
+    RenderResult part = render_film(scene, room_options(12), fresh_film(scene, room_options(12)));
     EXPECT_EQ(part.film.max_samples(), 12u);
     const RenderResult rest = render_film(scene, options, std::move(part.film));
     expect_same_state(once.film, rest.film);
@@ -121,7 +129,7 @@ TEST(Progressive, ATimeLimitLeavesAnEvenImage) {
   const Scene scene = scene_from_json(kRoom);
   RenderControl control;
   control.time_limit_seconds = 0.05;
-  const RenderResult r = render_film(scene, room_options(1 << 24), fresh_film(scene, {}), control);
+  const RenderResult r = render_film(scene, room_options(1 << 24), fresh_film(scene, room_options(1), {}), control);
   EXPECT_EQ(r.end, RenderEnd::TimeLimit);
   ASSERT_GE(r.film.min_samples(), 1u);
   // Passes grow by at most a quarter past 64 samples (doubling before).
@@ -133,14 +141,14 @@ TEST(Progressive, TheFilmRoundTripsThroughTheExrExactly) {
   const Scene scene = scene_from_json(kRoom);
   RenderControl control;
   control.time_limit_seconds = 2e-3;  // uneven counts and pending pass targets
-  const RenderResult r = render_film(scene, room_options(64), fresh_film(scene), control);
+  const RenderResult r = render_film(scene, room_options(64), fresh_film(scene, room_options(64)), control);
   ScratchDir dir;
   const std::string path = (dir / "state.exr").string();
   write_image(r.film.to_image(true), path);
   const Image back = read_image(path);
   EXPECT_EQ(back.channel("R"), 0);
   EXPECT_LT(back.channel("state.n"), 0) << "the state is kept apart from the float channels";
-  const Film film = Film::from_image(back, kAllAovs, path);
+  const Film film = Film::from_image(back, kAllAovs, path, r.film.replicates());
   expect_same_state(r.film, film);
   for (size_t i = 0; i < film.pixel_count(); ++i) ASSERT_EQ(film.pixel(i).pass_target, r.film.pixel(i).pass_target);
 
@@ -151,7 +159,7 @@ TEST(Progressive, TheFilmRoundTripsThroughTheExrExactly) {
   broken.uint_planes[hi][5] = 0xbff00000u;  // -1 (with .lo 0): a negative sum of squares
   broken.uint_planes[broken.uint_channel("state.m2.G.lo")][5] = 0u;
   try {
-    Film::from_image(broken, kAllAovs, path);
+    Film::from_image(broken, kAllAovs, path, r.film.replicates());
     ADD_FAILURE() << "accepted a negative m2";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(path + ": channel state.m2.G: invalid value at pixel (5, 0)"), std::string::npos)
@@ -159,14 +167,22 @@ TEST(Progressive, TheFilmRoundTripsThroughTheExrExactly) {
   }
   broken = back;
   broken.uint_planes[broken.uint_channel("state.mean.B.hi")][0] = 0x7ff80000u;  // NaN
-  EXPECT_THROW(Film::from_image(broken, kAllAovs, path), InputError);
+  EXPECT_THROW(Film::from_image(broken, kAllAovs, path, r.film.replicates()), InputError);
   broken = back;
   const int lo = broken.uint_channel("state.depth.Z.lo");
   broken.uint_channels.erase(broken.uint_channels.begin() + lo);
   broken.uint_planes.erase(broken.uint_planes.begin() + lo);
-  EXPECT_THROW(Film::from_image(broken, kAllAovs, path), InputError);
+  EXPECT_THROW(Film::from_image(broken, kAllAovs, path, r.film.replicates()), InputError);
+  // The replicates' sums are part of the state (sobol, 8 replicates).
+  ASSERT_EQ(r.film.replicates(), 8);
+  broken = back;
+  const int rep = broken.uint_channel("state.replicate7.G.hi");
+  ASSERT_GE(rep, 0);
+  broken.uint_channels.erase(broken.uint_channels.begin() + rep);
+  broken.uint_planes.erase(broken.uint_planes.begin() + rep);
+  EXPECT_THROW(Film::from_image(broken, kAllAovs, path, 8), InputError);
   // A film with fewer AOVs than the checkpoint reads its part of the state.
-  EXPECT_EQ(Film::from_image(back, {}, path).total_samples(), r.film.total_samples());
+  EXPECT_EQ(Film::from_image(back, {}, path, r.film.replicates()).total_samples(), r.film.total_samples());
 }
 
 // A Lambert plane in a white furnace, every pixel rho * L, rendered with
@@ -186,7 +202,7 @@ TEST(Progressive, AdaptiveSamplingMeetsItsTargetUnbiasedAndDeterministic) {
   RenderControl control;
   control.target_error = 0.02;
   control.min_spp = 16;
-  const RenderResult r = render_film(scene, options, fresh_film(scene, {}), control);
+  const RenderResult r = render_film(scene, options, fresh_film(scene, options, {}), control);
   EXPECT_EQ(r.end, RenderEnd::Complete);
   EXPECT_LE(r.film.mean_relative_error(), control.target_error);
   EXPECT_GT(r.film.mean_relative_error(), 0.5 * control.target_error) << "stopped far later than needed";
@@ -196,7 +212,7 @@ TEST(Progressive, AdaptiveSamplingMeetsItsTargetUnbiasedAndDeterministic) {
   // samples: those still at the first pass's count were at or below it.
   for (size_t i = 0; i < r.film.pixel_count(); ++i) {
     const PixelState& p = r.film.pixel(i);
-    if (p.radiance.n == 16u) EXPECT_LE(p.radiance.relative_error(), control.target_error) << "pixel " << i;
+    if (p.radiance.n == 16u) EXPECT_LE(r.film.relative_error(i), control.target_error) << "pixel " << i;
   }
   // The image agrees with rho L (a t-test on the mean of the pixels, with
   // their standard errors).
@@ -204,7 +220,7 @@ TEST(Progressive, AdaptiveSamplingMeetsItsTargetUnbiasedAndDeterministic) {
   for (size_t i = 0; i < r.film.pixel_count(); ++i) {
     const PixelState& p = r.film.pixel(i);
     sum += p.radiance.mean[1];
-    var += std::pow(p.radiance.standard_error()[1], 2);
+    var += std::pow(r.film.standard_error(i)[1], 2);
   }
   const double n = double(r.film.pixel_count());
   const Estimate e{sum / n, std::sqrt(var) / n, r.film.total_samples()};
@@ -213,7 +229,7 @@ TEST(Progressive, AdaptiveSamplingMeetsItsTargetUnbiasedAndDeterministic) {
   // The same pixels with one thread.
   RenderOptions one = options;
   one.threads = 1;
-  const RenderResult r1 = render_film(scene, one, fresh_film(scene, {}), control);
+  const RenderResult r1 = render_film(scene, one, fresh_film(scene, one, {}), control);
   expect_same_state(r.film, r1.film);
 }
 
@@ -226,12 +242,12 @@ TEST(Progressive, AdaptiveSamplingSpendsSamplesWhereTheErrorIs) {
   options.sampler = SamplerType::Independent;
   RenderControl control;
   control.target_error = 0.02;
-  const RenderResult adaptive = render_film(scene, options, fresh_film(scene, {}), control);
+  const RenderResult adaptive = render_film(scene, options, fresh_film(scene, options, {}), control);
   ASSERT_EQ(adaptive.end, RenderEnd::Complete);
   const uint64_t per_pixel = adaptive.film.total_samples() / adaptive.film.pixel_count();
   RenderOptions fixed = room_options(int(per_pixel));
   fixed.sampler = SamplerType::Independent;
-  const RenderResult uniform = render_film(scene, fixed, fresh_film(scene, {}));
+  const RenderResult uniform = render_film(scene, fixed, fresh_film(scene, fixed, {}));
   EXPECT_LT(adaptive.film.mean_relative_error(), uniform.film.mean_relative_error())
       << per_pixel << " spp on average; adaptive " << adaptive.film.mean_relative_error() << ", uniform "
       << uniform.film.mean_relative_error();

@@ -46,7 +46,8 @@ TEST(Samplers, ValuesDependOnlyOnPixelIndexDimensionAndSeed) {
     Pixel pixel;
     uint32_t index, dimension;
   };
-  for (SamplerType type : kAllTypes) {
+  for (SamplerType type : kAllTypes)
+  for (int replicates : {1, 5}) {
     const int spp = 12;
     std::vector<Query> queries;
     for (int y = 0; y < 3; ++y)
@@ -60,7 +61,7 @@ TEST(Samplers, ValuesDependOnlyOnPixelIndexDimensionAndSeed) {
       const float b = s.get_1d();
       return Vec3(a, b);
     };
-    auto s1 = make_sampler(type, spp, 5);
+    auto s1 = make_sampler(type, spp, 5, replicates);
     std::vector<Vec3> in_order;
     for (const Query& q : queries) in_order.push_back(values(*s1, q));
     // A shuffled order through a clone of a used sampler gives the same values.
@@ -73,7 +74,7 @@ TEST(Samplers, ValuesDependOnlyOnPixelIndexDimensionAndSeed) {
       ASSERT_EQ(v, in_order[k]) << to_string(type) << " query " << k;
     }
     // Resuming at a dimension equals consuming the dimensions before it.
-    auto s3 = make_sampler(type, spp, 5);
+    auto s3 = make_sampler(type, spp, 5, replicates);
     s3->start_pixel_sample(Pixel(2, 1), 3, 0);
     s3->get_2d();
     s3->get_1d();
@@ -81,7 +82,7 @@ TEST(Samplers, ValuesDependOnlyOnPixelIndexDimensionAndSeed) {
     s3->start_pixel_sample(Pixel(2, 1), 3, 3);
     EXPECT_EQ(s3->get_2d(), third) << to_string(type);
     // Another seed gives other values.
-    auto s4 = make_sampler(type, spp, 6);
+    auto s4 = make_sampler(type, spp, 6, replicates);
     EXPECT_NE(values(*s4, queries[5]), in_order[5]) << to_string(type);
   }
 }
@@ -90,12 +91,14 @@ TEST(Samplers, PointsAreUniformOverManyPixels) {
   // Every sampler, several spp (a square, a non-square, a prime, a power of
   // two), 2D requests at two dimensions, the x coordinates of two different
   // requests paired (decorrelation of dimensions) and 1D requests.
+  // With 1 and with 8 replicates (spp 12 and 7: replicates of unequal counts).
   const int spps[] = {16, 12, 7, 64};
-  const int tests = 3 * 4 * 4;
+  const int tests = 3 * 4 * 4 * 2;
   const double alpha = sidak(0.01, tests);
-  for (SamplerType type : kAllTypes) {
+  for (SamplerType type : kAllTypes)
+  for (int replicates : {1, 8}) {
     for (int spp : spps) {
-      auto s = make_sampler(type, spp, 11);
+      auto s = make_sampler(type, spp, 11, replicates);
       std::vector<Vec2> at2, at6, cross, one_d;
       for (int px = 0; px < 64 * 64 * 16 / spp; ++px) {
         const Pixel pixel(px % 97, px / 97);
@@ -114,7 +117,7 @@ TEST(Samplers, PointsAreUniformOverManyPixels) {
       }
       for (const auto* pts : {&at2, &at6, &cross, &one_d}) {
         const double p = uniform_grid_p_value(*pts, 13);
-        EXPECT_GT(p, alpha) << to_string(type) << " spp " << spp << " set " << (pts - &at2);
+        EXPECT_GT(p, alpha) << to_string(type) << " spp " << spp << " R " << replicates << " set " << (pts - &at2);
       }
     }
   }
@@ -220,6 +223,93 @@ TEST(Samplers, SobolPowerOfTwoSamplesFormAScrambledNet) {
   bool all = true;
   for (int a = 0; a <= 6; ++a) all = all && one_per_elementary_interval(pts, 6, a);
   EXPECT_FALSE(all);
+}
+
+TEST(Samplers, SampleIndicesInterleaveTheReplicates) {
+  // Sample n is sample n / R of replicate n % R; the first n samples give
+  // replicate r replicate_samples(n, r, R) of them.
+  for (uint32_t R : {1u, 3u, 8u})
+    for (uint32_t n = 0; n < 40; ++n) {
+      const ReplicateIndex ri = replicate_index(n, R);
+      EXPECT_EQ(ri.replicate * 1 + ri.index * R, n);
+      uint32_t total = 0;
+      for (uint32_t r = 0; r < R; ++r) {
+        uint32_t count = 0;
+        for (uint32_t m = 0; m < n; ++m) count += replicate_index(m, R).replicate == r;
+        EXPECT_EQ(replicate_samples(n, r, R), count) << n << " " << r << " " << R;
+        total += count;
+      }
+      EXPECT_EQ(total, n);
+    }
+  EXPECT_EQ(effective_replicates(SamplerType::Independent, 8), 1);
+  EXPECT_EQ(effective_replicates(SamplerType::Sobol, 8), 8);
+  EXPECT_EQ(effective_replicates(SamplerType::Stratified, 4), 4);
+}
+
+TEST(Samplers, EveryStratifiedReplicateFillsItsOwnStrata) {
+  // spp 100 with 8 replicates: replicates 0-3 have 13 strata, 4-7 have 12;
+  // spp 5 with 8: replicates 0-4 have one sample (one stratum), 5-7 none.
+  for (auto [spp, R] : {std::pair{100, 8}, std::pair{64, 8}, std::pair{20, 4}, std::pair{5, 8}}) {
+    auto s = make_sampler(SamplerType::Stratified, spp, 3, R);
+    for (int r = 0; r < std::min(spp, R); ++r) {
+      const int n = int(replicate_samples(uint32_t(spp), uint32_t(r), uint32_t(R)));
+      int nx, ny;
+      stratified_grid(n, &nx, &ny);
+      for (uint32_t dim : {0u, 2u, 5u}) {
+        std::vector<int> grid(n, 0), line(n, 0);
+        for (int j = 0; j < n; ++j) {
+          s->start_pixel_sample(Pixel(4, 9), uint32_t(j * R + r), dim);
+          const Vec2 u = s->get_2d();
+          ++grid[int(u.y * ny) * nx + int(u.x * nx)];
+          ++line[int(s->get_1d() * n)];
+        }
+        for (int k = 0; k < n; ++k) {
+          EXPECT_EQ(grid[k], 1) << "spp " << spp << " replicate " << r << " stratum " << k;
+          EXPECT_EQ(line[k], 1) << "spp " << spp << " replicate " << r << " 1D stratum " << k;
+        }
+      }
+    }
+  }
+}
+
+TEST(Samplers, EverySobolReplicateIsANetOfItsOwn) {
+  const int R = 8, k = 5, per = 1 << k;
+  auto s = make_sampler(SamplerType::Sobol, R * per, 9, R);
+  for (int r = 0; r < R; ++r)
+    for (uint32_t dim : {0u, 2u, 7u}) {
+      std::vector<Vec2> pts;
+      for (int j = 0; j < per; ++j) {
+        s->start_pixel_sample(Pixel(3, 1), uint32_t(j * R + r), dim);
+        pts.push_back(s->get_2d());
+      }
+      for (int a = 0; a <= k; ++a) EXPECT_TRUE(one_per_elementary_interval(pts, k, a)) << r << " " << a;
+    }
+}
+
+TEST(Samplers, ReplicatesAreIndependentlyRandomised) {
+  // Over many pixels, the same sample of two replicates forms a uniform
+  // pair (x of replicate 0, x of replicate r): a shared scramble would put
+  // the pairs on the diagonal. Also the first samples of the 8 replicates
+  // of a pixel, pooled over pixels, are uniform.
+  const int R = 8;
+  const double alpha = sidak(0.01, 2 * 2 * 3);
+  for (SamplerType type : {SamplerType::Stratified, SamplerType::Sobol}) {
+    auto s = make_sampler(type, 64, 21, R);
+    for (int r : {1, 5, 7}) {
+      std::vector<Vec2> pairs, firsts;
+      for (int px = 0; px < 8000; ++px) {
+        const Pixel pixel(px % 101, px / 101);
+        s->start_pixel_sample(pixel, 3 * R, 2);
+        const Vec2 a = s->get_2d();
+        s->start_pixel_sample(pixel, uint32_t(3 * R + r), 2);
+        const Vec2 b = s->get_2d();
+        pairs.push_back({a.x, b.x});
+        firsts.push_back(b);
+      }
+      EXPECT_GT(uniform_grid_p_value(pairs, 13), alpha) << to_string(type) << " replicate " << r;
+      EXPECT_GT(uniform_grid_p_value(firsts, 13), alpha) << to_string(type) << " replicate " << r;
+    }
+  }
 }
 
 TEST(Samplers, SobolDiffersBetweenPixelsAndDimensions) {
