@@ -17,14 +17,17 @@ namespace radiant {
 
 class ParamSet;
 
-// How extended lights are integrated (delta lights are always exact).
-enum class Estimator { Uniform, Cosine, Bsdf, Light, LightArea, Mis, Analytic };
+// How extended lights are integrated (delta lights are always exact). Cv:
+// closed-form control variates where a light has a closed form for the
+// material at the hit, mis for the rest; Auto (the default): per light the
+// method docs/estimators.md names (today the same choice as Cv).
+enum class Estimator { Uniform, Cosine, Bsdf, Light, LightArea, Mis, Analytic, Cv, Auto };
 enum class ShadingMode { Reference, Flat, Gouraud, Phong, Toon };
 enum class LightSelection { All, Uniform, Power };
 
 struct RenderOptions {
   int spp = 16;
-  Estimator estimator = Estimator::Mis;
+  Estimator estimator = Estimator::Auto;
   SamplerType sampler = SamplerType::Sobol;
   uint64_t seed = 0;
   bool shadows = true;
@@ -104,6 +107,14 @@ std::unique_ptr<Integrator> make_integrator(const Scene& scene, const RenderOpti
 // answer is false (the render loop adds it if the ray is not blocked).
 bool visible_now(const Scene& scene, const ShadingPoint& sp, Vec3 wi, float dist, Rgb contribution,
                  DeferredShadows* deferred);
+
+// Whether the light sample ls of light index `light` reaches sp: the shadow
+// ray, plus the light's own surface where it can stand in its way.
+bool light_sample_visible(const Scene& scene, const ShadingPoint& sp, const LightSample& ls, int light);
+
+// What each light of the scene is integrated with under these options, for
+// the EXR header ("light_estimators"): "lights[0] quad: cv, else mis; ...".
+std::string light_estimators(const Scene& scene, const RenderOptions& options);
 
 // Exact direct light from every delta light at sp, seen from wo (world), with
 // shadow rays when `shadows`: sum_k f(wo, wi_k) li_k cos(theta_k).

@@ -116,9 +116,7 @@ AnalyticIntegrator::AnalyticIntegrator(const Scene& scene, const RenderOptions& 
                        (light.is_environment() ? " (only constant environments do)" : ""));
     }
     for (int b : used) {
-      const MaterialKind m = material_kind(*scene.bsdfs[b]);
-      const bool ok = m == MaterialKind::Lambert || (m == MaterialKind::Phong && kind != LightKind::Sphere);
-      if (!ok) {
+      if (!has_closed_form(light, *scene.bsdfs[b])) {
         throw InputError(scene.source + ": --estimator analytic: " + material_name(b) + " under " + light_name +
                          " has no closed form (supported: Lambert under sphere, quad, mesh and constant environment "
                          "lights; Phong with an integer exponent under quad, mesh and constant environment lights)");
@@ -134,55 +132,74 @@ Rgb AnalyticIntegrator::li(const Ray& ray, const std::optional<SurfaceHit>& hit,
 
 Rgb AnalyticIntegrator::reflected(const SurfaceHit& hit, Vec3 wo_world) const {
   const Frame frame = Frame::from_normal_tangent(hit.ns, hit.dpdu);
-  const ShadingPoint sp = hit.shading_point();
-  Rgb sum = delta_lights_radiance(m_scene, sp, frame, wo_world, *hit.bsdf, /*shadows=*/false);
+  Rgb sum = delta_lights_radiance(m_scene, hit.shading_point(), frame, wo_world, *hit.bsdf, /*shadows=*/false);
+  for (const auto& light : m_scene.lights) {
+    if (!light->is_delta() && has_closed_form(*light, *hit.bsdf)) sum += unshadowed_reflection(*light, hit, wo_world);
+  }
+  return sum;
+}
+
+bool has_closed_form(const Light& light, const Bsdf& bsdf) {
+  const LightKind kind = light_kind(light);
+  const MaterialKind m = material_kind(bsdf);
+  if (kind == LightKind::Unsupported || kind == LightKind::Delta || m == MaterialKind::Unsupported) return false;
+  return m == MaterialKind::Lambert || kind != LightKind::Sphere;
+}
+
+bool closed_form_matches_sampling(const Light& light, const SurfaceHit& hit) {
+  if (hit.ns == hit.ng) return true;
+  switch (light_kind(light)) {
+    case LightKind::Polygon: return true;  // clipped to both tangent planes
+    case LightKind::Sphere: {
+      // Snyder's formula knows only ns's horizon: exact when the whole
+      // sphere lies above ng's tangent plane as well.
+      const auto& s = dynamic_cast<const SphereLight&>(light);
+      return glm::dot(hit.ng, s.center() - hit.p) > s.radius() * (1.0f + 1e-4f);
+    }
+    default: return false;  // the environment's hemisphere is ns's alone
+  }
+}
+
+Rgb unshadowed_reflection(const Light& light, const SurfaceHit& hit, Vec3 wo_world) {
   const double cos_view = glm::dot(hit.ns, wo_world);
-  if (!(cos_view > 0.0)) return sum;
+  if (!(cos_view > 0.0)) return Rgb(0.0f);
   const Vec3d x = to_d(hit.p), n = glm::normalize(to_d(hit.ns)), ng = glm::normalize(to_d(hit.ng)),
               wo = glm::normalize(to_d(wo_world));
   const Bsdf& bsdf = *hit.bsdf;
-
-  for (const auto& light_ptr : m_scene.lights) {
-    const Light& light = *light_ptr;
-    switch (light_kind(light)) {
-      case LightKind::Delta:
-      case LightKind::Unsupported: break;
-      case LightKind::Sphere: {
-        const auto& s = dynamic_cast<const SphereLight&>(light);
-        const Vec3d to_c = to_d(s.center()) - x;
-        const double d = glm::length(to_c), R = double(s.radius());
-        if (!(d > R)) break;
-        const double e = analytic::sphere_irradiance(R / d, glm::dot(n, to_c) / d);
-        sum += float(e * std::numbers::inv_pi) * bsdf.diffuse_albedo() * Rgb(s.radiance());
-        break;
+  switch (light_kind(light)) {
+    case LightKind::Delta:
+    case LightKind::Unsupported: return Rgb(0.0f);
+    case LightKind::Sphere: {
+      const auto& s = dynamic_cast<const SphereLight&>(light);
+      const Vec3d to_c = to_d(s.center()) - x;
+      const double d = glm::length(to_c), R = double(s.radius());
+      if (!(d > R)) return Rgb(0.0f);
+      const double e = analytic::sphere_irradiance(R / d, glm::dot(n, to_c) / d);
+      return float(e * std::numbers::inv_pi) * bsdf.diffuse_albedo() * Rgb(s.radiance());
+    }
+    case LightKind::Polygon: {
+      if (const auto* q = dynamic_cast<const QuadLight*>(&light)) {
+        const Vec3d c = to_d(q->corner()) - x, eu = to_d(q->edge_u()), ev = to_d(q->edge_v());
+        // One-sided: only the side its normal faces is lit.
+        if (!(glm::dot(-c, to_d(q->normal())) > 0.0)) return Rgb(0.0f);
+        return polygon_reflection({c, c + eu, c + eu + ev, c + ev}, Rgb(q->radiance()), bsdf, n, ng, wo);
       }
-      case LightKind::Polygon: {
-        if (const auto* q = dynamic_cast<const QuadLight*>(&light)) {
-          const Vec3d c = to_d(q->corner()) - x, eu = to_d(q->edge_u()), ev = to_d(q->edge_v());
-          // One-sided: only the side its normal faces is lit.
-          if (!(glm::dot(-c, to_d(q->normal())) > 0.0)) break;
-          sum += polygon_reflection({c, c + eu, c + eu + ev, c + ev}, Rgb(q->radiance()), bsdf, n, ng, wo);
-          break;
-        }
-        if (const auto* ml = dynamic_cast<const MeshLight*>(&light)) {
-          const TriangleMesh& mesh = ml->mesh();
-          for (size_t i = 0; i < mesh.triangle_count(); ++i) {
-            const Vec3d a = to_d(mesh.vertex(i, 0)) - x, b = to_d(mesh.vertex(i, 1)) - x,
-                        c = to_d(mesh.vertex(i, 2)) - x;
-            if (!(glm::dot(-a, glm::cross(b - a, c - a)) > 0.0)) continue;
-            sum += polygon_reflection({a, b, c}, Rgb(ml->triangle_radiance(int(i))), bsdf, n, ng, wo);
-          }
-        }
-        break;
+      Rgb sum(0.0f);
+      const auto& ml = dynamic_cast<const MeshLight&>(light);
+      const TriangleMesh& mesh = ml.mesh();
+      for (size_t i = 0; i < mesh.triangle_count(); ++i) {
+        const Vec3d a = to_d(mesh.vertex(i, 0)) - x, b = to_d(mesh.vertex(i, 1)) - x, c = to_d(mesh.vertex(i, 2)) - x;
+        if (!(glm::dot(-a, glm::cross(b - a, c - a)) > 0.0)) continue;
+        sum += polygon_reflection({a, b, c}, Rgb(ml.triangle_radiance(int(i))), bsdf, n, ng, wo);
       }
-      case LightKind::ConstantEnvironment: {
-        const auto& env = dynamic_cast<const EnvironmentLight&>(light);
-        sum += environment_reflection(Rgb(env.constant_radiance()), bsdf, cos_view);
-        break;
-      }
+      return sum;
+    }
+    case LightKind::ConstantEnvironment: {
+      const auto& env = dynamic_cast<const EnvironmentLight&>(light);
+      return environment_reflection(Rgb(env.constant_radiance()), bsdf, cos_view);
     }
   }
-  return sum;
+  return Rgb(0.0f);
 }
 
 }  // namespace radiant

@@ -67,6 +67,23 @@ double normalized_phong_albedo(double cos_theta, int p);
 
 }  // namespace analytic
 
+// The per-light closed forms behind both the analytic estimator and the
+// control variates (control_variates.cpp).
+//
+// Whether the (extended) light has a closed form for the material: the table
+// above; false for delta lights.
+bool has_closed_form(const Light& light, const Bsdf& bsdf);
+// Whether, at this hit, the closed form integrates exactly the domain the
+// Monte Carlo estimators do (directions above both the shading and the
+// geometric tangent plane): always for polygons (clipped to both), for a
+// sphere light when it lies wholly above the geometric plane too, for an
+// environment only where ns == ng.
+bool closed_form_matches_sampling(const Light& light, const SurfaceHit& hit);
+// The unshadowed reflected radiance towards wo_world (world, unit) from one
+// light with has_closed_form(light, *hit.bsdf): integral over the light of
+// f(wo, wi) L(wi) cos(theta_i) dwi with no visibility (W/(m^2 sr)).
+Rgb unshadowed_reflection(const Light& light, const SurfaceHit& hit, Vec3 wo_world);
+
 class AnalyticIntegrator final : public Integrator {
  public:
   // Checks every light against every material the surfaces use and throws

@@ -15,6 +15,13 @@ DirectIntegrator::DirectIntegrator(const Scene& scene, const RenderOptions& opti
     weights.push_back(options.light_selection == LightSelection::Power ? scene.lights[i]->power() : 1.0f);
   }
   if (!weights.empty()) m_selection = Distribution1D(weights);
+  if (options.estimator == Estimator::Cv || options.estimator == Estimator::Auto) m_cv.emplace(scene, options);
+}
+
+bool DirectIntegrator::needs_mis(const SurfaceHit& hit) const {
+  for (int k : m_extended)
+    if (!by_control_variate(k, hit)) return true;
+  return false;
 }
 
 float DirectIntegrator::selection_probability(int k) const {
@@ -50,6 +57,13 @@ Rgb DirectIntegrator::reflected(const SurfaceHit& hit, Vec3 wo_world, Sampler& s
       sum += sample_lights(hit, frame, wo, sampler, true, deferred);
       sum += sample_directions(hit, frame, wo, sampler, true);
       break;
+    case Estimator::Cv:
+    case Estimator::Auto:
+      sum += m_cv->estimate(hit, frame, wo, wo_world, sampler, deferred);
+      if (!needs_mis(hit)) break;
+      sum += sample_lights(hit, frame, wo, sampler, true, deferred);
+      sum += sample_directions(hit, frame, wo, sampler, true);
+      break;
     case Estimator::Analytic: break;  // handled by its own integrator
   }
   return sum;
@@ -73,6 +87,7 @@ Rgb DirectIntegrator::sample_lights(const SurfaceHit& hit, const Frame& frame, V
       } else {
         k = m_extended[m_selection.sample_discrete(sampler.get_1d(), &p_select)];
       }
+      if (by_control_variate(k, hit)) continue;
       const Vec2 u = sampler.get_2d();
       // Sample it and weigh the sample.
       const auto ls = m_scene.lights[k]->sample_li(sp, u, m_strategy);
@@ -93,7 +108,7 @@ Rgb DirectIntegrator::sample_lights(const SurfaceHit& hit, const Frame& frame, V
       if (m_options.shadows) {
         const bool now = deferred && !m_scene.lights[k]->can_occlude_own_samples()
                              ? visible_now(m_scene, sp, ls->wi, ls->dist, contribution, deferred)
-                             : visible(sp, *ls, k);
+                             : light_sample_visible(m_scene, sp, *ls, k);
         if (!now) continue;
       }
       sum += contribution;
@@ -102,21 +117,10 @@ Rgb DirectIntegrator::sample_lights(const SurfaceHit& hit, const Frame& frame, V
   return sum;
 }
 
-bool DirectIntegrator::visible(const ShadingPoint& sp, const LightSample& ls, int light) const {
-  if (!m_scene.occluded(sp, ls.wi, ls.dist)) return true;
-  if (std::isinf(ls.dist) || !m_scene.lights[light]->can_occlude_own_samples()) return false;
-  // The any-hit query stops a relative margin short of the sampled point, but
-  // a ray grazing the light's own surface (near a sphere's silhouette) can
-  // meet it earlier than that: the sample is still visible when the first
-  // surface along wi is that light, at the sampled distance.
-  const auto first = m_scene.intersect(m_scene.spawn_ray(sp, ls.wi));
-  if (!first || first->light != light) return !first;
-  return std::abs(glm::distance(sp.p, first->p) - ls.dist) <= 1e-2f * ls.dist;
-}
-
-Rgb DirectIntegrator::emitter_seen(const ShadingPoint& sp, Vec3 wi_world, const SurfaceHit& next, float dir_pdf,
+Rgb DirectIntegrator::emitter_seen(const SurfaceHit& hit, Vec3 wi_world, const SurfaceHit& next, float dir_pdf,
                                    bool weighted) const {
-  if (next.light < 0 || m_slot_of_light[next.light] < 0) return Rgb(0.0f);
+  if (next.light < 0 || m_slot_of_light[next.light] < 0 || by_control_variate(next.light, hit)) return Rgb(0.0f);
+  const ShadingPoint sp = hit.shading_point();
   const Light& light = *m_scene.lights[next.light];
   LightHit lh = next.light_hit();
   lh.dist = glm::distance(sp.p, next.p);
@@ -175,14 +179,14 @@ Rgb DirectIntegrator::sample_directions(const SurfaceHit& hit, const Frame& fram
     if (m_options.shadows) {
       if (const auto next = m_scene.intersect(ray)) {
         escaped = false;
-        sum += fcos * emitter_seen(sp, wi_world, *next, pdf, weighted);
+        sum += fcos * emitter_seen(hit, wi_world, *next, pdf, weighted);
       }
     } else {
       ray.mask = kMaskEmitter;
       for (int k = 0; k < kMaxEmitterHits; ++k) {
         const auto next = m_scene.intersect(ray);
         if (!next) break;
-        sum += fcos * emitter_seen(sp, wi_world, *next, pdf, weighted);
+        sum += fcos * emitter_seen(hit, wi_world, *next, pdf, weighted);
         // Past this hit by more than its round-off (which grows with the
         // coordinates' magnitude, math.h ray_offset_scale).
         ray.tnear = next->t * (1.0f + 1e-5f) + 1e-6f + kRelativeRayOffset * max_abs_component(next->p);
@@ -190,6 +194,7 @@ Rgb DirectIntegrator::sample_directions(const SurfaceHit& hit, const Frame& fram
     }
     if (escaped) {
       for (int k : m_scene.environment_lights()) {
+        if (by_control_variate(k, hit)) continue;
         const Light& light = *m_scene.lights[k];
         const Rgb le = light.le(wi_world, LightHit{});
         if (is_black(le)) continue;

@@ -3,11 +3,18 @@
 // with the integral over the extended lights estimated by
 //   uniform / cosine / bsdf: directions from the hemisphere or the material,
 //   light / light-area:      points on the lights (solid angle or area),
-//   mis:                     both, weighted by the power heuristic (Veach 1995).
+//   mis:                     both, weighted by the power heuristic (Veach 1995),
+//   cv / auto:               closed-form control variates for the lights that
+//                            have one at the hit (control_variates.h), mis for
+//                            the others.
 #pragma once
 
 #include <radiant/integrator.h>
 #include <radiant/sampling.h>
+
+#include "integrators/control_variates.h"
+
+#include <optional>
 
 namespace radiant {
 
@@ -32,11 +39,13 @@ class DirectIntegrator final : public Integrator {
   // MIS weight of a direction found by the direction technique, which light
   // sampling would have produced with density light_pdf.
   float direction_weight(float dir_pdf, float light_pdf) const;
-  // Whether the light sample of light index `light` reaches sp (shadow ray).
-  bool visible(const ShadingPoint& sp, const LightSample& ls, int light) const;
-  // Emitted radiance a direction sample sees at `next` (0 unless it is an
-  // extended light's surface), MIS-weighted when `weighted`.
-  Rgb emitter_seen(const ShadingPoint& sp, Vec3 wi_world, const SurfaceHit& next, float dir_pdf,
+  // Whether light k is left to the control variates at this hit (cv, auto).
+  bool by_control_variate(int k, const SurfaceHit& hit) const { return m_cv && m_cv->covers(k, hit); }
+  // Whether some extended light is not (so that mis has work at this hit).
+  bool needs_mis(const SurfaceHit& hit) const;
+  // Emitted radiance a direction sample from `hit` sees at `next` (0 unless
+  // it is an extended light's surface), MIS-weighted when `weighted`.
+  Rgb emitter_seen(const SurfaceHit& hit, Vec3 wi_world, const SurfaceHit& next, float dir_pdf,
                    bool weighted) const;
 
   // Most emitter surfaces an unshadowed direction sample passes through.
@@ -48,6 +57,7 @@ class DirectIntegrator final : public Integrator {
   std::vector<int> m_extended;       // indices of the non-delta lights
   std::vector<int> m_slot_of_light;  // light index -> position in m_extended, or -1
   Distribution1D m_selection;        // over m_extended, for Uniform / Power
+  std::optional<ControlVariates> m_cv;  // with cv and auto
 };
 
 }  // namespace radiant

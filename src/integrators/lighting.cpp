@@ -14,6 +14,18 @@ bool visible_now(const Scene& scene, const ShadingPoint& sp, Vec3 wi, float dist
   return false;
 }
 
+bool light_sample_visible(const Scene& scene, const ShadingPoint& sp, const LightSample& ls, int light) {
+  if (!scene.occluded(sp, ls.wi, ls.dist)) return true;
+  if (std::isinf(ls.dist) || !scene.lights[light]->can_occlude_own_samples()) return false;
+  // The any-hit query stops a relative margin short of the sampled point, but
+  // a ray grazing the light's own surface (near a sphere's silhouette) can
+  // meet it earlier than that: the sample is still visible when the first
+  // surface along wi is that light, at the sampled distance.
+  const auto first = scene.intersect(scene.spawn_ray(sp, ls.wi));
+  if (!first || first->light != light) return !first;
+  return std::abs(glm::distance(sp.p, first->p) - ls.dist) <= 1e-2f * ls.dist;
+}
+
 Rgb delta_lights_radiance(const Scene& scene, const ShadingPoint& sp, const Frame& frame, Vec3 wo_world,
                           const Bsdf& bsdf, bool shadows, DeferredShadows* deferred) {
   Rgb sum(0.0f);

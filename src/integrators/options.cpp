@@ -10,7 +10,7 @@
 namespace radiant {
 
 namespace {
-constexpr std::array<std::pair<const char*, Estimator>, 7> kEstimators = {{
+constexpr std::array<std::pair<const char*, Estimator>, 9> kEstimators = {{
     {"uniform", Estimator::Uniform},
     {"cosine", Estimator::Cosine},
     {"bsdf", Estimator::Bsdf},
@@ -18,6 +18,8 @@ constexpr std::array<std::pair<const char*, Estimator>, 7> kEstimators = {{
     {"light-area", Estimator::LightArea},
     {"mis", Estimator::Mis},
     {"analytic", Estimator::Analytic},
+    {"cv", Estimator::Cv},
+    {"auto", Estimator::Auto},
 }};
 constexpr std::array<std::pair<const char*, ShadingMode>, 5> kShadingModes = {{
     {"reference", ShadingMode::Reference},

@@ -341,6 +341,7 @@ std::map<std::string, std::string> render_metadata(const Scene& scene, const Ren
       {"render_end", to_string(end)},
   };
   if (options.estimator == Estimator::Analytic) m["analytic"] = "unshadowed closed form";
+  if (options.shading == ShadingMode::Reference) m["light_estimators"] = light_estimators(scene, options);
   return m;
 }
 

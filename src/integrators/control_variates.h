@@ -1,0 +1,44 @@
+// Closed-form control variates for the extended lights (`--estimator cv` and
+// the per-light choice of `--estimator auto`). For a light whose unshadowed
+// integral U at the hit has a closed form (analytic.h), n = 2 light_samples
+// light samples give unshadowed values F_j = f L cos / pdf and visibilities
+// V_j, and the shadowed integral is estimated by
+//   X = (1/n) sum_j [ beta_j U + (F_j V_j - beta_j F_j) ],
+//   beta_j = mean of V_i over the other valid samples i != j (1 if none).
+// Each beta_j is a function of the other samples' sampler dimensions only,
+// independent of sample j's (one sampler point, separate dimensions), so
+// E[beta_j (U - F_j)] = E[beta_j] E[U - F_j] = 0 and X is unbiased
+// (docs/estimators.md). X is linear in the visibilities, so its shadow rays
+// can be deferred like any other, each carrying its own coefficient.
+#pragma once
+
+#include <radiant/integrator.h>
+#include <radiant/sampling.h>
+
+#include <vector>
+
+namespace radiant {
+
+class ControlVariates {
+ public:
+  ControlVariates(const Scene& scene, const RenderOptions& options);
+
+  // Whether light k (an index into scene.lights) is estimated here at this
+  // hit; every other light is left to mis.
+  bool covers(int k, const SurfaceHit& hit) const;
+  // The sum of X over the lights covered at the hit. `frame` is the shading
+  // frame, wo the view direction in it, wo_world the same in world space.
+  Rgb estimate(const SurfaceHit& hit, const Frame& frame, Vec3 wo, Vec3 wo_world, Sampler& sampler,
+               DeferredShadows* deferred) const;
+
+ private:
+  Rgb light_estimate(int k, const SurfaceHit& hit, const Frame& frame, Vec3 wo, Vec3 wo_world, Sampler& sampler,
+                     DeferredShadows* deferred) const;
+
+  const Scene& m_scene;
+  bool m_shadows;
+  int m_samples;                   // n, per covered light and camera sample
+  std::vector<char> m_candidate;   // per light: has a closed form for some material
+};
+
+}  // namespace radiant

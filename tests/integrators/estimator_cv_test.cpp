@@ -1,0 +1,254 @@
+// The closed-form control variates (--estimator cv) and the per-light choice
+// of --estimator auto, against references computed here by quadrature (not
+// by src/integrators/analytic*.cpp): a receiver fully lit, fully shadowed and
+// in penumbra under quad, triangle-mesh and sphere lights, with an opaque
+// half-plane as the occluder, for Lambert and normalized Phong. t-tests use
+// the measured standard error (independent sampler, fixed seeds) and show
+// their power to see a 1% error; exact cases must match to float precision.
+#include <radiant/image_io.h>
+
+#include <gtest/gtest.h>
+
+#include "integrators/estimator_support.h"
+#include "support/closed_forms.h"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+
+namespace radiant::test {
+namespace {
+
+constexpr double kAlpha = 1e-4;
+using Integrand = std::function<double(DVec3 u)>;  // f cos over solid angle, without L
+
+// The receiver at the origin, normal +y, seen from `kView`.
+const DVec3 kView = glm::normalize(DVec3(-1.0, 0.4, 0.2));
+constexpr double kOccluderHeight = 0.5;
+
+// A 1x1 orthographic camera with a 1e-6 m footprint: every sample shades the
+// same point to float precision.
+std::string point_camera() {
+  return R"("camera": {"type": "orthographic", "position": )" + json_vec(3.0 * kView) +
+         R"(, "look_at": [0, 0, 0], "up": [0, 1, 0], "height": 1e-6, "resolution": [1, 1]})";
+}
+
+// An opaque horizontal half-plane at y = 0.5 covering x >= x0 (the camera's
+// ray passes it at x ~ -1.25).
+std::string occluder(double x0) {
+  return R"({"type": "quad", "corner": )" + json_vec({x0, kOccluderHeight, -3.0}) + R"(, "edge_u": )" +
+         json_vec({0.0, 0.0, 6.0}) + R"(, "edge_v": )" + json_vec({3.0 - x0, 0.0, 0.0}) +
+         R"(, "material": "occluder"})";
+}
+bool blocked(DVec3 u, double x0) { return u.y > 0.0 && kOccluderHeight * u.x / u.y >= x0; }
+
+struct Material {
+  const char* json;
+  Integrand f_cos;  // f(wo, u) max(0, n.u)
+};
+Material lambert() {
+  return {R"({"type": "lambert", "albedo": 0.8})", [](DVec3 u) { return 0.8 / M_PI * std::max(0.0, u.y); }};
+}
+Material phong() {
+  const DVec3 n(0, 1, 0), r = 2.0 * glm::dot(n, kView) * n - kView;
+  return {R"({"type": "phong", "diffuse": 0.3, "specular": 0.5, "exponent": 6, "variant": "normalized"})",
+          [r](DVec3 u) {
+            const double spec = 0.5 * 8.0 / (2.0 * M_PI) * std::pow(std::max(0.0, glm::dot(r, u)), 6.0);
+            return (0.3 / M_PI + spec) * std::max(0.0, u.y);
+          }};
+}
+
+std::string scene_json(const Material& m, const std::string& lights, double x0) {
+  return "{" + point_camera() + R"(, "materials": {"m": )" + m.json +
+         R"(, "occluder": {"type": "lambert", "albedo": 0.5}}, "shapes": [)" + receiver_quad({0, 1, 0}, "m") + ", " +
+         occluder(x0) + R"(], "lights": [)" + lights + "]}";
+}
+
+// The light rectangle x in [0.1, 0.7], z in [-0.4, 0.2] at y = 1, emitting
+// downwards; from the origin the occluder hides its part x >= 2 x0.
+constexpr double kXa = 0.1, kXb = 0.7, kZa = -0.4, kZb = 0.2, kL = 3.0;
+std::string quad_light() {
+  return R"({"type": "quad", "corner": [0.1, 1, -0.4], "edge_u": [0.6, 0, 0], "edge_v": [0, 0, 0.6], "radiance": 3})";
+}
+std::string mesh_light() {
+  const auto dir = test_temp_dir("cv_mesh_light");
+  std::ofstream obj(dir / "rect.obj");
+  // Counter-clockwise seen from below: the normal points down.
+  obj << "v 0.1 1 -0.4\nv 0.7 1 -0.4\nv 0.7 1 0.2\nv 0.1 1 0.2\nf 1 2 3\nf 1 3 4\n";
+  return R"({"type": "mesh", "file": ")" + (dir / "rect.obj").string() + R"(", "radiance": 3})";
+}
+// Midpoint quadrature of L g over the visible part of the rectangle.
+double rectangle_reference(const Integrand& g, double x0) {
+  const double xb = std::min(kXb, 2.0 * x0);
+  if (xb <= kXa) return 0.0;
+  const int n = 600;
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const DVec3 p(kXa + (i + 0.5) / n * (xb - kXa), 1.0, kZa + (j + 0.5) / n * (kZb - kZa));
+      const double r2 = glm::dot(p, p);
+      const DVec3 u = p / std::sqrt(r2);
+      sum += g(u) * u.y / r2;  // the light's cosine is u.y
+    }
+  return kL * sum * (xb - kXa) * (kZb - kZa) / (double(n) * n);
+}
+
+// A sphere light of radiance 3 at (0.4, 1, -0.1), radius 0.25.
+const DVec3 kCentre(0.4, 1.0, -0.1);
+constexpr double kRadius = 0.25;
+std::string sphere_light(DVec3 centre = kCentre) {
+  return R"({"type": "sphere", "center": )" + json_vec(centre) + R"(, "radius": 0.25, "radiance": 3})";
+}
+// Midpoint quadrature of L g over the visible directions of the sphere's cone.
+double sphere_reference(const Integrand& g, double x0, DVec3 centre = kCentre) {
+  const double d = glm::length(centre), cos_s = std::sqrt(1.0 - kRadius * kRadius / (d * d));
+  const DVec3 w = centre / d;
+  const DVec3 a = glm::normalize(glm::cross(w, DVec3(1, 0, 0))), b = glm::cross(w, a);
+  const int n = 1500;
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double c = cos_s + (i + 0.5) / n * (1.0 - cos_s), s = std::sqrt(1.0 - c * c);
+    for (int j = 0; j < n; ++j) {
+      const double phi = (j + 0.5) / n * 2.0 * M_PI;
+      const DVec3 u = c * w + s * (std::cos(phi) * a + std::sin(phi) * b);
+      if (!blocked(u, x0)) sum += g(u);
+    }
+  }
+  return kL * sum * (1.0 - cos_s) * 2.0 * M_PI / (double(n) * n);
+}
+
+// Occluder edges: beyond the light (lit), before it (shadowed), across it.
+struct Occlusion {
+  double x0;
+  const char* what;
+};
+const Occlusion kLit{1.0, "fully lit"}, kShadowed{-0.5, "fully shadowed"}, kPenumbra{0.2, "penumbra"};
+
+// Renders with cv and auto, checks against `expected`: exact where the
+// estimate has no spread, otherwise a t-test that can see a 1% error.
+void check_cv(const std::string& json, double expected, int spp, const std::string& what) {
+  SCOPED_TRACE(what);
+  const Scene scene = scene_from_json(json);
+  for (Estimator e : {Estimator::Cv, Estimator::Auto}) {
+    const Estimate est = render_estimate(scene, estimator_options(e, spp, SamplerType::Independent, 5));
+    std::printf("  %-34s %-4s mean %.7f expected %.7f rel.stderr %.2e\n", what.c_str(), to_string(e).c_str(),
+                est.mean, expected, est.stderr_ / std::max(expected, 1e-30));
+    if (expected == 0.0) {
+      EXPECT_EQ(est.mean, 0.0) << to_string(e);
+      EXPECT_EQ(est.stderr_, 0.0) << to_string(e);
+      continue;
+    }
+    const TTestResult t = render_t_test(est, expected, kAlpha);
+    EXPECT_TRUE(t.passed) << to_string(e) << ": " << t.report;
+    EXPECT_FALSE(render_t_test(est, expected * 1.01, kAlpha).passed) << to_string(e) << " cannot see a 1% error";
+    EXPECT_FALSE(render_t_test(est, expected * 0.99, kAlpha).passed) << to_string(e) << " cannot see a 1% error";
+  }
+}
+
+void check_light(const std::string& light, const std::function<double(const Integrand&, double)>& reference,
+                 const Material& m, const std::string& what) {
+  for (const Occlusion& o : {kLit, kShadowed, kPenumbra}) {
+    const double expected = reference(m.f_cos, o.x0);
+    check_cv(scene_json(m, light, o.x0), expected, o.x0 == kPenumbra.x0 ? 240000 : 2000, what + ", " + o.what);
+  }
+}
+
+TEST(EstimatorCv, QuadLightLambertAndPhong) {
+  // The quadrature itself against Lambert's formula (unoccluded).
+  const std::vector<DVec3> rect = {{kXa, 1, kZa}, {kXb, 1, kZa}, {kXb, 1, kZb}, {kXa, 1, kZb}};
+  EXPECT_NEAR(rectangle_reference(lambert().f_cos, kLit.x0),
+              0.8 / M_PI * polygon_irradiance(kL, rect, DVec3(0.0), DVec3(0, 1, 0)), 1e-6);
+  check_light(quad_light(), rectangle_reference, lambert(), "quad, lambert");
+  check_light(quad_light(), rectangle_reference, phong(), "quad, phong");
+}
+
+TEST(EstimatorCv, TriangleMeshLightLambertAndPhong) {
+  check_light(mesh_light(), rectangle_reference, lambert(), "mesh, lambert");
+  check_light(mesh_light(), rectangle_reference, phong(), "mesh, phong");
+}
+
+TEST(EstimatorCv, SphereLightLambertAndPhongFallback) {
+  const double d = glm::length(kCentre);
+  EXPECT_NEAR(sphere_reference(lambert().f_cos, kLit.x0),
+              0.8 / M_PI * sphere_irradiance(kL, kRadius, d, std::acos(kCentre.y / d)), 2e-6);
+  check_light(sphere_light(), sphere_reference, lambert(), "sphere, lambert");
+  // Phong under a sphere light has no closed form: that light falls back to
+  // mis, which has variance even where the receiver is fully lit.
+  for (const Occlusion& o : {kLit, kPenumbra}) {
+    check_cv(scene_json(phong(), sphere_light(), o.x0), sphere_reference(phong().f_cos, o.x0),
+             o.x0 == kPenumbra.x0 ? 300000 : 60000,
+             std::string("sphere, phong (mis fallback), ") + o.what);
+  }
+}
+
+TEST(EstimatorCv, MixedLightsFallBackPerLightUnderEverySelection) {
+  // One hit, three lights: the quad light by control variate, the sphere
+  // light (Phong: no closed form) by mis, the point light exactly.
+  const Material m = phong();
+  const DVec3 point(-0.3, 0.8, 0.4), centre(-0.5, 1.2, 0.3);  // neither in the other lights' way
+  const double r2 = glm::dot(point, point);
+  const double point_part = 0.7 * m.f_cos(point / std::sqrt(r2)) / r2;  // intensity 0.7; not occluded
+  ASSERT_FALSE(blocked(point, kPenumbra.x0));
+  const double expected = rectangle_reference(m.f_cos, kPenumbra.x0) + sphere_reference(m.f_cos, kPenumbra.x0, centre) +
+                          point_part;
+  const std::string lights = quad_light() + ", " + sphere_light(centre) + R"(, {"type": "point", "position": )" +
+                             json_vec(point) + R"(, "intensity": 0.7})";
+  const Scene scene = scene_from_json(scene_json(m, lights, kPenumbra.x0));
+  for (LightSelection sel : {LightSelection::All, LightSelection::Uniform, LightSelection::Power}) {
+    RenderOptions o = estimator_options(Estimator::Auto, 200000, SamplerType::Independent, 11);
+    o.light_selection = sel;
+    const Estimate est = render_estimate(scene, o);
+    std::printf("  mixed lights, %-7s mean %.7f expected %.7f rel.stderr %.2e\n", to_string(sel).c_str(), est.mean,
+                expected, est.stderr_ / expected);
+    const TTestResult t = render_t_test(est, expected, kAlpha);
+    EXPECT_TRUE(t.passed) << to_string(sel) << ": " << t.report;
+    EXPECT_FALSE(render_t_test(est, expected * 1.01, kAlpha).passed) << to_string(sel) << ": no power";
+  }
+}
+
+// Zero variance where the closed form is exact and nothing occludes: every
+// sample is U, which the analytic estimator computes alone.
+TEST(EstimatorCv, FullyLitPixelHasNoVarianceAndEqualsTheAnalyticEstimator) {
+  const std::string env_only = "{" + point_camera() + R"(, "materials": {"m": )" + phong().json +
+                               R"(}, "shapes": [)" + receiver_quad({0, 1, 0}, "m") +
+                               R"(], "lights": [{"type": "environment", "radiance": 0.6}]})";
+  const struct {
+    std::string json;
+    const char* what;
+  } cases[] = {{scene_json(lambert(), quad_light(), kLit.x0), "quad, lambert"},
+               {scene_json(phong(), quad_light(), kLit.x0), "quad, phong"},
+               {scene_json(lambert(), mesh_light(), kLit.x0), "mesh, lambert"},
+               {scene_json(phong(), mesh_light(), kLit.x0), "mesh, phong"},
+               {scene_json(lambert(), sphere_light(), kLit.x0), "sphere, lambert"},
+               {env_only, "constant environment, phong"}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.what);
+    const Scene scene = scene_from_json(c.json);
+    const Estimate analytic = render_estimate(scene, estimator_options(Estimator::Analytic, 1));
+    for (SamplerType s : {SamplerType::Sobol, SamplerType::Independent}) {
+      for (Estimator e : {Estimator::Cv, Estimator::Auto}) {
+        const Estimate est = render_estimate(scene, estimator_options(e, 64, s, 2));
+        EXPECT_LE(est.stderr_, 1e-6 * analytic.mean) << to_string(e) << " " << to_string(s);
+        EXPECT_NEAR(est.mean, analytic.mean, 1e-6 * analytic.mean) << to_string(e) << " " << to_string(s);
+      }
+    }
+  }
+}
+
+TEST(EstimatorCv, AutoIsTheDefaultAndTheHeaderNamesEachLightsMethod) {
+  EXPECT_EQ(RenderOptions{}.estimator, Estimator::Auto);
+  EXPECT_EQ(parse_estimator("cv"), Estimator::Cv);
+  EXPECT_EQ(to_string(Estimator::Auto), "auto");
+  const std::string lights = quad_light() + R"(, {"type": "point", "position": [0, 1, 0], "intensity": 1})";
+  const Scene scene = scene_from_json(scene_json(lambert(), lights, kLit.x0));
+  RenderOptions o = estimator_options(Estimator::Auto, 1);
+  const Image image = render(scene, o, {});
+  EXPECT_EQ(image.metadata.at("estimator"), "auto");
+  EXPECT_EQ(image.metadata.at("light_estimators"),
+            "lights[0] quad: cv where the material has a closed form, else mis; lights[1] point: exact");
+  o.estimator = Estimator::Mis;
+  EXPECT_EQ(render(scene, o, {}).metadata.at("light_estimators"), "lights[0] quad: mis; lights[1] point: exact");
+}
+
+}  // namespace
+}  // namespace radiant::test
