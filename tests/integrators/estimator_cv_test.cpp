@@ -146,44 +146,54 @@ void check_cv(const std::string& json, double expected, int spp, const std::stri
 }
 
 void check_light(const std::string& light, const std::function<double(const Integrand&, double)>& reference,
-                 const Material& m, const std::string& what) {
-  for (const Occlusion& o : {kLit, kShadowed, kPenumbra}) {
+                 const Material& m, const std::string& what, std::initializer_list<Occlusion> cases) {
+  for (const Occlusion& o : cases) {
     const double expected = reference(m.f_cos, o.x0);
     check_cv(scene_json(m, light, o.x0), expected, o.x0 == kPenumbra.x0 ? 240000 : 2000, what + ", " + o.what);
   }
 }
+double sphere_at_default(const Integrand& g, double x0) { return sphere_reference(g, x0); }
 
-TEST(EstimatorCv, QuadLightLambertAndPhong) {
+// Fully lit and fully shadowed receivers are exact (fast); the penumbra's
+// t-tests need 240000 samples each and carry "Slow" in their name.
+TEST(EstimatorCv, QuadAndMeshLightsLitAndShadowedAreExact) {
   // The quadrature itself against Lambert's formula (unoccluded).
   const std::vector<DVec3> rect = {{kXa, 1, kZa}, {kXb, 1, kZa}, {kXb, 1, kZb}, {kXa, 1, kZb}};
   EXPECT_NEAR(rectangle_reference(lambert().f_cos, kLit.x0),
               0.8 / M_PI * polygon_irradiance(kL, rect, DVec3(0.0), DVec3(0, 1, 0)), 1e-6);
-  check_light(quad_light(), rectangle_reference, lambert(), "quad, lambert");
-  check_light(quad_light(), rectangle_reference, phong(), "quad, phong");
-}
-
-TEST(EstimatorCv, TriangleMeshLightLambertAndPhong) {
-  check_light(mesh_light(), rectangle_reference, lambert(), "mesh, lambert");
-  check_light(mesh_light(), rectangle_reference, phong(), "mesh, phong");
-}
-
-TEST(EstimatorCv, SphereLightLambertAndPhongFallback) {
-  const double d = glm::length(kCentre);
-  EXPECT_NEAR(sphere_reference(lambert().f_cos, kLit.x0),
-              0.8 / M_PI * sphere_irradiance(kL, kRadius, d, std::acos(kCentre.y / d)), 2e-6);
-  check_light(sphere_light(), sphere_reference, lambert(), "sphere, lambert");
-  // Phong under a sphere light has no closed form: that light falls back to
-  // mis, which has variance even where the receiver is fully lit.
-  for (const Occlusion& o : {kLit, kPenumbra}) {
-    check_cv(scene_json(phong(), sphere_light(), o.x0), sphere_reference(phong().f_cos, o.x0),
-             o.x0 == kPenumbra.x0 ? 300000 : 60000,
-             std::string("sphere, phong (mis fallback), ") + o.what);
+  for (const auto& [light, name] : {std::pair{quad_light(), "quad"}, std::pair{mesh_light(), "mesh"}}) {
+    check_light(light, rectangle_reference, lambert(), std::string(name) + ", lambert", {kLit, kShadowed});
+    check_light(light, rectangle_reference, phong(), std::string(name) + ", phong", {kLit, kShadowed});
   }
 }
 
-TEST(EstimatorCv, MixedLightsFallBackPerLightUnderEverySelection) {
-  // One hit, three lights: the quad light by control variate, the sphere
-  // light (Phong: no closed form) by mis, the point light exactly.
+TEST(EstimatorCv, SphereLightLitAndShadowedAreExact) {
+  const double d = glm::length(kCentre);
+  EXPECT_NEAR(sphere_reference(lambert().f_cos, kLit.x0),
+              0.8 / M_PI * sphere_irradiance(kL, kRadius, d, std::acos(kCentre.y / d)), 2e-6);
+  check_light(sphere_light(), sphere_at_default, lambert(), "sphere, lambert", {kLit, kShadowed});
+}
+
+TEST(EstimatorCvSlow, PenumbraUnderQuadMeshAndSphereLights) {
+  for (const auto& [light, name] : {std::pair{quad_light(), "quad"}, std::pair{mesh_light(), "mesh"}}) {
+    check_light(light, rectangle_reference, lambert(), std::string(name) + ", lambert", {kPenumbra});
+    check_light(light, rectangle_reference, phong(), std::string(name) + ", phong", {kPenumbra});
+  }
+  check_light(sphere_light(), sphere_at_default, lambert(), "sphere, lambert", {kPenumbra});
+}
+
+// Phong under a sphere light has no closed form: that light falls back to
+// mis, which has variance even where the receiver is fully lit.
+TEST(EstimatorCvSlow, SpherePhongFallsBackToMis) {
+  for (const Occlusion& o : {kLit, kPenumbra}) {
+    check_cv(scene_json(phong(), sphere_light(), o.x0), sphere_reference(phong().f_cos, o.x0),
+             o.x0 == kPenumbra.x0 ? 300000 : 60000, std::string("sphere, phong (mis fallback), ") + o.what);
+  }
+}
+
+// One hit, three lights: the quad light by control variate, the sphere light
+// (Phong: no closed form) by mis, the point light exactly.
+void check_mixed_lights(std::initializer_list<LightSelection> selections, int spp, double detectable) {
   const Material m = phong();
   const DVec3 point(-0.3, 0.8, 0.4), centre(-0.5, 1.2, 0.3);  // neither in the other lights' way
   const double r2 = glm::dot(point, point);
@@ -194,16 +204,22 @@ TEST(EstimatorCv, MixedLightsFallBackPerLightUnderEverySelection) {
   const std::string lights = quad_light() + ", " + sphere_light(centre) + R"(, {"type": "point", "position": )" +
                              json_vec(point) + R"(, "intensity": 0.7})";
   const Scene scene = scene_from_json(scene_json(m, lights, kPenumbra.x0));
-  for (LightSelection sel : {LightSelection::All, LightSelection::Uniform, LightSelection::Power}) {
-    RenderOptions o = estimator_options(Estimator::Auto, 200000, SamplerType::Independent, 11);
+  for (LightSelection sel : selections) {
+    RenderOptions o = estimator_options(Estimator::Auto, spp, SamplerType::Independent, 11);
     o.light_selection = sel;
     const Estimate est = render_estimate(scene, o);
     std::printf("  mixed lights, %-7s mean %.7f expected %.7f rel.stderr %.2e\n", to_string(sel).c_str(), est.mean,
                 expected, est.stderr_ / expected);
     const TTestResult t = render_t_test(est, expected, kAlpha);
     EXPECT_TRUE(t.passed) << to_string(sel) << ": " << t.report;
-    EXPECT_FALSE(render_t_test(est, expected * 1.01, kAlpha).passed) << to_string(sel) << ": no power";
+    EXPECT_FALSE(render_t_test(est, expected * (1.0 + detectable), kAlpha).passed) << to_string(sel) << ": no power";
+    EXPECT_FALSE(render_t_test(est, expected * (1.0 - detectable), kAlpha).passed) << to_string(sel) << ": no power";
   }
+}
+
+TEST(EstimatorCv, MixedLightsFallBackPerLight) { check_mixed_lights({LightSelection::All}, 20000, 0.03); }
+TEST(EstimatorCvSlow, MixedLightsFallBackPerLightUnderEverySelection) {
+  check_mixed_lights({LightSelection::All, LightSelection::Uniform, LightSelection::Power}, 200000, 0.01);
 }
 
 // Zero variance where the closed form is exact and nothing occludes: every
