@@ -356,7 +356,9 @@ std::map<std::string, std::string> render_metadata(const Scene& scene, const Ren
       {"render_end", to_string(end)},
   };
   if (options.estimator == Estimator::Analytic) m["analytic"] = "unshadowed closed form";
-  if (options.shading != ShadingMode::Reference) {
+  if (options.shading == ShadingMode::Reference) {
+    m["light_estimators"] = light_estimators(scene, options);
+  } else {
     const std::string stand_ins = stand_in_summary(scene);
     m["stand_ins"] = stand_ins.empty() ? "none" : stand_ins;
   }
