@@ -45,7 +45,9 @@ Scene material_scene(const ToolArgs& args, const std::string& material, const st
   if (material.find('{') == std::string::npos) object = "{\"type\": \"" + material + "\"}";
   const std::string text = "{\"camera\": {}, \"materials\": {\"m\": " + object + "}}";
   *index = 0;
-  return build_scene(parse_scene_text(text, "--material", "."));
+  Scene scene = build_scene(parse_scene_text(text, "--material", "."));
+  print_warnings(scene);  // the energy rule's, for instance
+  return scene;
 }
 
 struct LobeCurve {

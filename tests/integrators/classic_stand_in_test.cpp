@@ -148,6 +148,20 @@ TEST(ClassicStandIn, EnvironmentBecomesItsMeanRadianceInTheAmbientTerm) {
   EXPECT_TRUE(classic.lights().empty());
 }
 
+TEST(ClassicStandIn, AutoAmbientReflectsTheStandIns) {
+  // A floor under a quad light only: the delta lights alone give no ambient
+  // term; the classic modes' "auto" reflects the stand-in's light.
+  const Scene scene = test::scene_from_json(R"({"camera": {"resolution": [1, 1]}, "ambient": "auto",
+      "materials": {"m": {"type": "lambert", "albedo": 0.5}},
+      "shapes": [{"type": "quad", "corner": [-1, 0, -1], "edge_u": [0, 0, 2], "edge_v": [2, 0, 0], "material": "m"}],
+      "lights": [{"type": "quad", "corner": [-0.1, 1, -0.1], "edge_u": [0.2, 0, 0], "edge_v": [0, 0, 0.2],
+                  "radiance": 10}]})");
+  const ClassicIntegrator classic(scene, phong_options());
+  EXPECT_EQ(auto_ambient(scene), Rgb(0.0f));
+  EXPECT_GT(classic.ambient().x, 0.0f);
+  EXPECT_EQ(classic.ambient(), auto_ambient(scene, classic.lights()));
+}
+
 TEST(ClassicStandIn, SummaryNamesEveryStandIn) {
   const Scene scene = test::scene_from_json(R"({"camera": {"resolution": [1, 1]}, "lights": [
       {"type": "quad", "corner": [0, 1, 0], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "radiance": 1},
