@@ -13,8 +13,9 @@ against the reference, one point per method.
      one-sided Lambertian quad emits pi A L, a point 4 pi I); reference: MIS
      4096 spp.
   C. hdr_environment under the classic modes, whose built-in stand-in for
-     the sky is its mean radiance in the ambient term (the sky stays visible
-     in the background); reference: MIS 4096 spp.
+     the sky is a directional light for its sun and the mean radiance of the
+     rest in the ambient term (the sky stays visible in the background);
+     reference: MIS 4096 spp.
   Monte Carlo (MIS, Sobol) at several spp is drawn in each panel."""
 import copy
 import json
@@ -123,9 +124,9 @@ def panel_b(out):
 def panel_c(out):
     scene_path = os.path.join(ROOT, "scenes", "bench", "hdr_environment.json")
     ref = reference(scene_path, out, "hdr_environment", 4096)
-    groups = {"built-in stand-in: mean radiance as ambient": stand_in_points(scene_path, ref, out, "hdr_environment")}
+    groups = {"built-in stand-in: sun + ambient": stand_in_points(scene_path, ref, out, "hdr_environment")}
     groups["MC (MIS, Sobol)"] = mc_points(scene_path, ref, out, "hdr_environment")
-    return "C: HDR sky -> ambient term (ref: MIS 4096 spp)", groups
+    return "C: HDR sky -> directional sun + ambient (ref: MIS 4096 spp)", groups
 
 
 def main():

@@ -5,6 +5,9 @@
 #include <radiant/scene_file.h>
 
 #include "io/scene_builder.h"
+#include "lights/directional.h"
+
+#include <algorithm>
 
 #include <iostream>
 
@@ -155,10 +158,82 @@ float EnvironmentLight::pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit&,
   return m_distribution.pdf(direction_to_uv(wi)) / (2.0f * kPi * kPi * sin_theta);
 }
 
+namespace {
+
+// The first moment of texel (x, y) of a w x h map, int w dw over its solid
+// angle (sr): with theta = pi v, phi = 2 pi u and
+// w = (sin(theta) sin(phi), cos(theta), -sin(theta) cos(phi)),
+// dw = sin(theta) dtheta dphi.
+Vec3d texel_moment(int x, int y, int w, int h) {
+  const double t0 = kPi * double(y) / h, t1 = kPi * double(y + 1) / h;
+  const double p0 = kTwoPi * double(x) / w, p1 = kTwoPi * double(x + 1) / w;
+  const double sin2 = (t1 - t0) / 2.0 - (std::sin(2.0 * t1) - std::sin(2.0 * t0)) / 4.0;  // int sin^2
+  const double sin_cos = (std::sin(t1) * std::sin(t1) - std::sin(t0) * std::sin(t0)) / 2.0;  // int sin cos
+  return {sin2 * (std::cos(p0) - std::cos(p1)), sin_cos * (p1 - p0), -sin2 * (std::sin(p1) - std::sin(p0))};
+}
+
+// Bright texels grouped about one direction: their int L w dw, weighted by
+// luminance and per channel, and their int L dw (what they add to 4 pi
+// times the map's mean radiance).
+struct Sun {
+  Vec3d moment_lum{0.0};
+  Vec3d moment[3] = {Vec3d(0.0), Vec3d(0.0), Vec3d(0.0)};
+  Vec3d integral{0.0};
+};
+
+}  // namespace
+
 StandIn EnvironmentLight::stand_in() const {
   StandIn s;
-  s.ambient = m_mean;
-  s.description = "environment -> its mean radiance in the ambient term";
+  if (is_constant()) {
+    s.ambient = m_constant;
+    s.description = "environment -> its radiance in the ambient term";
+    return s;
+  }
+  // The bright texels, brightest first.
+  const float threshold = kBrightRatio * luminance(m_mean);
+  std::vector<size_t> bright;
+  for (size_t i = 0; i < m_texels.size(); ++i)
+    if (luminance(m_texels[i]) > 0.0f && luminance(m_texels[i]) >= threshold) bright.push_back(i);
+  std::sort(bright.begin(), bright.end(),
+            [&](size_t a, size_t b) { return luminance(m_texels[a]) > luminance(m_texels[b]); });
+
+  // Each joins the first sun within kSunAngle, or starts one.
+  std::vector<Sun> suns;
+  const double cos_angle = std::cos(radians(kSunAngle));
+  for (const size_t i : bright) {
+    const int x = int(i % size_t(m_width)), y = int(i / size_t(m_width));
+    const Vec3d m = texel_moment(x, y, m_width, m_height);
+    const double solid_angle =
+        kTwoPi * (std::cos(kPi * double(y) / m_height) - std::cos(kPi * double(y + 1) / m_height)) / m_width;
+    auto it = std::find_if(suns.begin(), suns.end(), [&](const Sun& sun) {
+      return glm::dot(glm::normalize(sun.moment_lum), glm::normalize(m)) >= cos_angle;
+    });
+    if (it == suns.end()) {
+      if (int(suns.size()) == kMaxSuns) continue;  // stays in the ambient term
+      it = suns.insert(suns.end(), Sun{});
+    }
+    const Rgb& t = m_texels[i];
+    it->moment_lum += double(luminance(t)) * m;
+    for (int c = 0; c < 3; ++c) it->moment[c] += double(t[c]) * m;
+    it->integral += Vec3d(t) * solid_angle;
+  }
+
+  // E = n . int L w dw for a receiver that sees the whole sun: a directional
+  // light along the luminance-weighted moment with E_c = d . moment_c.
+  Vec3d removed(0.0);
+  for (const Sun& sun : suns) {
+    const Vec3d d = glm::normalize(sun.moment_lum);
+    const Rgb irradiance(float(glm::dot(d, sun.moment[0])), float(glm::dot(d, sun.moment[1])),
+                         float(glm::dot(d, sun.moment[2])));
+    s.lights.push_back(std::make_unique<DirectionalLight>(-Vec3(d), glm::max(irradiance, Rgb(0.0f))));
+    removed += sun.integral;
+  }
+  s.ambient = glm::max(m_mean - Rgb(removed / (4.0 * kPi)), Rgb(0.0f));
+  s.description = suns.empty() ? "environment -> its mean radiance in the ambient term"
+                               : "environment -> " + std::to_string(suns.size()) +
+                                     " directional light(s) for its brightest texels, the mean radiance of the rest "
+                                     "in the ambient term";
   return s;
 }
 

@@ -45,8 +45,16 @@ class EnvironmentLight final : public Light {
   // radius (the power crossing the scene's bounding disk).
   float power() const override;
   std::string name() const override { return "environment"; }
-  // Its mean radiance over the sphere, in the ambient term.
+  // A constant environment: its radiance in the ambient term. A map: up to
+  // kMaxSuns directional lights for its bright texels (luminance at least
+  // kBrightRatio times the map's mean), texels within kSunAngle degrees of a
+  // light's direction grouped into it, each with the exact irradiance its
+  // texels give a receiver that sees them all above its horizon; the mean
+  // radiance of the other texels in the ambient term (docs/shading_modes.md).
   StandIn stand_in() const override;
+  static constexpr int kMaxSuns = 4;
+  static constexpr float kBrightRatio = 32.0f;
+  static constexpr float kSunAngle = 10.0f;
   void set_scene_bounds(Vec3, float radius) override { m_scene_radius = radius; }
 
   bool is_constant() const { return m_texels.empty(); }

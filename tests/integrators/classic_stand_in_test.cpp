@@ -8,6 +8,7 @@
 #include "integrators/classic.h"
 
 #include "bsdfs/lambert.h"
+#include "lights/environment.h"
 #include "lights/mesh.h"
 #include "lights/stand_in.h"
 #include "support/closed_forms.h"
@@ -146,6 +147,58 @@ TEST(ClassicStandIn, EnvironmentBecomesItsMeanRadianceInTheAmbientTerm) {
   const ClassicIntegrator classic(scene, phong_options());
   EXPECT_EQ(classic.ambient(), Rgb(0.1f) + Rgb(0.2f, 0.4f, 0.6f));
   EXPECT_TRUE(classic.lights().empty());
+}
+
+TEST(ClassicStandIn, EnvironmentSunBecomesADirectionalLightWithItsExactIrradiance) {
+  // A 64 x 32 map: grey 0.1 everywhere but a 2 x 2 "sun" of radiance
+  // (500, 400, 300) at texels x 40..41, y 9..10.
+  const int w = 64, h = 32;
+  std::vector<Rgb> texels(size_t(w) * h, Rgb(0.1f));
+  for (int y = 9; y <= 10; ++y)
+    for (int x = 40; x <= 41; ++x) texels[size_t(y) * w + x] = Rgb(500.0f, 400.0f, 300.0f);
+  const EnvironmentLight env(w, h, texels);
+  const StandIn s = env.stand_in();
+  ASSERT_EQ(s.lights.size(), 1u);
+
+  // The ambient term: the mean radiance of the other texels over the sphere.
+  double rest = 0.0;
+  for (int y = 0; y < h; ++y) {
+    const double omega = 2.0 * kPiD * (std::cos(kPiD * y / h) - std::cos(kPiD * (y + 1) / h)) / w;
+    for (int x = 0; x < w; ++x)
+      if (!(y >= 9 && y <= 10 && x >= 40 && x <= 41)) rest += 0.1 * omega;
+  }
+  EXPECT_NEAR(s.ambient.x, rest / (4.0 * kPiD), 1e-6);
+
+  // The irradiance of the sun on receivers that see it whole, against a
+  // midpoint quadrature of L max(0, n.w) over its texels (dw = 2 pi^2
+  // sin(theta) du dv), per channel.
+  const test::DVec3 centre(EnvironmentLight::uv_to_direction(Vec2(41.0f / w, 10.0f / h)));
+  const test::DVec3 axis = glm::normalize(glm::cross(centre, test::DVec3(0, 1, 0)));
+  for (const double tilt : {0.0, 40.0, 70.0}) {
+    const test::DVec3 n = rotate(centre, axis, tilt * kPiD / 180.0);
+    constexpr int kSub = 64;
+    double exact = 0.0;
+    for (int y = 9 * kSub; y < 11 * kSub; ++y)
+      for (int x = 40 * kSub; x < 42 * kSub; ++x) {
+        const Vec2 uv((x + 0.5f) / float(w * kSub), (y + 0.5f) / float(h * kSub));
+        const test::DVec3 d(EnvironmentLight::uv_to_direction(uv));
+        const double dw = 2.0 * kPiD * kPiD * std::sin(kPiD * uv.y) / (double(w) * kSub * h * kSub);
+        exact += std::max(0.0, glm::dot(n, d)) * dw;
+      }
+    const ShadingPoint sp{Vec3(0.0f), Vec3(n), Vec3(n)};
+    const auto ls = s.lights[0]->sample_li(sp, Vec2(0.5f), LightStrategy::Best);
+    ASSERT_TRUE(ls);
+    const double cos_i = glm::dot(test::DVec3(ls->wi), n);
+    for (int c = 0; c < 3; ++c) {
+      const double L = c == 0 ? 500.0 : c == 1 ? 400.0 : 300.0;
+      EXPECT_NEAR(ls->li[c] * cos_i, L * exact, 2e-4 * L * exact) << "tilt " << tilt << " channel " << c;
+    }
+  }
+
+  // A map without bright texels keeps its whole mean in the ambient term.
+  const EnvironmentLight dim(w, h, std::vector<Rgb>(size_t(w) * h, Rgb(0.3f)));
+  EXPECT_TRUE(dim.stand_in().lights.empty());
+  EXPECT_EQ(dim.stand_in().ambient, dim.mean_radiance());
 }
 
 TEST(ClassicStandIn, AutoAmbientReflectsTheStandIns) {
