@@ -142,16 +142,35 @@ Rgb MeshLight::le(Vec3 wi, const LightHit& hit) const {
 
 namespace {
 
-// Adds L A max(0, n.w) of one triangle to the faces, merging equal normals.
-void add_face(std::vector<StandInPointLight::Face>& faces, Vec3 n, Rgb radiance_area) {
-  for (auto& f : faces) {
-    if (glm::dot(f.n, n) > 1.0f - 1e-6f) {
-      f.radiance_area += radiance_area;
-      return;
-    }
+// The cosine terms L A max(0, n.w) of a run's triangles, summed per bin of
+// normals so that a curved run costs at most kBins terms: the cells of a
+// cube map of 4 x 4 cells per face. A bin's term has the sum of its L A and
+// its triangles' area-weighted mean normal (exact for equal normals, so for
+// a planar run).
+class NormalBins {
+ public:
+  void add(Vec3 n, float area, Rgb radiance_area) {
+    const int a = std::abs(n.x) >= std::abs(n.y) && std::abs(n.x) >= std::abs(n.z) ? 0 : std::abs(n.y) >= std::abs(n.z) ? 1 : 2;
+    const float major = std::abs(n[a]);
+    const auto cell = [&](float c) { return std::clamp(static_cast<int>((c / major + 1.0f) * 2.0f), 0, 3); };
+    const int key = (2 * a + (n[a] > 0.0f)) * 16 + 4 * cell(n[(a + 1) % 3]) + cell(n[(a + 2) % 3]);
+    m_normal_sum[key] += Vec3d(n) * double(area);
+    m_radiance_area[key] += radiance_area;
+    m_used[key] = true;
   }
-  faces.push_back({n, radiance_area});
-}
+  std::vector<StandInPointLight::Face> faces() const {
+    std::vector<StandInPointLight::Face> out;
+    for (int k = 0; k < kBins; ++k)
+      if (m_used[k]) out.push_back({Vec3(glm::normalize(m_normal_sum[k])), m_radiance_area[k]});
+    return out;
+  }
+
+ private:
+  static constexpr int kBins = 6 * 16;
+  Vec3d m_normal_sum[kBins] = {};
+  Rgb m_radiance_area[kBins] = {};
+  bool m_used[kBins] = {};
+};
 
 }  // namespace
 
@@ -180,17 +199,17 @@ StandIn MeshLight::stand_in() const {
     // centroid so that the point lies on the emitter.
     Vec3d c(0.0);
     double area = 0.0;
-    std::vector<StandInPointLight::Face> faces;
+    NormalBins bins;
     for (size_t t : run) {
       c += double(m_area[t]) * Vec3d(centroid(t));
       area += m_area[t];
-      add_face(faces, m_normal[t], triangle_radiance(t) * m_area[t]);
+      bins.add(m_normal[t], m_area[t], triangle_radiance(t) * m_area[t]);
     }
     const Vec3 target(c / area);
     size_t nearest = run[0];
     for (size_t t : run)
       if (glm::length(centroid(t) - target) < glm::length(centroid(nearest) - target)) nearest = t;
-    s.lights.push_back(std::make_unique<StandInPointLight>(centroid(nearest), Rgb(0.0f), std::move(faces), 0.0f));
+    s.lights.push_back(std::make_unique<StandInPointLight>(centroid(nearest), Rgb(0.0f), bins.faces(), 0.0f));
   }
   s.description = "mesh -> " + std::to_string(s.lights.size()) +
                   " point light(s) on its triangles, intensity sum L A max(0, cos(theta))";

@@ -45,7 +45,8 @@ class MeshLight final : public Light {
   std::string name() const override { return "mesh"; }
   // Up to kMaxStandIns point lights, one per run of consecutive triangles of
   // about equal area, each on the triangle nearest the run's centroid with
-  // the run's far-field intensity sum_i L_i A_i max(0, n_i.w) (stand_in.h).
+  // the run's far-field intensity sum_i L_i A_i max(0, n_i.w) (stand_in.h),
+  // its normals summed in at most 96 bins (docs/shading_modes.md).
   StandIn stand_in() const override;
   static constexpr int kMaxStandIns = 16;
 

@@ -36,6 +36,8 @@ class StandInPointLight final : public Light {
   Vec3 position() const { return m_position; }
   // I(w), w a unit direction leaving the light.
   Rgb intensity(Vec3 w) const;
+  // The number of cosine terms (the cost of one evaluation).
+  size_t face_count() const { return m_faces.size(); }
 
  private:
   Vec3 m_position;

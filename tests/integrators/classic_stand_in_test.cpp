@@ -141,6 +141,32 @@ TEST(ClassicStandIn, MeshLightFarFieldAndPowerMatchTheMesh) {
   }
 }
 
+TEST(ClassicStandIn, CurvedMeshLightCostsBoundedTermsAndKeepsItsPower) {
+  // A dome of 64 x 32 quads (4096 triangles, as many normals): each
+  // stand-in gathers its run's normals into at most 96 bins.
+  TriangleMesh mesh;
+  const int n_phi = 64, n_theta = 32;
+  for (int i = 0; i <= n_theta; ++i)
+    for (int j = 0; j <= n_phi; ++j) {
+      const float theta = 0.5f * kPi * float(i) / n_theta, phi = 2.0f * kPi * float(j) / n_phi;
+      mesh.positions.push_back(Vec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)));
+    }
+  const auto at = [&](int i, int j) { return uint32_t(i * (n_phi + 1) + j); };
+  for (int i = 0; i < n_theta; ++i)
+    for (int j = 0; j < n_phi; ++j)
+      mesh.indices.insert(mesh.indices.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+  mesh.finish();
+  const MeshLight light(&mesh, {Rgb(1.5f)});
+  const StandIn s = light.stand_in();
+  ASSERT_EQ(s.lights.size(), size_t(MeshLight::kMaxStandIns));
+  double power = 0.0;
+  for (const auto& l : s.lights) {
+    power += l->power();
+    EXPECT_LE(dynamic_cast<const StandInPointLight&>(*l).face_count(), 96u);
+  }
+  EXPECT_NEAR(power, light.power(), 1e-4 * light.power());
+}
+
 TEST(ClassicStandIn, EnvironmentBecomesItsMeanRadianceInTheAmbientTerm) {
   const Scene scene = test::scene_from_json(R"({"camera": {"resolution": [1, 1]}, "ambient": 0.1,
       "lights": [{"type": "environment", "radiance": [0.2, 0.4, 0.6]}]})");
