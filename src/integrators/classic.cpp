@@ -48,7 +48,8 @@ Rgb ClassicIntegrator::local_model(Vec3 p, Vec3 n, Vec3 ng, Vec3 tangent, Vec3 w
   const ShadingPoint sp{p, n, ng};
   const Vec3 wo_local = frame.to_local(wo);
   Rgb sum(0.0f);
-  for (const Light* light : m_lights) sum += delta_light_radiance(m_scene, *light, sp, frame, wo_local, bsdf, m_options.shadows);
+  for (const Light* light : m_lights)
+    sum += delta_light_radiance(m_scene, *light, sp, frame, wo_local, bsdf, m_options.shadows);
   return sum;
 }
 

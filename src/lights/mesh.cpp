@@ -150,7 +150,8 @@ namespace {
 class NormalBins {
  public:
   void add(Vec3 n, float area, Rgb radiance_area) {
-    const int a = std::abs(n.x) >= std::abs(n.y) && std::abs(n.x) >= std::abs(n.z) ? 0 : std::abs(n.y) >= std::abs(n.z) ? 1 : 2;
+    const Vec3 m = glm::abs(n);
+    const int a = m.x >= m.y && m.x >= m.z ? 0 : m.y >= m.z ? 1 : 2;  // the major axis
     const float major = std::abs(n[a]);
     const auto cell = [&](float c) { return std::clamp(static_cast<int>((c / major + 1.0f) * 2.0f), 0, 3); };
     const int key = (2 * a + (n[a] > 0.0f)) * 16 + 4 * cell(n[(a + 1) % 3]) + cell(n[(a + 2) % 3]);
@@ -192,7 +193,9 @@ StandIn MeshLight::stand_in() const {
   }
 
   StandIn s;
-  const auto centroid = [&](size_t t) { return (m_mesh->vertex(t, 0) + m_mesh->vertex(t, 1) + m_mesh->vertex(t, 2)) / 3.0f; };
+  const auto centroid = [&](size_t t) {
+    return (m_mesh->vertex(t, 0) + m_mesh->vertex(t, 1) + m_mesh->vertex(t, 2)) / 3.0f;
+  };
   for (const auto& run : runs) {
     if (run.empty()) continue;
     // The run's area-weighted centroid, moved onto its nearest triangle

@@ -154,7 +154,8 @@ TEST(ClassicStandIn, CurvedMeshLightCostsBoundedTermsAndKeepsItsPower) {
   const auto at = [&](int i, int j) { return uint32_t(i * (n_phi + 1) + j); };
   for (int i = 0; i < n_theta; ++i)
     for (int j = 0; j < n_phi; ++j)
-      mesh.indices.insert(mesh.indices.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+      mesh.indices.insert(mesh.indices.end(),
+                          {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i, j + 1)});
   mesh.finish();
   const MeshLight light(&mesh, {Rgb(1.5f)});
   const StandIn s = light.stand_in();

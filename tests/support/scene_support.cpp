@@ -5,7 +5,8 @@
 namespace radiant::test {
 
 Scene scene_from_json(const std::string& json, const BuildOptions& options) {
-  return build_scene(parse_scene_text(json, "test.json", std::filesystem::path(RADIANT_SOURCE_DIR) / "scenes"), options);
+  return build_scene(parse_scene_text(json, "test.json", std::filesystem::path(RADIANT_SOURCE_DIR) / "scenes"),
+                     options);
 }
 
 Estimate render_pixel(const Scene& scene, const RenderOptions& options, int x, int y, int channel) {
