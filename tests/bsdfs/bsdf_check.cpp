@@ -168,8 +168,11 @@ void expect_sample_consistent(const Bsdf& bsdf, Vec3 wo, int count) {
     const Rgb f = bsdf.eval(wo, wi);
     return double(f.x + f.y + f.z) * wi.z;
   };
-  const double albedo = integrate_sphere(f_cos, mirror, 512, 128);
-  const double coarse = integrate_sphere(f_cos, mirror, 256, 64);
+  // Near grazing the horizon cuts every ring of the rule about the mirror
+  // direction: it needs the finer azimuth there.
+  const int n_phi = wo.z < 0.2f ? 512 : 128;
+  const double albedo = integrate_sphere(f_cos, mirror, 512, n_phi);
+  const double coarse = integrate_sphere(f_cos, mirror, 256, n_phi / 2);
   const double quadrature_error = std::max(std::abs(albedo - coarse), 1e-5 * albedo);
   const double stderr_ = count > 1 ? std::sqrt(m2 / (double(count) * (count - 1))) : 0.0;
   const double z = (mean - albedo) / std::sqrt(stderr_ * stderr_ + quadrature_error * quadrature_error);
