@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -165,6 +166,7 @@ void commit_output(const OutputFile& out, const fs::path& tmp) {
   }
   // A device or FIFO is opened as it is: never created, truncated or replaced.
   int fd = out.fd;
+  std::fflush(nullptr);  // what went to stdout or stderr before comes first
   if (out.kind == OutputKind::Stream) fd = ::open(out.target.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
   int err = fd < 0 ? errno : copy_into(tmp, fd);
   if (out.kind == OutputKind::Stream && fd >= 0 && ::close(fd) != 0 && err == 0) err = errno;

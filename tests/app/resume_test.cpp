@@ -89,6 +89,9 @@ TEST(Resume, SppBelowTheSamplesAlreadyDrawnIsBadInput) {
   ASSERT_EQ(run_radiant({"render", s.scene, "-o", ck, "--spp", "8", "--keep-state", "--quiet"}).status, 0);
   expect_resume_refused({"render", "--resume", ck, "--spp", "4"},
                         "--spp: 4 is below the 8 samples per pixel the checkpoint has already drawn", ck);
+  // The checkpoint is an input unless it is the output itself.
+  expect_resume_refused({"render", "--resume", ck, "-o", s / "b.exr", "--preview", ck},
+                        "--preview: " + ck + ": is the same file as the checkpoint being resumed", ck);
   // As many as drawn is no error: nothing more to do.
   EXPECT_EQ(run_radiant({"render", "--resume", ck, "--spp", "8", "--quiet"}).status, 0);
 }
