@@ -7,7 +7,9 @@
 #include <OpenImageIO/imageio.h>
 
 #include <bit>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <unistd.h>
 
@@ -28,6 +30,9 @@ static std::string lower_extension(const std::string& path) {
 bool keeps_uint_channels(const std::string& path) { return lower_extension(path) == ".exr"; }
 
 namespace {
+
+// " (the OS's reason)" for a failure that set errno, else nothing.
+std::string os_error_suffix(int err) { return err != 0 ? std::string(" (") + std::strerror(err) + ")" : ""; }
 
 // Writes `image` in the format of `path` (its extension) into the file `tmp`.
 void write_to(const Image& image, const std::string& path, const std::filesystem::path& tmp, float exposure) {
@@ -80,11 +85,16 @@ void write_to(const Image& image, const std::string& path, const std::filesystem
 
   auto out = OIIO::ImageOutput::create(path);
   if (!out) throw RenderError(path + ": cannot write this format: " + OIIO::geterror());
-  if (!out->open(tmp.string(), spec)) throw RenderError(path + ": cannot open for writing: " + out->geterror());
+  // OpenImageIO's messages do not say why the OS refused: errno does.
+  errno = 0;
+  if (!out->open(tmp.string(), spec))
+    throw RenderError(path + ": cannot open for writing: " + out->geterror() + os_error_suffix(errno));
   const bool ok = native.empty() ? out->write_image(OIIO::TypeDesc::FLOAT, interleaved.data())
                                  : out->write_image(OIIO::TypeDesc::UNKNOWN, native.data());
+  const int write_errno = errno;
   const bool closed = out->close();
-  if (!ok || !closed) throw RenderError(path + ": writing failed: " + out->geterror());
+  const int err = write_errno != 0 ? write_errno : errno;
+  if (!ok || !closed) throw RenderError(path + ": writing failed: " + out->geterror() + os_error_suffix(err));
 }
 
 }  // namespace

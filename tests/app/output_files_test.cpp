@@ -13,12 +13,14 @@
 #include <nlohmann/json.hpp>
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <fstream>
 #include <sstream>
 
@@ -237,6 +239,26 @@ TEST(OutputFiles, AFailedStatsWriteNamesTheFileAndTheReason) {
   ASSERT_EQ(r.err_lines().size(), 1u) << r.err;
   EXPECT_EQ(r.err_lines()[0], "radiant: render failed: " + s / "full.json" + ": writing failed: No space left on device");
   EXPECT_TRUE(fs::is_symlink(s.dir.path() / "full.json"));
+}
+
+TEST(OutputFiles, AFailedImageWriteNamesTheFileAndTheOsReason) {
+  // A file size limit of 16 KiB (inherited by radiant, with SIGXFSZ ignored)
+  // makes the EXR's write fail with EFBIG, as a full disk fails with ENOSPC.
+  SceneDir s;
+  rlimit old{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+  rlimit small = old;
+  small.rlim_cur = 16 * 1024;
+  void (*old_handler)(int) = ::signal(SIGXFSZ, SIG_IGN);
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  const RunResult r = run_radiant(s.render({"-o", s / "big.exr", "--resolution", "128", "128", "--aov", "stderr,normal"}));
+  ::setrlimit(RLIMIT_FSIZE, &old);
+  ::signal(SIGXFSZ, old_handler);
+  EXPECT_EQ(r.status, 1) << r.err;
+  ASSERT_EQ(r.err_lines().size(), 1u) << r.err;
+  EXPECT_EQ(r.err_lines()[0].rfind("radiant: render failed: " + s / "big.exr" + ": writing failed: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("(File too large)"), std::string::npos) << r.err;
+  EXPECT_EQ(s.dir.entries(), (std::vector<std::string>{"s.json", "sky.hdr", "tri.mtl", "tri.obj"}));
 }
 
 // The PID of a process that has exited and been reaped.
