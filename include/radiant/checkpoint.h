@@ -17,7 +17,7 @@ namespace radiant {
 struct RenderSettings {
   std::string scene_path;    // absolute
   std::string scene_digest;  // of the scene file's bytes
-  std::string scene_files;   // the files it reads with their digests (io/scene_inputs.h)
+  std::string scene_files;   // the files it reads with their digests (io/scene_inputs.h); empty: not recorded
   // What the run was asked to write besides the EXR, kept by a resume.
   bool keep_state = false;   // --keep-state
   std::string preview_path;  // --preview, absolute; empty: none

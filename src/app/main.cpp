@@ -249,7 +249,8 @@ void check_render_files(const RenderCommand& cmd, const SceneDescription& desc, 
     inputs.push_back({"the checkpoint being resumed", cmd.resume_path});
   const std::vector<NamedPath> outputs = {
       {"-o", cmd.out_path}, {"--preview", cmd.preview_path}, {"--stats-json", cmd.stats_path}};
-  if (resumed) check_scene_files(resumed->settings.scene_files, desc, cmd.resume_path);
+  if (resumed && !resumed->settings.scene_files.empty())
+    check_scene_files(resumed->settings.scene_files, desc, cmd.resume_path);
   prepare_outputs(outputs, inputs, true);
 }
 
@@ -325,6 +326,7 @@ int run_render(Args& args) {
   if (resumed) {
     settings = resumed->settings;
     settings.options = options;
+    if (settings.scene_files.empty()) settings.scene_files = scene_files_digest(desc);
   } else {
     settings.scene_path = std::filesystem::absolute(scene_path).lexically_normal().string();
     settings.scene_digest = file_digest(scene_path);

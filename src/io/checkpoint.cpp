@@ -99,13 +99,14 @@ class Header {
 };
 
 // The keys a checkpoint written before radiant recorded them lacks: no
-// files checked but the scene's, no state kept, no preview.
+// files recorded (the resume records them as they are now), no state kept,
+// no preview.
 void read_output_settings(const Image& image, const Header& h, RenderSettings& s) {
   const auto optional = [&image](const std::string& key, const std::string& fallback) {
     const auto it = image.metadata.find(key);
     return it == image.metadata.end() ? fallback : it->second;
   };
-  s.scene_files = optional("scene_files", "[]");
+  s.scene_files = optional("scene_files", "");
   const std::string keep = optional("keep_state", "off");
   if (keep != "on" && keep != "off") h.fail("keep_state", "expected on or off, got '" + keep + "'");
   s.keep_state = keep == "on";
@@ -120,7 +121,7 @@ std::map<std::string, std::string> settings_metadata(const RenderSettings& s) {
       {"state", "resumable"},
       {"scene_path", s.scene_path},
       {"scene_digest", s.scene_digest},
-      {"scene_files", s.scene_files.empty() ? "[]" : s.scene_files},
+      {"scene_files", s.scene_files},
       {"keep_state", s.keep_state ? "on" : "off"},
       {"preview", s.preview_path.empty() ? "none" : s.preview_path},
       {"aovs", s.aovs.empty() ? "none" : join(s.aovs)},

@@ -116,5 +116,20 @@ TEST(Resume, AnEditedObjMtlOrImageStopsTheResumeNamingTheFile) {
   }
 }
 
+TEST(Resume, ACheckpointWithoutTheNewHeaderKeysStillResumes) {
+  // As written before radiant recorded scene_files, keep_state and preview.
+  SceneDir s;
+  const std::string ck = s / "k.exr";
+  ASSERT_EQ(run_radiant({"render", s.scene, "-o", ck, "--spp", "2", "--keep-state", "--quiet"}).status, 0);
+  Image old = read_image(ck);
+  for (const char* key : {"scene_files", "keep_state", "preview"}) ASSERT_EQ(old.metadata.erase(key), 1u) << key;
+  write_image(old, ck);
+  const RunResult r = run_radiant({"render", "--resume", ck, "--spp", "4", "--keep-state", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  // The resume recorded the files as they are now: an edit is noticed from here on.
+  std::ofstream(s / "tri.mtl", std::ios::app) << "# edited\n";
+  expect_resume_refused({"render", "--resume", ck, "--spp", "6"}, "tri.mtl (read by the scene) has changed", ck);
+}
+
 }  // namespace
 }  // namespace radiant::test
