@@ -170,8 +170,7 @@ int run_lobe(const std::vector<std::string>& argv) {
   const std::string ext = out.size() >= 4 ? out.substr(out.size() - 4) : "";
   if (ext != ".svg" && ext != ".png") args.fail("-o: the output must end in .svg or .png");
 
-  int index = 0;
-  const Scene scene = material_scene(args, material, scene_path, &index);
+  // The output, checked before the scene's warnings are printed.
   std::vector<NamedPath> inputs;
   if (!scene_path.empty()) {
     inputs.push_back({"--scene", scene_path});
@@ -179,6 +178,8 @@ int run_lobe(const std::vector<std::string>& argv) {
       inputs.push_back({"a file the scene reads", file});
   }
   const OutputFile target = prepare_outputs({{"-o", out}}, inputs).front();
+  int index = 0;
+  const Scene scene = material_scene(args, material, scene_path, &index);
   const Bsdf& bsdf = *scene.bsdfs[index];
   const std::string title = bsdf.name() + " theta_i " + short_number(theta);
   const LobeCurve curve = sample_lobe(bsdf, theta, log_scale);
