@@ -129,6 +129,8 @@ TEST(OutputFiles, ASymbolicLinkIsWrittenThroughAndStays) {
   fs::create_directory(s.dir.path() / "real");
   const std::string target = s / "real/stats.json", image = s / "real/image.exr";
   std::ofstream(target) << "old";
+  const fs::perms mode = fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read;  // 0640
+  fs::permissions(target, mode);
   fs::create_symlink("real/stats.json", s.dir.path() / "stats.json");
   fs::create_symlink("real/image.exr", s.dir.path() / "image.exr");  // dangling: created through the link
   const RunResult r = run_radiant(s.render({"-o", s / "image.exr", "--stats-json", s / "stats.json"}));
@@ -136,6 +138,7 @@ TEST(OutputFiles, ASymbolicLinkIsWrittenThroughAndStays) {
   EXPECT_TRUE(fs::is_symlink(s.dir.path() / "stats.json"));
   EXPECT_TRUE(fs::is_symlink(s.dir.path() / "image.exr"));
   EXPECT_EQ(nlohmann::json::parse(read_file(target)).at("height"), 4);
+  EXPECT_EQ(fs::status(target).permissions(), mode) << "the replaced file lost its permission bits";
   EXPECT_TRUE(fs::is_regular_file(image));
   EXPECT_EQ(s.dir.entries(), (std::vector<std::string>{"image.exr", "real", "s.json", "sky.hdr", "stats.json",
                                                         "tri.mtl", "tri.obj"}));
