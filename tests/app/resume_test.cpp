@@ -89,6 +89,9 @@ TEST(Resume, SppBelowTheSamplesAlreadyDrawnIsBadInput) {
   ASSERT_EQ(run_radiant({"render", s.scene, "-o", ck, "--spp", "8", "--keep-state", "--quiet"}).status, 0);
   expect_resume_refused({"render", "--resume", ck, "--spp", "4"},
                         "--spp: 4 is below the 8 samples per pixel the checkpoint has already drawn", ck);
+  // The checkpoint is an input unless it is the output itself.
+  expect_resume_refused({"render", "--resume", ck, "-o", s / "b.exr", "--preview", ck},
+                        "--preview: " + ck + ": is the same file as the checkpoint being resumed", ck);
   // As many as drawn is no error: nothing more to do.
   EXPECT_EQ(run_radiant({"render", "--resume", ck, "--spp", "8", "--quiet"}).status, 0);
 }
@@ -111,6 +114,21 @@ TEST(Resume, AnEditedObjMtlOrImageStopsTheResumeNamingTheFile) {
     const RunResult r = run_radiant({"render", "--resume", ck, "--spp", "4", "--quiet"});
     EXPECT_EQ(r.status, 0) << r.err;
   }
+}
+
+TEST(Resume, ACheckpointWithoutTheNewHeaderKeysStillResumes) {
+  // As written before radiant recorded scene_files, keep_state and preview.
+  SceneDir s;
+  const std::string ck = s / "k.exr";
+  ASSERT_EQ(run_radiant({"render", s.scene, "-o", ck, "--spp", "2", "--keep-state", "--quiet"}).status, 0);
+  Image old = read_image(ck);
+  for (const char* key : {"scene_files", "keep_state", "preview"}) ASSERT_EQ(old.metadata.erase(key), 1u) << key;
+  write_image(old, ck);
+  const RunResult r = run_radiant({"render", "--resume", ck, "--spp", "4", "--keep-state", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  // The resume recorded the files as they are now: an edit is noticed from here on.
+  std::ofstream(s / "tri.mtl", std::ios::app) << "# edited\n";
+  expect_resume_refused({"render", "--resume", ck, "--spp", "6"}, "tri.mtl (read by the scene) has changed", ck);
 }
 
 }  // namespace
