@@ -21,10 +21,14 @@ SCENES = {
     "smooth_floor": "analytic",
 }
 ESTIMATORS = "uniform,cosine,bsdf,light,mis"
+# The control variates join where shadows are on (against the analytic
+# reference, rendered without shadows, they would be exact: zero error).
+ESTIMATORS_SHADOWED = ESTIMATORS + ",cv,auto"
 SAMPLERS = "independent,stratified,sobol"
 SPP = "1,2,...,256"
 STYLE = {"independent": ":", "stratified": "--", "sobol": "-"}
-COLOUR = {"uniform": "tab:gray", "cosine": "tab:brown", "bsdf": "tab:green", "light": "tab:blue", "mis": "tab:red"}
+COLOUR = {"uniform": "tab:gray", "cosine": "tab:brown", "bsdf": "tab:green", "light": "tab:blue", "mis": "tab:red",
+          "cv": "tab:purple", "auto": "tab:olive"}
 
 
 def main():
@@ -40,7 +44,8 @@ def main():
             continue
         scene = os.path.join(ROOT, "scenes", "bench", name + ".json")
         js = os.path.join(out, f"converge_{name}.json")
-        args = ["converge", scene, "--estimators", ESTIMATORS, "--samplers", SAMPLERS, "--spp", SPP,
+        estimators = ESTIMATORS if ref == "analytic" else ESTIMATORS_SHADOWED
+        args = ["converge", scene, "--estimators", estimators, "--samplers", SAMPLERS, "--spp", SPP,
                 "--csv", os.path.join(out, f"converge_{name}.csv"), "--json", js, "--quiet"]
         if ref == "analytic":
             args += ["--analytic", "--reference-spp", "512"]

@@ -18,7 +18,7 @@ import sys
 
 from common import CHARTS, ROOT, compare, load_scene, render, work_dir, write_scene
 
-ESTIMATORS = ["uniform", "cosine", "bsdf", "light", "mis"]
+ESTIMATORS = ["uniform", "cosine", "bsdf", "light", "mis", "auto"]
 
 
 def to_png(exr, png, scene, spp):

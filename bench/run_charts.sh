@@ -2,7 +2,8 @@
 # Regenerates every chart and table in docs/: the convergence charts (error
 # against spp and time), the speed-against-accuracy chart of the local
 # shading approximations, the stability table in docs/stability.md, and the
-# HTML report, and adaptive sampling against uniform spp. About 11 minutes
+# HTML report, adaptive sampling against uniform spp, and the time to equal
+# error of mis, cv and auto (cv_equal_error.py). About 11 minutes
 # on 2 cores.
 #   usage: bench/run_charts.sh [RADIANT_BINARY]
 # Intermediate images go to $RADIANT_BENCH_OUT (default build-bench-out/);
@@ -17,4 +18,5 @@ cd "$here"
 /usr/bin/python3 lobes.py
 /usr/bin/python3 stability.py
 /usr/bin/python3 adaptive.py
+/usr/bin/python3 cv_equal_error.py
 if [ -f report.py ]; then /usr/bin/python3 report.py; fi

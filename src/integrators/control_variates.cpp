@@ -2,6 +2,8 @@
 
 #include "integrators/analytic.h"
 
+#include "bsdfs/lambert.h"
+
 #include <glm/vec3.hpp>
 
 #include <optional>
@@ -22,19 +24,30 @@ struct CvDraw {
 
 ControlVariates::ControlVariates(const Scene& scene, const RenderOptions& options)
     : m_scene(scene), m_shadows(options.shadows), m_samples(2 * options.light_samples) {
-  m_candidate.assign(scene.lights.size(), 0);
-  for (size_t k = 0; k < scene.lights.size(); ++k) {
-    const Light& light = *scene.lights[k];
-    if (light.is_delta()) continue;
-    for (const auto& bsdf : scene.bsdfs)
-      if (has_closed_form(light, *bsdf)) m_candidate[k] = 1;
+  const size_t lights = scene.lights.size();
+  m_check_hemisphere.assign(lights, 0);
+  // A hit whose normals disagree completely tells which lights' closed
+  // forms match the estimators' domain whatever the normals (polygons).
+  const SurfaceHit disagreeing{.ng = Vec3(0.0f), .ns = Vec3(0, 0, 1)};
+  for (size_t k = 0; k < lights; ++k) m_check_hemisphere[k] = !closed_form_matches_sampling(*scene.lights[k], disagreeing);
+  for (size_t b = 0; b < scene.bsdfs.size(); ++b) {
+    m_row[scene.bsdfs[b].get()] = b;
+    for (size_t k = 0; k < lights; ++k)
+      m_table.push_back(applies(*scene.lights[k], *scene.bsdfs[b], options.estimator) ? 1 : 0);
   }
 }
 
+bool ControlVariates::applies(const Light& light, const Bsdf& bsdf, Estimator estimator) {
+  if (light.is_delta() || !has_closed_form(light, bsdf)) return false;
+  if (estimator == Estimator::Auto && light.is_environment()) return dynamic_cast<const Lambert*>(&bsdf) != nullptr;
+  return true;
+}
+
 bool ControlVariates::covers(int k, const SurfaceHit& hit) const {
-  if (m_samples <= 0 || !m_candidate[size_t(k)] || !hit.bsdf) return false;
-  const Light& light = *m_scene.lights[size_t(k)];
-  return has_closed_form(light, *hit.bsdf) && closed_form_matches_sampling(light, hit);
+  if (m_samples <= 0 || !hit.bsdf) return false;
+  const auto row = m_row.find(hit.bsdf);
+  if (row == m_row.end() || !m_table[row->second * m_scene.lights.size() + size_t(k)]) return false;
+  return !m_check_hemisphere[size_t(k)] || closed_form_matches_sampling(*m_scene.lights[size_t(k)], hit);
 }
 
 Rgb ControlVariates::estimate(const SurfaceHit& hit, const Frame& frame, Vec3 wo, Vec3 wo_world, Sampler& sampler,
@@ -110,8 +123,11 @@ std::string light_estimators(const Scene& scene, const RenderOptions& options) {
       method = to_string(options.estimator);
     } else {
       bool any = false;
-      for (const auto& bsdf : scene.bsdfs) any = any || has_closed_form(light, *bsdf);
-      method = any && options.light_samples > 0 ? "cv where the material has a closed form, else mis" : "mis";
+      for (const auto& bsdf : scene.bsdfs) any = any || ControlVariates::applies(light, *bsdf, options.estimator);
+      const bool lambert_only = options.estimator == Estimator::Auto && light.is_environment();
+      method = !any || options.light_samples <= 0 ? "mis"
+               : lambert_only                     ? "cv on lambert, else mis"
+                                                  : "cv where the material has a closed form, else mis";
     }
     out += (out.empty() ? "" : "; ") + ("lights[" + std::to_string(k) + "] " + light.name() + ": " + method);
   }

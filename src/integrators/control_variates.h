@@ -15,6 +15,7 @@
 #include <radiant/integrator.h>
 #include <radiant/sampling.h>
 
+#include <unordered_map>
 #include <vector>
 
 namespace radiant {
@@ -22,6 +23,12 @@ namespace radiant {
 class ControlVariates {
  public:
   ControlVariates(const Scene& scene, const RenderOptions& options);
+
+  // Whether light k gets a control variate on this material wherever the
+  // closed form matches the estimators' domain (cv: it has a closed form;
+  // auto: also not an environment on a glossy material, where light
+  // sampling is a poor match for the lobe).
+  static bool applies(const Light& light, const Bsdf& bsdf, Estimator estimator);
 
   // Whether light k (an index into scene.lights) is estimated here at this
   // hit; every other light is left to mis.
@@ -37,8 +44,12 @@ class ControlVariates {
 
   const Scene& m_scene;
   bool m_shadows;
-  int m_samples;                   // n, per covered light and camera sample
-  std::vector<char> m_candidate;   // per light: has a closed form for some material
+  int m_samples;  // n, per covered light and camera sample
+  // Per (material, light): whether the pair has a control variate (under
+  // auto: one that pays, docs/estimators.md); row index by BSDF address.
+  std::unordered_map<const Bsdf*, size_t> m_row;
+  std::vector<char> m_table;
+  std::vector<char> m_check_hemisphere;  // per light: closed_form_matches_sampling needed where ns != ng
 };
 
 }  // namespace radiant

@@ -225,45 +225,64 @@ TEST(EstimatorCvSlow, MixedLightsFallBackPerLightUnderEverySelection) {
 // Zero variance where the closed form is exact and nothing occludes: every
 // sample is U, which the analytic estimator computes alone.
 TEST(EstimatorCv, FullyLitPixelHasNoVarianceAndEqualsTheAnalyticEstimator) {
-  const std::string env_only = "{" + point_camera() + R"(, "materials": {"m": )" + phong().json +
-                               R"(}, "shapes": [)" + receiver_quad({0, 1, 0}, "m") +
-                               R"(], "lights": [{"type": "environment", "radiance": 0.6}]})";
+  const auto env_only = [](const Material& m) {
+    return "{" + point_camera() + R"(, "materials": {"m": )" + m.json + R"(}, "shapes": [)" +
+           receiver_quad({0, 1, 0}, "m") + R"(], "lights": [{"type": "environment", "radiance": 0.6}]})";
+  };
+  // auto leaves an environment on a glossy material to mis (measured: light
+  // sampling matches the lobe badly there), so that case is cv's alone.
+  const std::vector<Estimator> both = {Estimator::Cv, Estimator::Auto}, cv_only = {Estimator::Cv};
   const struct {
     std::string json;
     const char* what;
-  } cases[] = {{scene_json(lambert(), quad_light(), kLit.x0), "quad, lambert"},
-               {scene_json(phong(), quad_light(), kLit.x0), "quad, phong"},
-               {scene_json(lambert(), mesh_light(), kLit.x0), "mesh, lambert"},
-               {scene_json(phong(), mesh_light(), kLit.x0), "mesh, phong"},
-               {scene_json(lambert(), sphere_light(), kLit.x0), "sphere, lambert"},
-               {env_only, "constant environment, phong"}};
+    std::vector<Estimator> estimators;
+  } cases[] = {{scene_json(lambert(), quad_light(), kLit.x0), "quad, lambert", both},
+               {scene_json(phong(), quad_light(), kLit.x0), "quad, phong", both},
+               {scene_json(lambert(), mesh_light(), kLit.x0), "mesh, lambert", both},
+               {scene_json(phong(), mesh_light(), kLit.x0), "mesh, phong", both},
+               {scene_json(lambert(), sphere_light(), kLit.x0), "sphere, lambert", both},
+               {env_only(lambert()), "constant environment, lambert", both},
+               {env_only(phong()), "constant environment, phong", cv_only}};
   for (const auto& c : cases) {
     SCOPED_TRACE(c.what);
     const Scene scene = scene_from_json(c.json);
     const Estimate analytic = render_estimate(scene, estimator_options(Estimator::Analytic, 1));
     for (SamplerType s : {SamplerType::Sobol, SamplerType::Independent}) {
-      for (Estimator e : {Estimator::Cv, Estimator::Auto}) {
+      for (Estimator e : c.estimators) {
         const Estimate est = render_estimate(scene, estimator_options(e, 64, s, 2));
         EXPECT_LE(est.stderr_, 1e-6 * analytic.mean) << to_string(e) << " " << to_string(s);
         EXPECT_NEAR(est.mean, analytic.mean, 1e-6 * analytic.mean) << to_string(e) << " " << to_string(s);
       }
     }
   }
+  // ... and auto's environment on Phong is mis's, sample for sample.
+  const Scene glossy = scene_from_json(env_only(phong()));
+  const Estimate a = render_estimate(glossy, estimator_options(Estimator::Auto, 64, SamplerType::Sobol, 2));
+  const Estimate m = render_estimate(glossy, estimator_options(Estimator::Mis, 64, SamplerType::Sobol, 2));
+  EXPECT_EQ(a.mean, m.mean);
+  EXPECT_GT(a.stderr_, 0.0);
 }
 
 TEST(EstimatorCv, AutoIsTheDefaultAndTheHeaderNamesEachLightsMethod) {
   EXPECT_EQ(RenderOptions{}.estimator, Estimator::Auto);
   EXPECT_EQ(parse_estimator("cv"), Estimator::Cv);
   EXPECT_EQ(to_string(Estimator::Auto), "auto");
-  const std::string lights = quad_light() + R"(, {"type": "point", "position": [0, 1, 0], "intensity": 1})";
+  const std::string lights = quad_light() +
+                             R"(, {"type": "point", "position": [0, 1, 0], "intensity": 1}, {"type": "environment", "radiance": 1})";
   const Scene scene = scene_from_json(scene_json(lambert(), lights, kLit.x0));
   RenderOptions o = estimator_options(Estimator::Auto, 1);
   const Image image = render(scene, o, {});
   EXPECT_EQ(image.metadata.at("estimator"), "auto");
   EXPECT_EQ(image.metadata.at("light_estimators"),
-            "lights[0] quad: cv where the material has a closed form, else mis; lights[1] point: exact");
+            "lights[0] quad: cv where the material has a closed form, else mis; lights[1] point: exact; "
+            "lights[2] environment: cv on lambert, else mis");
+  o.estimator = Estimator::Cv;
+  EXPECT_EQ(render(scene, o, {}).metadata.at("light_estimators"),
+            "lights[0] quad: cv where the material has a closed form, else mis; lights[1] point: exact; "
+            "lights[2] environment: cv where the material has a closed form, else mis");
   o.estimator = Estimator::Mis;
-  EXPECT_EQ(render(scene, o, {}).metadata.at("light_estimators"), "lights[0] quad: mis; lights[1] point: exact");
+  EXPECT_EQ(render(scene, o, {}).metadata.at("light_estimators"),
+            "lights[0] quad: mis; lights[1] point: exact; lights[2] environment: mis");
 }
 
 }  // namespace
