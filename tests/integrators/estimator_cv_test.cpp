@@ -287,3 +287,45 @@ TEST(EstimatorCv, AutoIsTheDefaultAndTheHeaderNamesEachLightsMethod) {
 
 }  // namespace
 }  // namespace radiant::test
+
+namespace radiant::test {
+namespace {
+
+// The default scene (at 24x24) under auto and under mis at 4096 spp each,
+// independent sampler: per-pixel z-scores of the difference and a t-test of
+// the image mean that can see a 1% error.
+TEST(EstimatorCvSlow, AutoAgreesWithMisOnTheDefaultScene) {
+  std::ifstream in(std::string(RADIANT_SOURCE_DIR) + "/scenes/default.json");
+  std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = R"("resolution": [384, 384])";
+  ASSERT_NE(json.find(from), std::string::npos);
+  json.replace(json.find(from), from.size(), R"("resolution": [24, 24])");
+  const Scene scene = scene_from_json(json);
+  const auto image = [&](Estimator e) { return render(scene, estimator_options(e, 4096, SamplerType::Independent, 8), {"stderr"}); };
+  const Image a = image(Estimator::Auto), m = image(Estimator::Mis);
+  const int se = a.channel("stderr.R");
+  double diff = 0.0, var = 0.0, total = 0.0;
+  int compared = 0, outliers = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      const double d = double(a.at(0, x, y)) - m.at(0, x, y);
+      const double v = double(a.at(se, x, y)) * a.at(se, x, y) + double(m.at(se, x, y)) * m.at(se, x, y);
+      diff += d;
+      var += v;
+      total += m.at(0, x, y);
+      if (v > 0.0) {
+        ++compared;
+        if (std::abs(d) > 4.5 * std::sqrt(v)) ++outliers;
+      }
+    }
+  const double z = diff / std::sqrt(var), z_1pc = (diff + 0.01 * total) / std::sqrt(var);
+  std::printf("  default scene: image mean difference z %.2f (a 1%% error would be z %.1f); %d of %d pixels beyond 4.5 sigma\n",
+              z, z_1pc, outliers, compared);
+  EXPECT_LT(std::abs(z), 4.0);
+  EXPECT_GT(std::abs(z_1pc), 4.0);
+  EXPECT_LE(outliers, 1);
+  EXPECT_GT(compared, a.width * a.height / 2);
+}
+
+}  // namespace
+}  // namespace radiant::test
