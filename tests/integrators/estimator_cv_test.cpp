@@ -184,6 +184,14 @@ TEST(EstimatorCvSlow, PenumbraUnderQuadMeshAndSphereLights) {
 
 // Phong under a sphere light has no closed form: that light falls back to
 // mis, which has variance even where the receiver is fully lit.
+TEST(EstimatorCv, SpherePhongFallsBackToMisWhenLit) {
+  const Scene scene = scene_from_json(scene_json(phong(), sphere_light(), kLit.x0));
+  const double expected = sphere_reference(phong().f_cos, kLit.x0);
+  const Estimate est = render_estimate(scene, estimator_options(Estimator::Auto, 20000, SamplerType::Independent, 5));
+  EXPECT_TRUE(render_t_test(est, expected, kAlpha).passed) << est.mean << " vs " << expected;
+  EXPECT_FALSE(render_t_test(est, expected * 1.03, kAlpha).passed) << "no power";
+  EXPECT_FALSE(render_t_test(est, expected * 0.97, kAlpha).passed) << "no power";
+}
 TEST(EstimatorCvSlow, SpherePhongFallsBackToMis) {
   for (const Occlusion& o : {kLit, kPenumbra}) {
     check_cv(scene_json(phong(), sphere_light(), o.x0), sphere_reference(phong().f_cos, o.x0),
