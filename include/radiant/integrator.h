@@ -19,8 +19,9 @@ class ParamSet;
 
 // How extended lights are integrated (delta lights are always exact). Cv:
 // closed-form control variates where a light has a closed form for the
-// material at the hit, mis for the rest; Auto (the default): per light the
-// method docs/estimators.md names (today the same choice as Cv).
+// material at the hit, mis for the rest; Auto (the default): the same, except
+// that a constant environment keeps its control variate for Lambert only
+// (docs/estimators.md).
 enum class Estimator { Uniform, Cosine, Bsdf, Light, LightArea, Mis, Analytic, Cv, Auto };
 enum class ShadingMode { Reference, Flat, Gouraud, Phong, Toon };
 enum class LightSelection { All, Uniform, Power };
