@@ -96,6 +96,7 @@ int run_compare(const std::vector<std::string>& argv) {
                 zr->z, sigma_description(*zr).c_str(), 100.0 * zr->fraction, zr->tested,
                 100.0 * zr->expected);
     if (zr->zero_sigma_differ) std::printf("  %zu pixel channels differ where sigma = 0\n", zr->zero_sigma_differ);
+    if (zr->unknown) std::printf("  %zu pixel channels not tested: stderr unknown (fewer than 2 samples)\n", zr->unknown);
   }
   if (!heatmap.empty()) std::printf("wrote %s\n", heatmap.c_str());
   return 0;

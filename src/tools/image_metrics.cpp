@@ -5,6 +5,7 @@
 #include "tools/raster.h"
 
 #include <cmath>
+#include <map>
 
 namespace radiant {
 
@@ -78,6 +79,35 @@ ImageErrors compare_images(const Image& a, const Image& b, const std::string& na
   return out;
 }
 
+double student_two_sided_tail(double z, double nu) {
+  if (!(nu > 0.0) || !std::isfinite(nu) || nu > 1e4) return 2.0 * normal_upper_tail(z);
+  // 1 - 2 * integral_0^z of the t density, by Simpson's rule.
+  const double norm = std::exp(std::lgamma(0.5 * (nu + 1.0)) - std::lgamma(0.5 * nu)) / std::sqrt(nu * M_PI);
+  const auto density = [nu, norm](double t) { return norm * std::pow(1.0 + t * t / nu, -0.5 * (nu + 1.0)); };
+  const int steps = 400;
+  const double h = z / steps;
+  double sum = density(0.0) + density(z);
+  for (int k = 1; k < steps; ++k) sum += (k % 2 ? 4.0 : 2.0) * density(k * h);
+  return std::max(0.0, 1.0 - 2.0 * sum * h / 3.0);
+}
+
+namespace {
+
+// The degrees of freedom of an image's stderr AOV: R - 1 with R > 1
+// replicates, else treated as known (infinite).
+double stderr_dof(const Image& im) {
+  const auto it = im.metadata.find("replicates");
+  if (it == im.metadata.end()) return INFINITY;
+  try {
+    const int r = std::stoi(it->second);
+    return r > 1 ? double(r - 1) : INFINITY;
+  } catch (const std::exception&) {
+    return INFINITY;
+  }
+}
+
+}  // namespace
+
 ZTestResult z_test(const Image& a, const Image& b, double z, const std::string& name_b) {
   const auto has_stderr = [](const Image& im) {
     const int s = im.channel("stderr.R");
@@ -91,24 +121,41 @@ ZTestResult z_test(const Image& a, const Image& b, double z, const std::string& 
   }
   const int sa = a.channel("stderr.R"), sb = b.channel("stderr.R");
   const auto pa = rgb_planes(a, "first image"), pb = rgb_planes(b, name_b);
+  const double nu_a = stderr_dof(a), nu_b = stderr_dof(b);
+  // The expected tail for each (rounded) number of degrees of freedom.
+  std::map<long, double> tails;
+  const auto tail = [&](double nu) {
+    const long key = std::isfinite(nu) ? std::lround(std::min(nu, 1e5)) : -1;
+    const auto it = tails.find(key);
+    if (it != tails.end()) return it->second;
+    return tails[key] = student_two_sided_tail(z, key < 0 ? INFINITY : double(key));
+  };
   r.z = z;
-  r.expected = 2.0 * normal_upper_tail(z);
+  double expected_sum = 0.0;
   for (int c = 0; c < 3; ++c) {
     for (size_t i = 0; i < pa[c]->size(); ++i) {
       const double va = (*pa[c])[i], vb = (*pb[c])[i];
-      double var = 0.0;
-      if (r.b_has_stderr) var += sqr(b.planes[sb + c][i]);
-      if (r.a_has_stderr) var += sqr(a.planes[sa + c][i]);
+      const double ea = r.a_has_stderr ? a.planes[sa + c][i] : 0.0, eb = r.b_has_stderr ? b.planes[sb + c][i] : 0.0;
+      if (ea < 0.0 || eb < 0.0) {
+        ++r.unknown;
+        continue;
+      }
+      const double var = ea * ea + eb * eb;
       const double d = std::abs(va - vb);
       if (var > 0.0) {
         ++r.tested;
         if (!(d <= z * std::sqrt(var))) ++r.beyond;
+        // Welch-Satterthwaite: nu = var^2 / sum (var_k^2 / nu_k).
+        const double denom = (std::isfinite(nu_a) ? ea * ea * ea * ea / nu_a : 0.0) +
+                             (std::isfinite(nu_b) ? eb * eb * eb * eb / nu_b : 0.0);
+        expected_sum += tail(denom > 0.0 ? var * var / denom : INFINITY);
       } else if (!(d <= 1e-5 * std::max(std::abs(vb), 1e-6))) {
         ++r.zero_sigma_differ;
       }
     }
   }
   r.fraction = r.tested ? double(r.beyond) / double(r.tested) : 0.0;
+  r.expected = r.tested ? expected_sum / double(r.tested) : 2.0 * normal_upper_tail(z);
   return r;
 }
 
@@ -168,8 +215,9 @@ BiasResult image_bias(const Image& a, const Image& b) {
     for (size_t i = 0; i < pa[c]->size(); ++i) {
       sa += (*pa[c])[i];
       sb += (*pb[c])[i];
-      if (ia >= 0) var += sqr(a.planes[ia][i]);
-      if (ib >= 0) var += sqr(b.planes[ib][i]);
+      // An unknown stderr (negative) adds nothing it could claim.
+      if (ia >= 0 && a.planes[ia][i] > 0.0f) var += sqr(a.planes[ia][i]);
+      if (ib >= 0 && b.planes[ib][i] > 0.0f) var += sqr(b.planes[ib][i]);
       ++n;
     }
   }
@@ -213,6 +261,7 @@ nlohmann::json to_json(const ZTestResult& z) {
           {"tested", z.tested},
           {"beyond", z.beyond},
           {"zero_sigma_differ", z.zero_sigma_differ},
+          {"unknown_sigma", z.unknown},
           {"sigma", sigma_description(z)}};
 }
 

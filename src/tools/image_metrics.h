@@ -36,19 +36,29 @@ ImageErrors compare_images(const Image& a, const Image& b, const std::string& na
 
 // The z-test: the fraction of pixel channels with |a - b| > z sigma, where
 // sigma is b's "stderr.R/G/B" AOV, combined in quadrature with a's when a
-// has one too (a's alone when b has none, e.g. b is an analytic image). Under the hypothesis that a and b estimate the same image
-// with Gaussian errors, the expected fraction is 2 (1 - Phi(z)).
+// has one too (a's alone when b has none, e.g. b is an analytic image).
+// Under the hypothesis that a and b estimate the same image with Gaussian
+// errors, the expected fraction is 2 (1 - Phi(z)) for errors known exactly.
+// An image whose header says `replicates` R > 1 has its stderr from R
+// replicate means, an estimate with R - 1 degrees of freedom: the expected
+// fraction is then the Student-t tail 2 P(T_nu > z), nu = R - 1 (for both
+// images, Welch-Satterthwaite's nu per pixel channel, averaged). Pixels whose
+// stderr is negative (unknown: fewer than 2 samples) are not tested.
 struct ZTestResult {
   double z = 3.0;
   double fraction = 0.0;          // of the pixel channels with sigma > 0
-  double expected = 0.0;          // 2 (1 - Phi(z))
+  double expected = 0.0;          // 2 (1 - Phi(z)), or the Student-t tail (above)
   size_t tested = 0;              // pixel channels with sigma > 0
   size_t beyond = 0;              // of those, |a - b| > z sigma
   size_t zero_sigma_differ = 0;   // sigma = 0 yet a != b (beyond 1e-5 relative)
+  size_t unknown = 0;             // pixel channels with an unknown stderr, not tested
   bool a_has_stderr = false, b_has_stderr = false;
 };
 std::string sigma_description(const ZTestResult& z);
 ZTestResult z_test(const Image& a, const Image& b, double z, const std::string& name_b);
+// 2 P(T > z) for Student's t with nu degrees of freedom (nu <= 0 or
+// infinite: the normal tail).
+double student_two_sided_tail(double z, double nu);
 
 // Per-pixel error for the heatmap.
 enum class HeatmapMetric { Absolute, Relative };

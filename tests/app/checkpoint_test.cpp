@@ -159,6 +159,7 @@ TEST(Checkpoint, ResumeMistakesAreBadInput) {
   expect_resume_error({"render", scene, "--resume", ck}, "--resume: the scene comes from the checkpoint", ck);
   expect_resume_error({"render", "--resume", ck, "--estimator", "light"}, "--estimator: cannot change when resuming", ck);
   expect_resume_error({"render", "--resume", ck, "--resolution", "4", "4"}, "--resolution: cannot change", ck);
+  expect_resume_error({"render", "--resume", ck, "--replicates", "4"}, "--replicates: cannot change", ck);
   expect_resume_error({"render", "--resume", plain}, plain + ": header radiant:state: missing", plain);
   expect_resume_error({"render", "--resume", (dir / "none.exr").string()}, "none.exr: file not found", ck);
   expect_resume_error({"render", "--resume", ck, "--time-limit", "0"}, "--time-limit: must be a positive", ck);

@@ -70,7 +70,15 @@ Film fresh_film(const Scene& scene, const RenderOptions& options, const std::vec
 
 TEST(Progressive, PausesInterruptsAndTimeLimitsContinueToTheSamePixels) {
   const Scene scene = scene_from_json(kRoom);
-  const RenderOptions options = room_options(24);
+  // Sobol with its default 8 replicates; stratified with 5 (24 = 4 x 5 + 4:
+  // replicates of 5 and 4 samples, their strata fixed by the cap).
+  for (int variant = 0; variant < 2; ++variant) {
+  SCOPED_TRACE(variant ? "stratified, 5 replicates" : "sobol, 8 replicates");
+  RenderOptions options = room_options(24);
+  if (variant) {
+    options.sampler = SamplerType::Stratified;
+    options.replicates = 5;
+  }
   const RenderResult once = render_film(scene, options, fresh_film(scene, options));
   ASSERT_EQ(once.end, RenderEnd::Complete);
   ASSERT_EQ(once.film.min_samples(), 24u);
@@ -116,12 +124,13 @@ TEST(Progressive, PausesInterruptsAndTimeLimitsContinueToTheSamePixels) {
     const RenderResult rest = render_film(scene, options, std::move(part.film));
     expect_same_state(once.film, rest.film);
   }
-  // 12 spp, then continued to 24.
-  {
+  // 12 spp, then continued to 24 (sobol: the stratified strata are fixed by the cap).
+  if (!variant) {
     RenderResult part = render_film(scene, room_options(12), fresh_film(scene, room_options(12)));
     EXPECT_EQ(part.film.max_samples(), 12u);
     const RenderResult rest = render_film(scene, options, std::move(part.film));
     expect_same_state(once.film, rest.film);
+  }
   }
 }
 
