@@ -2,7 +2,12 @@
 """Error against spp and against render time (log-log), one line per
 estimator x sampler, for the standard scenes in scenes/bench/. Writes
 docs/charts/convergence_<scene>.png and docs/charts/convergence_slopes.json
-(the fitted slopes quoted in docs/convergence.md)."""
+(the fitted slopes quoted in docs/convergence.md). The sampler charts use one
+randomisation per pixel (--replicates 1: the samplers' own convergence);
+docs/charts/convergence_replicates.png shows what splitting the samples into
+R = 1, 4, 8 replicates (true error bars) costs, with the slopes under
+"replicates" in the JSON. RADIANT_CHART_REPLICATES_ONLY=1 runs that chart
+alone."""
 import json
 import os
 
@@ -27,30 +32,78 @@ STYLE = {"independent": ":", "stratified": "--", "sobol": "-"}
 COLOUR = {"uniform": "tab:gray", "cosine": "tab:brown", "bsdf": "tab:green", "light": "tab:blue", "mis": "tab:red"}
 
 
+REPLICATE_SCENES = {"quad_occlusion": 4096, "smooth_floor": "analytic"}
+REPLICATE_ESTIMATORS = "light,mis"
+REPLICATE_SPP = "8,16,...,512"
+REPLICATE_COUNTS = "1,4,8"
+R_STYLE = {1: "-", 4: "--", 8: ":"}
+
+
+def reference_args(out, name, scene, ref):
+    if ref == "analytic":
+        return ["--analytic", "--reference-spp", "512"]
+    ref_path = os.path.join(out, f"reference_{name}.exr")
+    if not os.path.exists(ref_path):
+        t = render(scene, ref_path, "--spp", ref, "--estimator", "mis", "--sampler", "sobol", "--seed", "1234")
+        print(f"{name}: reference {ref} spp in {t:.1f} s")
+    return ["--reference", ref_path, "--seed", "7"]
+
+
+def replicates_chart(out, slopes):
+    fig, axes = plt.subplots(1, len(REPLICATE_SCENES), figsize=(12, 5))
+    table = slopes.setdefault("replicates", {})
+    for ax, (name, ref) in zip(axes, REPLICATE_SCENES.items()):
+        scene = os.path.join(ROOT, "scenes", "bench", name + ".json")
+        js = os.path.join(out, f"converge_replicates_{name}.json")
+        run(["converge", scene, "--estimators", REPLICATE_ESTIMATORS, "--samplers", SAMPLERS, "--spp", REPLICATE_SPP,
+             "--replicates", REPLICATE_COUNTS, "--json", js, "--quiet"] + reference_args(out, name, scene, ref))
+        with open(js) as f:
+            data = json.load(f)
+        for c in data["combinations"]:
+            r = c["replicates"]
+            label = f"{c['estimator']} / {c['sampler']}" + ("" if c["sampler"] == "independent" else f" / R={r}")
+            colour = {"independent": "tab:gray", "stratified": "tab:green", "sobol": "tab:red"}[c["sampler"]]
+            ax.loglog(c["spp"], c["rmse"], label=label, color=colour, marker="." if c["estimator"] == "mis" else "x",
+                      linestyle=R_STYLE.get(r, "-"), alpha=1.0 if c["estimator"] == "mis" else 0.5)
+            table.setdefault(name, {})[label] = {"slope_rmse": c["slope_rmse"],
+                                                 "slope_rmse_upper_half": c["slope_rmse_upper_half"],
+                                                 "rmse_at_max_spp": c["rmse"][-1]}
+        ax.set_title(f"{name}: replicates R = 1, 4, 8")
+        ax.set_xlabel("samples per pixel")
+        ax.set_ylabel("RMSE against the reference")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=6, ncol=2)
+    fig.tight_layout()
+    path = os.path.join(CHARTS, "convergence_replicates.png")
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    print(f"wrote {path}")
+    for name, rows in table.items():
+        print(name)
+        for label, v in rows.items():
+            print(f"  {label:32s} slope {v['slope_rmse']:.3f} (upper half {v['slope_rmse_upper_half']:.3f})"
+                  f"  RMSE at 512 spp {v['rmse_at_max_spp']:.4g}")
+
+
 def main():
     out = work_dir()
     slopes = {}
     only = os.environ.get("RADIANT_CHART_SCENES")
     previous = os.path.join(CHARTS, "convergence_slopes.json")
-    if only and os.path.exists(previous):
+    replicates_only = os.environ.get("RADIANT_CHART_REPLICATES_ONLY") == "1"
+    if (only or replicates_only) and os.path.exists(previous):
         with open(previous) as f:
             slopes = json.load(f)
     for name, ref in SCENES.items():
+        if replicates_only:
+            break
         if only and name not in only.split(","):
             continue
         scene = os.path.join(ROOT, "scenes", "bench", name + ".json")
         js = os.path.join(out, f"converge_{name}.json")
         args = ["converge", scene, "--estimators", ESTIMATORS, "--samplers", SAMPLERS, "--spp", SPP,
-                "--csv", os.path.join(out, f"converge_{name}.csv"), "--json", js, "--quiet"]
-        if ref == "analytic":
-            args += ["--analytic", "--reference-spp", "512"]
-        else:
-            ref_path = os.path.join(out, f"reference_{name}.exr")
-            if not os.path.exists(ref_path):
-                t = render(scene, ref_path, "--spp", ref, "--estimator", "mis", "--sampler", "sobol", "--seed", "1234")
-                print(f"{name}: reference {ref} spp in {t:.1f} s")
-            args += ["--reference", ref_path, "--seed", "7"]
-        run(args)
+                "--replicates", "1", "--csv", os.path.join(out, f"converge_{name}.csv"), "--json", js, "--quiet"]
+        run(args + reference_args(out, name, scene, ref))
         with open(js) as f:
             data = json.load(f)
         fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 5))
@@ -79,9 +132,13 @@ def main():
         fig.savefig(path, dpi=90)
         plt.close(fig)
         print(f"wrote {path}")
+    if not only or replicates_only:
+        replicates_chart(out, slopes)
     with open(os.path.join(CHARTS, "convergence_slopes.json"), "w") as f:
         json.dump(slopes, f, indent=1)
     for name, s in slopes.items():
+        if name == "replicates":
+            continue
         print(name)
         for label, v in s.items():
             print(f"  {label:24s} slope {v['slope_rmse']:.3f}  (upper half {v['slope_rmse_upper_half']:.3f})")

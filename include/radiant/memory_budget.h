@@ -15,15 +15,21 @@ namespace radiant {
 // - the output image, 4 bytes (float) per output channel (3 + AOV channels);
 // - the same again for the interleaved buffer the image writer fills;
 // - the checkpoint buffer: 14 state channels of 8 bytes (a pair of floats
-//   each) = 112.
+//   each) = 112;
+// - with R > 1 replicates, R RGB sums in double in the film and again in
+//   the checkpoint buffer (kBytesPerReplicate each).
 inline constexpr uint64_t kAccumulatorBytesPerPixel = 14 * 8;
 inline constexpr uint64_t kCheckpointBytesPerPixel = 14 * 8;
 inline constexpr uint64_t kBytesPerOutputChannel = 4;  // float, in the image and again in the write buffer
+// With R > 1 replicates, each pixel also keeps R RGB sums in double, in the
+// film and again in the checkpoint buffer: 2 * 24 * R bytes.
+inline constexpr uint64_t kBytesPerReplicate = 2 * 3 * 8;
 
 // The bytes a width x height render with `aov_channels` extra output
-// channels needs (the figures above). Negative arguments count as 0; a
-// product that does not fit in 64 bits gives UINT64_MAX.
-uint64_t render_memory_bytes(int width, int height, int aov_channels);
+// channels and `replicates` replicates needs (the figures above). Negative
+// arguments count as 0; a product that does not fit in 64 bits gives
+// UINT64_MAX.
+uint64_t render_memory_bytes(int width, int height, int aov_channels, int replicates = 1);
 
 // The memory this process may still allocate: /proc/meminfo's MemAvailable
 // (falling back to sysconf's physical pages when it cannot be read), and no
@@ -34,7 +40,7 @@ uint64_t available_memory_bytes();
 // GiB of memory available" when render_memory_bytes() exceeds
 // available_memory_bytes(). `where` names the field: "scene.json:
 // camera.resolution" or "--resolution".
-void check_render_memory(int width, int height, int aov_channels, const std::string& where);
+void check_render_memory(int width, int height, int aov_channels, const std::string& where, int replicates = 1);
 
 // Throws InputError "<where>: <what> needs <X> GiB, more than the <Y> GiB of
 // memory available" when `bytes` exceeds available_memory_bytes() (an image

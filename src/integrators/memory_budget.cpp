@@ -76,10 +76,12 @@ std::string gib(uint64_t bytes) {
 
 }  // namespace
 
-uint64_t render_memory_bytes(int width, int height, int aov_channels) {
+uint64_t render_memory_bytes(int width, int height, int aov_channels, int replicates) {
   const uint64_t channels = add(3u, non_negative(aov_channels));
   const uint64_t image_bytes = mul(2u * kBytesPerOutputChannel, channels);  // the image and the write buffer
-  const uint64_t per_pixel = add(add(kAccumulatorBytesPerPixel, kCheckpointBytesPerPixel), image_bytes);
+  const uint64_t replicate_bytes = replicates > 1 ? mul(kBytesPerReplicate, uint64_t(replicates)) : 0u;
+  const uint64_t per_pixel =
+      add(add(add(kAccumulatorBytesPerPixel, kCheckpointBytesPerPixel), image_bytes), replicate_bytes);
   return mul(mul(non_negative(width), non_negative(height)), per_pixel);
 }
 
@@ -93,8 +95,8 @@ uint64_t available_memory_bytes() {
   return std::min(available, cgroup_headroom());
 }
 
-void check_render_memory(int width, int height, int aov_channels, const std::string& where) {
-  const uint64_t need = render_memory_bytes(width, height, aov_channels);
+void check_render_memory(int width, int height, int aov_channels, const std::string& where, int replicates) {
+  const uint64_t need = render_memory_bytes(width, height, aov_channels, replicates);
   const uint64_t available = available_memory_bytes();
   if (need <= available) return;
   throw InputError(where + ": " + std::to_string(width) + "x" + std::to_string(height) + " pixels need " + gib(need) +

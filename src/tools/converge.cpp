@@ -1,8 +1,9 @@
 // radiant converge SCENE (--reference REF.exr | --analytic) --estimators LIST
-//                  --samplers LIST --spp 1,2,4,...,N [--csv OUT.csv] [--json OUT.json]
+//                  --samplers LIST --spp 1,2,4,...,N [--replicates LIST] [--csv OUT.csv] [--json OUT.json]
 //                  [--seed N] [--threads N] [--no-shadows] [--resolution W H]
 //                  [--reference-spp N] [--quiet]
-// For every estimator x sampler, renders the scene at each spp (a fresh
+// For every estimator x sampler (x replicates, for the quasi-random
+// samplers), renders the scene at each spp (a fresh
 // render each time, same seed) and records the error against the reference
 // and the wall time of the rendering alone (not loading or comparing).
 #include "tools/commands.h"
@@ -25,8 +26,8 @@ namespace {
 
 const char* kConvergeUsage =
     "usage: radiant converge SCENE.json (--reference REF.exr | --analytic) --estimators LIST --samplers LIST\n"
-    "                        --spp 1,2,4,...,N [--csv OUT.csv] [--json OUT.json] [--seed N] [--threads N]\n"
-    "                        [--no-shadows] [--resolution W H] [--reference-spp N] [--quiet]";
+    "                        --spp 1,2,4,...,N [--replicates LIST] [--csv OUT.csv] [--json OUT.json] [--seed N]\n"
+    "                        [--threads N] [--no-shadows] [--resolution W H] [--reference-spp N] [--quiet]";
 
 // "1,2,4,...,64" -> 1 2 4 8 16 32 64: "..." continues the doubling from the
 // value before it up to the value after it.
@@ -67,6 +68,7 @@ nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::js
 
 struct Row {
   std::string estimator, sampler;
+  int replicates;
   int spp;
   double seconds;
   ErrorMetrics overall;
@@ -79,7 +81,7 @@ int run_converge(const std::vector<std::string>& argv) {
   std::string scene_path, reference_path, csv_path, json_path;
   bool analytic = false, quiet = false, no_shadows = false, seed_given = false;
   std::vector<std::string> estimators, samplers;
-  std::vector<int> spps;
+  std::vector<int> spps, replicate_counts;
   uint64_t seed = 0;
   int threads = 0, reference_spp = 64;
   std::optional<std::pair<int, int>> resolution;
@@ -90,6 +92,17 @@ int run_converge(const std::vector<std::string>& argv) {
     else if (a == "--estimators") estimators = ToolArgs::split_list(args.value(a));
     else if (a == "--samplers") samplers = ToolArgs::split_list(args.value(a));
     else if (a == "--spp") spps = parse_spp_list(args, args.value(a));
+    else if (a == "--replicates") {
+      for (const std::string& r : ToolArgs::split_list(args.value(a))) {
+        try {
+          const int v = std::stoi(r);
+          if (v < 1 || v > kMaxReplicates) throw std::out_of_range(r);
+          replicate_counts.push_back(v);
+        } catch (const std::exception&) {
+          args.fail("--replicates: expected a list of integers in [1, 64], got '" + r + "'");
+        }
+      }
+    }
     else if (a == "--csv") csv_path = args.value(a);
     else if (a == "--json") json_path = args.value(a);
     else if (a == "--seed") seed = uint64_t(args.integer(a, 0, 2147483647)), seed_given = true;
@@ -152,27 +165,33 @@ int run_converge(const std::vector<std::string>& argv) {
     reference = read_image(reference_path);
   }
 
+  if (replicate_counts.empty()) replicate_counts.push_back(base.replicates);
   std::vector<Row> rows;
   nlohmann::json summary = nlohmann::json::array();
   for (Estimator e : est) {
     for (SamplerType s : smp) {
+     for (int R : replicate_counts) {
+      // The independent sampler has no replicates: one row, not one per R.
+      if (s == SamplerType::Independent && R != replicate_counts.front()) continue;
       std::vector<double> xs, rmse, rel, secs;
       for (int spp : spps) {
         RenderOptions o = base;
         o.estimator = e;
         o.sampler = s;
+        o.replicates = R;
         o.spp = spp;
         RenderStats stats;
         const Image image = render(scene, o, {}, &stats);
         const ImageErrors err = compare_images(image, reference, "render", reference_name);
-        rows.push_back({to_string(e), to_string(s), spp, stats.seconds, err.overall});
+        rows.push_back({to_string(e), to_string(s), effective_replicates(s, R), spp, stats.seconds, err.overall});
         xs.push_back(spp);
         rmse.push_back(err.overall.rmse);
         rel.push_back(err.overall.rel_mse);
         secs.push_back(stats.seconds);
         if (!quiet) {
-          std::printf("%-10s %-11s %7d spp  %9.4f s  RMSE %.5g  relMSE %.5g\n", to_string(e).c_str(),
-                      to_string(s).c_str(), spp, stats.seconds, err.overall.rmse, err.overall.rel_mse);
+          std::printf("%-10s %-11s R %2d %7d spp  %9.4f s  RMSE %.5g  relMSE %.5g\n", to_string(e).c_str(),
+                      to_string(s).c_str(), effective_replicates(s, R), spp, stats.seconds, err.overall.rmse,
+                      err.overall.rel_mse);
           std::fflush(stdout);
         }
       }
@@ -182,6 +201,7 @@ int run_converge(const std::vector<std::string>& argv) {
           lt(rel.begin() + half, rel.end());
       summary.push_back({{"estimator", to_string(e)},
                          {"sampler", to_string(s)},
+                         {"replicates", effective_replicates(s, R)},
                          {"spp", xs},
                          {"seconds", secs},
                          {"rmse", rmse},
@@ -191,21 +211,23 @@ int run_converge(const std::vector<std::string>& argv) {
                          {"slope_rmse_upper_half", finite_or_null(log_log_slope(xt, rt))},
                          {"slope_rel_mse_upper_half", finite_or_null(log_log_slope(xt, lt))}});
       if (!quiet) {
-        std::printf("%-10s %-11s slope of log RMSE against log spp: %.3f (upper half %.3f)\n", to_string(e).c_str(),
-                    to_string(s).c_str(), log_log_slope(xs, rmse), log_log_slope(xt, rt));
+        std::printf("%-10s %-11s R %2d slope of log RMSE against log spp: %.3f (upper half %.3f)\n",
+                    to_string(e).c_str(), to_string(s).c_str(), effective_replicates(s, R), log_log_slope(xs, rmse),
+                    log_log_slope(xt, rt));
       }
+     }
     }
   }
 
   if (!csv_path.empty()) {
     std::ofstream csv(csv_path);
     if (!csv) throw RenderError(csv_path + ": cannot write");
-    csv << "scene,estimator,sampler,spp,seconds,rmse,rel_mse,mse,mae,max,nonfinite\n";
+    csv << "scene,estimator,sampler,spp,seconds,rmse,rel_mse,mse,mae,max,nonfinite,replicates\n";
     csv.precision(9);
     for (const Row& r : rows) {
       csv << scene_path << "," << r.estimator << "," << r.sampler << "," << r.spp << "," << r.seconds << ","
           << r.overall.rmse << "," << r.overall.rel_mse << "," << r.overall.mse << "," << r.overall.mae << ","
-          << r.overall.max_error << "," << r.overall.nonfinite << "\n";
+          << r.overall.max_error << "," << r.overall.nonfinite << "," << r.replicates << "\n";
     }
   }
   if (!json_path.empty()) {

@@ -240,6 +240,9 @@ TEST(MemoryBudget, RenderBytesArePixelsTimesThePerPixelBudget) {
   EXPECT_EQ(render_memory_bytes(0, 100, 0), 0u);
   EXPECT_EQ(render_memory_bytes(-5, 100, 0), 0u);
   EXPECT_EQ(render_memory_bytes(10, 10, -3), 100 * per_pixel(0));
+  // 8 replicates add 8 RGB double sums, in the film and in the checkpoint.
+  EXPECT_EQ(render_memory_bytes(10, 10, 0, 8), 100 * (per_pixel(0) + 8 * 48));
+  EXPECT_EQ(render_memory_bytes(10, 10, 0, 1), 100 * per_pixel(0));
 }
 
 TEST(MemoryBudget, ProductsThatDoNotFitSaturate) {

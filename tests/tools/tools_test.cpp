@@ -86,6 +86,32 @@ TEST(CompareMetrics, ZTestCountsBeyondZSigma) {
   EXPECT_THROW(z_test(a, constant_image(10, 10, 1.0f), 3.0, "b"), InputError);
 }
 
+TEST(CompareMetrics, ZTestExpectsStudentTailsForReplicatesAndSkipsUnknownErrors) {
+  // Values from scipy.stats.t.sf: 2 P(T_7 > 3) = 0.0199421, 2 P(T_3 > 3) =
+  // 0.0576689, 2 P(T_7 > 2.364624) = 0.05.
+  EXPECT_NEAR(student_two_sided_tail(3.0, 7.0), 0.0199421, 2e-6);
+  EXPECT_NEAR(student_two_sided_tail(3.0, 3.0), 0.0576689, 2e-6);
+  EXPECT_NEAR(student_two_sided_tail(2.364624, 7.0), 0.05, 2e-6);
+  EXPECT_NEAR(student_two_sided_tail(3.0, INFINITY), 0.0026998, 1e-6);
+  Image a = constant_image(10, 10, 1.0f), b(10, 10, {"R", "G", "B", "stderr.R", "stderr.G", "stderr.B"});
+  for (int c = 0; c < 3; ++c) std::fill(b.planes[c].begin(), b.planes[c].end(), 1.0f);
+  for (int c = 3; c < 6; ++c) std::fill(b.planes[c].begin(), b.planes[c].end(), 0.1f);
+  b.metadata["replicates"] = "8";
+  b.at(3, 4, 0) = -1.0f;  // unknown: one pixel channel left out
+  a.at(0, 4, 0) = 1.5f;   // beyond, but its stderr is unknown
+  ZTestResult z = z_test(a, b, 3.0, "b");
+  EXPECT_EQ(z.tested, 299u);
+  EXPECT_EQ(z.unknown, 1u);
+  EXPECT_EQ(z.beyond, 0u);
+  EXPECT_NEAR(z.expected, 0.0199421, 2e-6);
+  // Both images with 8 replicates and equal stderr: Welch-Satterthwaite
+  // gives 14 degrees of freedom.
+  Image c = b;
+  z = z_test(c, b, 3.0, "b");
+  EXPECT_NEAR(z.expected, student_two_sided_tail(3.0, 14.0), 1e-9);
+  EXPECT_GT(z.expected, 0.0027);
+}
+
 TEST(CompareCommand, TextJsonHeatmapAndErrors) {
   const fs::path d = temp_dir();
   const fs::path scene = write_scene();
