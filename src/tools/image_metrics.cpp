@@ -95,11 +95,15 @@ namespace {
 
 // The degrees of freedom of an image's stderr AOV: R - 1 with R > 1
 // replicates, else treated as known (infinite).
+// The degrees of freedom of a pixel's standard error: one less than the
+// replicates that hold samples, which are fewer than R when spp < R.
 double stderr_dof(const Image& im) {
   const auto it = im.metadata.find("replicates");
   if (it == im.metadata.end()) return INFINITY;
   try {
-    const int r = std::stoi(it->second);
+    int r = std::stoi(it->second);
+    const auto spp = im.metadata.find("spp");
+    if (spp != im.metadata.end()) r = std::min(r, std::stoi(spp->second));
     return r > 1 ? double(r - 1) : INFINITY;
   } catch (const std::exception&) {
     return INFINITY;

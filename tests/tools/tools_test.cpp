@@ -124,7 +124,18 @@ TEST(CompareCommand, TextJsonHeatmapAndErrors) {
   const auto j = nlohmann::json::parse(out);
   EXPECT_EQ(j["errors"]["overall"]["mse"].get<double>(), 0.0);
   // Two independent renders of the same scene: the z-test finds roughly the
-  // chance fraction (well below 5% at z = 3).
+  // chance fraction, which the Student tails of the replicates' degrees of
+  // freedom predict (a: 4 spp, so 4 of its 8 replicates hold a sample: 3).
+  ASSERT_EQ(run("compare " + (d / "a.exr").string() + " " + (d / "b.exr").string() + " --json --z-test", &out), 0)
+      << out;
+  const auto k4 = nlohmann::json::parse(out);
+  // Welch-Satterthwaite mixes in b's many samples: between the tails of 7
+  // degrees of freedom (0.020, R = 8 taken at face value) and of 3 (0.058).
+  const double expected4 = k4["z_test"]["expected_fraction"].get<double>();
+  EXPECT_GT(expected4, 0.03) << out;
+  EXPECT_LE(expected4, 0.0577) << out;
+  EXPECT_LT(k4["z_test"]["fraction_beyond"].get<double>(), 2.0 * expected4) << out;
+  ASSERT_EQ(run("render " + scene.string() + " -o " + (d / "a.exr").string() + " --spp 16 --aov stderr --quiet"), 0);
   ASSERT_EQ(run("compare " + (d / "a.exr").string() + " " + (d / "b.exr").string() + " --json --z-test --heatmap " +
                 (d / "h.png").string(), &out), 0) << out;
   const auto k = nlohmann::json::parse(out);
