@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -18,13 +20,29 @@ namespace radiant {
 
 class Scene;
 
+// Where a value starts in the scene file: 1-based line and column (columns
+// count bytes). For an object member it is where the member's key starts.
+struct FileLoc {
+  int line = 0;
+  int column = 0;
+};
+// Every value of a scene file by its JSON path ("lights[2].radius"; "" is
+// the document itself).
+using PositionMap = std::map<std::string, FileLoc>;
+
+// "file:LINE:COLUMN: path" for the value at `path` or, when the file has no
+// such value (a missing key), for its nearest enclosing one; "file: path"
+// without positions. An empty path gives "file:LINE:COLUMN" (or "file").
+std::string scene_place(const std::string& file, const PositionMap* positions, const std::string& path);
+
 // One JSON object of parameters with its place in the file. Every getter
 // marks its key as used; check_unused() reports any key nobody asked for, so
 // a typo is an error rather than a silent default.
 class ParamSet {
  public:
   ParamSet() = default;
-  ParamSet(nlohmann::json object, std::string file, std::string path, std::filesystem::path dir);
+  ParamSet(nlohmann::json object, std::string file, std::string path, std::filesystem::path dir,
+           std::shared_ptr<const PositionMap> positions = nullptr);
 
   bool has(const std::string& key) const;
   // Getters throw InputError naming file and JSON path when the value has the
@@ -52,8 +70,11 @@ class ParamSet {
 
   // Throws InputError for the first key that no getter read.
   void check_unused() const;
-  // Throws InputError "file: path.key: message".
+  // Throws InputError "file:LINE:COLUMN: path.key: message" (where(key)).
   [[noreturn]] void fail(const std::string& key, const std::string& message) const;
+  // "file:LINE:COLUMN: path.key", the place of a key of this object (of the
+  // object itself for an empty or absent key), for messages about it.
+  std::string where(const std::string& key) const;
   // "path.key", the JSON path of a key of this object.
   std::string path_of(const std::string& key) const;
   const std::string& file() const { return m_file; }
@@ -67,6 +88,7 @@ class ParamSet {
   nlohmann::json m_object = nlohmann::json::object();
   std::string m_file, m_path;
   std::filesystem::path m_dir;
+  std::shared_ptr<const PositionMap> m_positions;
   mutable std::set<std::string> m_used;
 };
 
@@ -80,6 +102,7 @@ struct EntityDesc {
 
 struct SceneDescription {
   std::string file;
+  std::shared_ptr<const PositionMap> positions;  // shared with every ParamSet
   ParamSet camera;
   std::vector<EntityDesc> materials;
   std::vector<EntityDesc> shapes;
@@ -89,7 +112,8 @@ struct SceneDescription {
 };
 
 // Reads and checks the JSON structure (syntax with line:column, top-level
-// keys, the types of the sections). Throws InputError.
+// keys, the types of the sections) and records where every value is.
+// Throws InputError.
 SceneDescription parse_scene_file(const std::string& path);
 SceneDescription parse_scene_text(const std::string& text, const std::string& file,
                                   const std::filesystem::path& dir);

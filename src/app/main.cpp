@@ -321,7 +321,7 @@ int run_render(Args& args) {
   int aov_channels = 0;
   for (const std::string& aov : film_aovs) aov_channels += aov == "depth" ? 1 : 3;
   check_render_memory(scene.camera.width(), scene.camera.height(), aov_channels,
-                      resumed ? resume_path : cmd.flags.resolution ? "--resolution" : desc.file + ": camera.resolution");
+                      resumed ? resume_path : cmd.flags.resolution ? "--resolution" : desc.camera.where("resolution"));
   // Warnings wait until the scene has passed every check, so that bad input
   // still prints exactly one line.
   print_warnings(scene);

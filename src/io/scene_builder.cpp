@@ -223,7 +223,7 @@ void build_shape(const EntityDesc& e, Scene& scene, SceneBuilder& builder, std::
     builder.add_mesh(SceneBuilder::quad_mesh(corner, eu, ev), {bsdf}, -1, p.has("tangent") ? tangent : glm::normalize(eu));
   } else if (e.type == "mesh") {
     const auto path = p.get_file("file");
-    ObjData obj = load_obj(path, p.file() + ": " + p.path_of("file"));
+    ObjData obj = load_obj(path, p.where("file"));
     std::vector<int> face_bsdf;
     if (p.has("material")) {
       face_bsdf = {material_index(p, names)};
@@ -234,7 +234,7 @@ void build_shape(const EntityDesc& e, Scene& scene, SceneBuilder& builder, std::
         const std::string key = path.string() + "#" + obj.materials[i].name;
         auto it = names.find(key);
         if (it == names.end()) {
-          scene.bsdfs.push_back(bsdf_from_mtl(obj.materials[i], p.file() + ": " + p.path_of("file"), builder));
+          scene.bsdfs.push_back(bsdf_from_mtl(obj.materials[i], p.where("file"), builder));
           scene.bsdf_names.push_back(obj.materials[i].name);
           it = names.emplace(key, static_cast<int>(scene.bsdfs.size() - 1)).first;
         }
@@ -278,11 +278,13 @@ Ambient build_ambient(const SceneDescription& desc) {
   if (!desc.ambient) return a;
   const nlohmann::json& v = *desc.ambient;
   if (v.is_string()) {
-    if (v.get<std::string>() != "auto") throw InputError(desc.file + ": ambient: expected a colour or \"auto\"");
+    if (v.get<std::string>() != "auto") {
+      throw InputError(scene_place(desc.file, desc.positions.get(), "ambient") + ": expected a colour or \"auto\"");
+    }
     a.mode = AmbientMode::Auto;
     return a;
   }
-  const ParamSet p(nlohmann::json{{"ambient", v}}, desc.file, "", {});
+  const ParamSet p(nlohmann::json{{"ambient", v}}, desc.file, "", {}, desc.positions);
   a.mode = AmbientMode::Constant;
   a.value = p.get_rgb("ambient");
   return a;

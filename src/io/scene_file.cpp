@@ -2,6 +2,8 @@
 #include <radiant/error.h>
 #include <radiant/scene_file.h>
 
+#include "io/json_positions.h"
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -12,13 +14,39 @@ namespace radiant {
 
 using nlohmann::json;
 
-ParamSet::ParamSet(json object, std::string file, std::string path, std::filesystem::path dir)
-    : m_object(std::move(object)), m_file(std::move(file)), m_path(std::move(path)), m_dir(std::move(dir)) {}
+std::string scene_place(const std::string& file, const PositionMap* positions, const std::string& path) {
+  if (positions) {
+    // The value itself or, for a key that is absent, the nearest enclosing
+    // value ("camera.position" -> "camera" -> the document).
+    for (std::string p = path;;) {
+      if (const auto it = positions->find(p); it != positions->end()) {
+        return file + ":" + std::to_string(it->second.line) + ":" + std::to_string(it->second.column) +
+               (path.empty() ? "" : ": " + path);
+      }
+      if (p.empty()) break;
+      const auto cut = p.find_last_of(".[");
+      p = cut == std::string::npos ? "" : p.substr(0, cut);
+    }
+  }
+  return path.empty() ? file : file + ": " + path;
+}
+
+ParamSet::ParamSet(json object, std::string file, std::string path, std::filesystem::path dir,
+                   std::shared_ptr<const PositionMap> positions)
+    : m_object(std::move(object)),
+      m_file(std::move(file)),
+      m_path(std::move(path)),
+      m_dir(std::move(dir)),
+      m_positions(std::move(positions)) {}
 
 std::string ParamSet::path_of(const std::string& key) const { return m_path.empty() ? key : m_path + "." + key; }
 
+std::string ParamSet::where(const std::string& key) const {
+  return scene_place(m_file, m_positions.get(), key.empty() ? m_path : path_of(key));
+}
+
 void ParamSet::fail(const std::string& key, const std::string& message) const {
-  throw InputError(m_file + ": " + (key.empty() ? m_path : path_of(key)) + ": " + message);
+  throw InputError(where(key) + ": " + message);
 }
 
 bool ParamSet::has(const std::string& key) const { return m_object.contains(key); }
@@ -201,16 +229,11 @@ class PathTracker {
           throw InputError(m_file + ": " + (where.empty() ? "" : where + ": ") + "nested deeper than " +
                            std::to_string(kMaxDepth) + " levels");
         }
-        m_stack.push_back({event == json::parse_event_t::array_start, 0, "", {}});
+        m_stack.push_back({event == json::parse_event_t::array_start, 0, ""});
         break;
       case json::parse_event_t::key:
-        if (!m_stack.empty() && parsed.is_string()) {
-          Frame& f = m_stack.back();
-          f.key = parsed.get<std::string>();
-          // nlohmann keeps the last of two equal keys; the first would be
-          // silently lost.
-          if (!f.keys.insert(f.key).second) throw InputError(m_file + ": " + path() + ": duplicate key");
-        }
+        // Duplicate keys: locate_json_values, which knows where they are.
+        if (!m_stack.empty() && parsed.is_string()) m_stack.back().key = parsed.get<std::string>();
         break;
       case json::parse_event_t::value: element_done(); break;
       case json::parse_event_t::object_end:
@@ -228,7 +251,8 @@ class PathTracker {
       if (f.array) {
         out += "[" + std::to_string(f.index) + "]";
       } else if (!f.key.empty()) {
-        out += (out.empty() ? "" : ".") + f.key;
+        if (!out.empty()) out += '.';
+        out += f.key;
       }
     }
     return out;
@@ -240,7 +264,6 @@ class PathTracker {
     bool array;
     size_t index;
     std::string key;
-    std::set<std::string> keys;  // of an object, so far
   };
   void element_done() {
     if (!m_stack.empty() && m_stack.back().array) ++m_stack.back().index;
@@ -266,25 +289,72 @@ std::string parse_error_reason(const std::string& what) {
 
 }  // namespace
 
-static std::vector<EntityDesc> entity_list(const json& root, const std::string& section, const std::string& file,
-                                           const std::filesystem::path& dir) {
-  std::vector<EntityDesc> out;
-  if (!root.contains(section)) return out;
-  const json& list = root.at(section);
-  if (!list.is_array()) throw InputError(file + ": " + section + ": expected an array");
-  for (size_t i = 0; i < list.size(); ++i) {
-    const std::string path = section + "[" + std::to_string(i) + "]";
-    const json& e = list[i];
-    if (!e.is_object()) throw InputError(file + ": " + path + ": expected an object");
-    if (!e.contains("type") || !e.at("type").is_string()) {
-      throw InputError(file + ": " + path + ".type: missing or not a string");
+namespace {
+
+// Checks the sections of a parsed scene and cuts them into ParamSets that
+// know where each of their values is.
+class SectionReader {
+ public:
+  SectionReader(const json& root, SceneDescription& desc, std::filesystem::path dir)
+      : m_root(root), m_desc(desc), m_dir(std::move(dir)) {}
+
+  void read() {
+    static const std::set<std::string> kSections = {"camera",  "materials", "shapes",
+                                                    "lights", "render",    "ambient"};
+    for (const auto& [key, v] : m_root.items()) {
+      if (!kSections.count(key)) fail(key, "unknown field");
     }
-    json params = e;
-    params.erase("type");
-    out.push_back({e.at("type").get<std::string>(), "", ParamSet(params, file, path, dir)});
+    if (!m_root.contains("camera")) fail("camera", "missing required field");
+    if (!m_root.at("camera").is_object()) fail("camera", "expected an object");
+    m_desc.camera = params(m_root.at("camera"), "camera");
+    if (m_root.contains("materials")) materials(m_root.at("materials"));
+    m_desc.shapes = entity_list("shapes");
+    m_desc.lights = entity_list("lights");
+    if (m_root.contains("render")) {
+      if (!m_root.at("render").is_object()) fail("render", "expected an object");
+      m_desc.render = params(m_root.at("render"), "render");
+    } else {
+      m_desc.render = params(json::object(), "render");
+    }
+    if (m_root.contains("ambient")) m_desc.ambient = m_root.at("ambient");
   }
-  return out;
-}
+
+ private:
+  [[noreturn]] void fail(const std::string& path, const std::string& message) const {
+    throw InputError(scene_place(m_desc.file, m_desc.positions.get(), path) + ": " + message);
+  }
+  ParamSet params(json object, const std::string& path) const {
+    return ParamSet(std::move(object), m_desc.file, path, m_dir, m_desc.positions);
+  }
+  // An entity: an object with a string "type" and its other parameters.
+  EntityDesc entity(const json& e, const std::string& path, const std::string& name) const {
+    if (!e.is_object()) fail(path, "expected an object");
+    if (!e.contains("type") || !e.at("type").is_string()) fail(path + ".type", "missing or not a string");
+    json rest = e;
+    rest.erase("type");
+    return {e.at("type").get<std::string>(), name, params(std::move(rest), path)};
+  }
+  void materials(const json& mats) {
+    if (!mats.is_object()) fail("materials", "expected an object of named materials");
+    for (const auto& [name, m] : mats.items()) m_desc.materials.push_back(entity(m, "materials." + name, name));
+  }
+  std::vector<EntityDesc> entity_list(const std::string& section) const {
+    std::vector<EntityDesc> out;
+    if (!m_root.contains(section)) return out;
+    const json& list = m_root.at(section);
+    if (!list.is_array()) fail(section, "expected an array");
+    for (size_t i = 0; i < list.size(); ++i) {
+      out.push_back(entity(list[i], section + "[" + std::to_string(i) + "]", ""));
+    }
+    return out;
+  }
+
+  const json& m_root;
+  SceneDescription& m_desc;
+  std::filesystem::path m_dir;
+};
+
+}  // namespace
 
 SceneDescription parse_scene_text(const std::string& text, const std::string& file,
                                   const std::filesystem::path& dir) {
@@ -306,42 +376,11 @@ SceneDescription parse_scene_text(const std::string& text, const std::string& fi
     throw InputError(file + ": " + (where.empty() ? "" : where + ": ") + "malformed JSON: " +
                      parse_error_reason(e.what()));
   }
-  if (!root.is_object()) throw InputError(file + ": the scene must be a JSON object");
-
-  static const std::set<std::string> kSections = {"camera", "materials", "shapes", "lights", "render", "ambient"};
-  for (const auto& [key, v] : root.items()) {
-    if (!kSections.count(key)) throw InputError(file + ": " + key + ": unknown field");
-  }
-
   SceneDescription desc;
   desc.file = file;
-  if (!root.contains("camera")) throw InputError(file + ": camera: missing required field");
-  if (!root.at("camera").is_object()) throw InputError(file + ": camera: expected an object");
-  desc.camera = ParamSet(root.at("camera"), file, "camera", dir);
-
-  if (root.contains("materials")) {
-    const json& mats = root.at("materials");
-    if (!mats.is_object()) throw InputError(file + ": materials: expected an object of named materials");
-    for (const auto& [name, m] : mats.items()) {
-      const std::string path = "materials." + name;
-      if (!m.is_object()) throw InputError(file + ": " + path + ": expected an object");
-      if (!m.contains("type") || !m.at("type").is_string()) {
-        throw InputError(file + ": " + path + ".type: missing or not a string");
-      }
-      json params = m;
-      params.erase("type");
-      desc.materials.push_back({m.at("type").get<std::string>(), name, ParamSet(params, file, path, dir)});
-    }
-  }
-  desc.shapes = entity_list(root, "shapes", file, dir);
-  desc.lights = entity_list(root, "lights", file, dir);
-  if (root.contains("render")) {
-    if (!root.at("render").is_object()) throw InputError(file + ": render: expected an object");
-    desc.render = ParamSet(root.at("render"), file, "render", dir);
-  } else {
-    desc.render = ParamSet(json::object(), file, "render", dir);
-  }
-  if (root.contains("ambient")) desc.ambient = root.at("ambient");
+  desc.positions = std::make_shared<const PositionMap>(locate_json_values(text, file));
+  if (!root.is_object()) throw InputError(scene_place(file, desc.positions.get(), "") + ": the scene must be a JSON object");
+  SectionReader(root, desc, dir).read();
   return desc;
 }
 

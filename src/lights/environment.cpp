@@ -86,7 +86,7 @@ std::unique_ptr<Light> EnvironmentLight::create(const ParamSet& params, SceneBui
                 path.string() + ": the map's total luminance is out of float range");
   }
   if (clamped > 0) {
-    builder.warn(params.file() + ": " + params.path_of("file") + ": " + std::to_string(clamped) +
+    builder.warn(params.where("file") + ": " + std::to_string(clamped) +
                      " slightly negative texels clamped to 0");
   }
   return std::make_unique<EnvironmentLight>(image.width, image.height, std::move(texels));

@@ -33,7 +33,7 @@ MeshLight::MeshLight(const TriangleMesh* mesh, std::vector<Rgb> face_radiance)
 std::unique_ptr<Light> MeshLight::create(const ParamSet& params, SceneBuilder& builder) {
   const auto path = params.get_file("file");
   const Rgb radiance = params.get_rgb("radiance", Rgb(1.0f));
-  ObjData obj = load_obj(path, params.file() + ": " + params.path_of("file"));
+  ObjData obj = load_obj(path, params.where("file"));
   double area = 0.0;
   for (size_t i = 0; i < obj.mesh.triangle_count(); ++i) area += obj.mesh.area(i);
   if (!(area > 0.0)) params.fail("file", "the mesh light has no area");

@@ -222,7 +222,8 @@ TEST(BadInput, HeldBackWarningsDoNotAddASecondLine) {
   testing::internal::CaptureStderr();
   print_warnings(built);
   const std::string err = testing::internal::GetCapturedStderr();
-  EXPECT_EQ(err.rfind("warning: " + good + ": shapes[0].file: material \"hot\": ", 0), 0u) << err;
+  ASSERT_EQ(err.rfind("warning: ", 0), 0u) << err;
+  EXPECT_EQ(check_place(err.substr(9), good).rfind(good + ": shapes[0].file: material \"hot\": ", 0), 0u) << err;
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
 }
 

@@ -32,6 +32,48 @@ TEST(SceneFile, SyntaxErrorsNameLineColumnAndPath) {
   EXPECT_NE(e.find("line 3, column 52"), std::string::npos) << e;
 }
 
+TEST(SceneFile, ErrorsNameTheLineAndColumnOfTheirEntity) {
+  // Comments, strings holding braces, brackets, commas, colons and escaped
+  // quotes, and a byte order mark must not throw the positions off.
+  const std::string text =
+      "\xEF\xBB\xBF{ /* {\"x\": [1, 2]} */\n"                          // 1
+      "  \"camera\": {\"resolution\": [8, 8], // \"fov_y\": [\n"        // 2
+      "    \"fov_y\": 30},\n"                                          // 3
+      "  \"materials\": {\"a \\\"{[,:\": {\"type\": \"lambert\",\n"     // 4
+      "                                \"kd\": -1}},\n"               // 5
+      "  \"lights\": [ {\"type\": \"point\"},\n"                       // 6
+      "     {\"type\": \"spot\", \"cone_angle\": \"wide\"}],\n"          // 7
+      "  \"ambient\": \"sometimes\"\n"                                 // 8
+      "}\n";
+  const SceneDescription d = parse_scene_text(text, "s.json", ".");
+  const auto message = [](const auto& f) {
+    try {
+      f();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("<no error>");
+  };
+  EXPECT_EQ(message([&] { d.camera.get_float("fov_y"); d.camera.get_bool("fov_y", false); }),
+            "s.json:3:5: camera.fov_y: expected true or false, got number");
+  EXPECT_EQ(message([&] { d.camera.get_vec3("position"); }), "s.json:2:3: camera.position: missing required field");
+  ASSERT_EQ(d.materials.size(), 1u);
+  EXPECT_EQ(d.materials[0].name, "a \"{[,:");
+  EXPECT_EQ(message([&] { d.materials[0].params.get_rgb("kd"); }),
+            "s.json:5:33: materials.a \"{[,:.kd: colour components must not be negative");
+  ASSERT_EQ(d.lights.size(), 2u);
+  EXPECT_EQ(message([&] { d.lights[0].params.fail("", "no"); }), "s.json:6:15: lights[0]: no");
+  EXPECT_EQ(message([&] { d.lights[1].params.get_float("cone_angle"); }),
+            "s.json:7:23: lights[1].cone_angle: expected a number, got string");
+  EXPECT_EQ(message([&] { build_scene(d); }).rfind("s.json:", 0), 0u);
+  // Errors found while reading the sections, and a duplicate key.
+  EXPECT_EQ(error_of("{\"camera\": {},\n \"lights\": [1]}"), "s.json:2:13: lights[0]: expected an object");
+  EXPECT_EQ(error_of("{\"camera\": {},\n \"shapes\": [{}]}"), "s.json:2:13: shapes[0].type: missing or not a string");
+  EXPECT_EQ(error_of("{\"camera\": {},\n\n \"camera\": {}}"), "s.json:3:2: camera: duplicate key");
+  EXPECT_EQ(error_of("\n [1]"), "s.json:2:2: the scene must be a JSON object");
+  EXPECT_EQ(error_of("{\"render\": {}}"), "s.json:1:1: camera: missing required field");
+}
+
 TEST(SceneFile, CommentsAreAllowed) {
   const SceneDescription d = parse_scene_text(
       "// a comment\n{ /* block */ \"camera\": {\"fov_y\": 30} // trailing\n}\n", "s.json", ".");
@@ -39,14 +81,14 @@ TEST(SceneFile, CommentsAreAllowed) {
 }
 
 TEST(SceneFile, UnknownKeysAreErrors) {
-  EXPECT_EQ(error_of(R"({"camera": {}, "shape": []})"), "s.json: shape: unknown field");
+  EXPECT_EQ(error_of(R"({"camera": {}, "shape": []})"), "s.json:1:16: shape: unknown field");
   const SceneDescription d = parse_scene_text(R"({"camera": {"fov_y": 30, "fovy": 2}})", "s.json", ".");
   d.camera.get_float("fov_y");
   try {
     d.camera.check_unused();
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "s.json: camera.fovy: unknown field");
+    EXPECT_EQ(std::string(e.what()), "s.json:1:26: camera.fovy: unknown field");
   }
 }
 
