@@ -10,10 +10,6 @@
 
 namespace radiant {
 
-// What a ray query returns: geometry and primitive ids in the order the
-// geometry was added, the hit distance and Embree's barycentric (u, v) (for a
-// triangle (v0, v1, v2): p = (1-u-v) v0 + u v1 + v v2). ng is the
-// unnormalised geometric normal Embree reports.
 // How many queries an EmbreeScene has answered since it was built: closest
 // hits (camera and BSDF rays) and any-hit queries (shadow rays).
 struct RayCounts {
@@ -22,6 +18,10 @@ struct RayCounts {
   uint64_t total() const { return closest + occluded; }
 };
 
+// What a ray query returns: geometry and primitive ids in the order the
+// geometry was added, the hit distance and Embree's barycentric (u, v) (for a
+// triangle (v0, v1, v2): p = (1-u-v) v0 + u v1 + v v2). ng is the
+// unnormalised geometric normal Embree reports.
 struct RayHit {
   float t = kInfinity;
   unsigned geom_id = kNoHit;

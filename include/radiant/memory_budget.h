@@ -10,14 +10,16 @@
 namespace radiant {
 
 // What one pixel of a render holds, in bytes, for the progressive film:
-// - 14 doubles of accumulators (the RGB sums, the RGB squared sums, the
-//   sample count and the AOV sums): 14 * 8 = 112;
+// - its PixelState (film.h): Welford's RGB mean and squared deviations and
+//   the albedo, normal and depth sums (13 doubles), the sample count and the
+//   pass target (32 bits each), with padding: 120 (a test checks it against
+//   sizeof(PixelState));
 // - the output image, 4 bytes (float) per output channel (3 + AOV channels);
 // - the same again for the interleaved buffer the image writer fills;
-// - the checkpoint buffer: 14 state channels of 8 bytes (a pair of floats
-//   each) = 112.
-inline constexpr uint64_t kAccumulatorBytesPerPixel = 14 * 8;
-inline constexpr uint64_t kCheckpointBytesPerPixel = 14 * 8;
+// - the checkpoint's state channels: each double as two 32-bit channels,
+//   plus the count and the target, 28 * 4 = 112.
+inline constexpr uint64_t kAccumulatorBytesPerPixel = 120;
+inline constexpr uint64_t kCheckpointBytesPerPixel = 28 * 4;
 inline constexpr uint64_t kBytesPerOutputChannel = 4;  // float, in the image and again in the write buffer
 
 // The bytes a width x height render with `aov_channels` extra output
@@ -32,8 +34,8 @@ uint64_t available_memory_bytes();
 
 // Throws InputError "<where>: <W>x<H> pixels need <X> GiB, more than the <Y>
 // GiB of memory available" when render_memory_bytes() exceeds
-// available_memory_bytes(). `where` names the field: "scene.json:
-// camera.resolution" or "--resolution".
+// available_memory_bytes(). `where` names the field:
+// "scene.json:LINE:COLUMN: camera.resolution" or "--resolution".
 void check_render_memory(int width, int height, int aov_channels, const std::string& where);
 
 // Throws InputError "<where>: <what> needs <X> GiB, more than the <Y> GiB of

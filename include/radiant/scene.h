@@ -120,9 +120,6 @@ class Scene {
 
   // The lights that are environments (seen by rays that escape).
   std::span<const int> environment_lights() const { return m_environment_lights; }
-  // The bounding sphere of all surfaces.
-  Vec3 bounds_center() const { return m_bounds_center; }
-  float bounds_radius() const { return m_bounds_radius; }
   const EmbreeScene& accel() const { return *m_accel; }
 
  private:
@@ -130,8 +127,6 @@ class Scene {
 
   std::unique_ptr<EmbreeScene> m_accel;
   std::vector<int> m_environment_lights;
-  Vec3 m_bounds_center{0.0f};
-  float m_bounds_radius = 1.0f;
 };
 
 }  // namespace radiant

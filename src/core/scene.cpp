@@ -56,13 +56,16 @@ void Scene::commit() {
     }
   }
   m_accel->commit();
+  // The bounding sphere of all surfaces, for the lights that need it.
+  Vec3 bounds_center(0.0f);
+  float bounds_radius = 1.0f;
   if (lo.x <= hi.x) {
-    m_bounds_center = 0.5f * (lo + hi);
-    m_bounds_radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
+    bounds_center = 0.5f * (lo + hi);
+    bounds_radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
   }
   m_environment_lights.clear();
   for (size_t i = 0; i < lights.size(); ++i) {
-    lights[i]->set_scene_bounds(m_bounds_center, m_bounds_radius);
+    lights[i]->set_scene_bounds(bounds_center, bounds_radius);
     if (lights[i]->is_environment()) m_environment_lights.push_back(static_cast<int>(i));
   }
 }

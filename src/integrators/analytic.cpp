@@ -1,7 +1,6 @@
 // AnalyticIntegrator: dispatches each light and material to its closed form
 // (analytic_polygon.cpp). Lights and BSDFs are recognised by their concrete
-// types; the extended lights' headers are optional at build time so that the
-// integrator builds whichever of them exist.
+// types.
 #include "integrators/analytic.h"
 
 #include <radiant/error.h>

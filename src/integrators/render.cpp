@@ -64,7 +64,8 @@ std::string format_double(double v) {
 
 // Sets every pixel's pass_target for the next pass; false when the render is
 // complete. Without adaptive sampling the passes bring every pixel to 1, 2,
-// 4, ... samples, growing by at most a quarter once past 64, so that the
+// 4, ... 64 samples, then by 64 a pass up to 256 and by a quarter beyond
+// (a step of max(64, n / 4)), so that the
 // image is even wherever a time limit, a signal or a checkpoint finds it.
 // Adaptive sampling: see RenderControl::target_error.
 bool plan_next_pass(Film& film, const RenderOptions& options, const RenderControl& control) {

@@ -1,5 +1,6 @@
-// Sub-commands beyond `render` (compare, converge, lobe, report), each in its
-// own file under src/tools/, looked up by name.
+// Sub-commands beyond `render` (compare, converge, lobe), each in its own
+// file under src/tools/, looked up by name. The HTML report is not one: it
+// is bench/report.py.
 #pragma once
 
 #include <string>
