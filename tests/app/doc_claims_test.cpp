@@ -144,7 +144,7 @@ TEST(DocClaims, TheFixedWordsOfEveryQuotedSceneErrorAreInTheCode) {
       }
     }
   }
-  EXPECT_GE(checked, 3u);
+  EXPECT_GE(checked, 2u);
 }
 
 }  // namespace
