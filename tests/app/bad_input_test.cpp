@@ -7,6 +7,7 @@
 #include "app/binary_runner.h"
 
 #include <radiant/error.h>
+#include <radiant/film.h>
 #include <radiant/image_io.h>
 #include <radiant/memory_budget.h>
 #include <radiant/scene.h>
@@ -222,7 +223,8 @@ TEST(BadInput, HeldBackWarningsDoNotAddASecondLine) {
   testing::internal::CaptureStderr();
   print_warnings(built);
   const std::string err = testing::internal::GetCapturedStderr();
-  EXPECT_EQ(err.rfind("warning: " + good + ": shapes[0].file: material \"hot\": ", 0), 0u) << err;
+  ASSERT_EQ(err.rfind("warning: ", 0), 0u) << err;
+  EXPECT_EQ(check_place(err.substr(9), good).rfind(good + ": shapes[0].file: material \"hot\": ", 0), 0u) << err;
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
 }
 
@@ -233,7 +235,8 @@ uint64_t per_pixel(int aov_channels) {
 }
 
 TEST(MemoryBudget, RenderBytesArePixelsTimesThePerPixelBudget) {
-  EXPECT_EQ(per_pixel(0), 248u);  // the figures of memory_budget.h: 112 + 112 + 2 * 4 * 3
+  EXPECT_EQ(per_pixel(0), 256u);  // the figures of memory_budget.h: 120 + 112 + 2 * 4 * 3
+  EXPECT_EQ(kAccumulatorBytesPerPixel, sizeof(PixelState));
   for (const auto& [w, h, aov] : {std::tuple{1, 1, 0}, {640, 480, 0}, {1920, 1080, 10}, {32768, 32768, 3}}) {
     EXPECT_EQ(render_memory_bytes(w, h, aov), uint64_t(w) * uint64_t(h) * per_pixel(aov)) << w << "x" << h;
   }
