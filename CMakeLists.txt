@@ -92,12 +92,23 @@ if(RADIANT_BUILD_TESTS)
   endforeach()
   add_test(NAME slow_statistics COMMAND radiant_tests --gtest_filter=*Slow*)
   set_tests_properties(slow_statistics PROPERTIES LABELS "slow")
+  # bench/ keeps its rooms: every Python driver imports bench/common.py and
+  # byte-compiles (tools/check_bench.py; well under a second).
+  find_program(RADIANT_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(RADIANT_PYTHON3)
+    add_test(NAME bench_layout COMMAND ${RADIANT_PYTHON3} ${CMAKE_SOURCE_DIR}/tools/check_bench.py
+             ${CMAKE_SOURCE_DIR}/bench)
+    set_tests_properties(bench_layout PROPERTIES LABELS "unit")
+  endif()
 endif()
 
 option(RADIANT_BUILD_BENCH "Build the benchmarks" ON)
 if(RADIANT_BUILD_BENCH)
   find_package(benchmark REQUIRED)
-  file(GLOB RADIANT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
+  # bench/bench_main.cpp is the shared main; the benchmarks live in the rooms
+  # micro/ (routines) and perf/ (ceiling and throughput), see docs/performance.md.
+  file(GLOB RADIANT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp
+       ${CMAKE_SOURCE_DIR}/bench/micro/*.cpp ${CMAKE_SOURCE_DIR}/bench/perf/*.cpp)
   add_executable(radiant_bench ${RADIANT_BENCH_SOURCES})
   target_include_directories(radiant_bench PRIVATE ${CMAKE_SOURCE_DIR}/src)
   target_link_libraries(radiant_bench PRIVATE radiant_lib benchmark::benchmark)

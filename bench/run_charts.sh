@@ -11,10 +11,10 @@ set -e
 here=$(cd "$(dirname "$0")" && pwd)
 if [ -n "$1" ]; then RADIANT=$(cd "$(dirname "$1")" && pwd)/$(basename "$1"); export RADIANT; fi
 cd "$here"
-/usr/bin/python3 make_sky.py
-/usr/bin/python3 convergence.py
-/usr/bin/python3 approximations.py
-/usr/bin/python3 lobes.py
-/usr/bin/python3 stability.py
-/usr/bin/python3 adaptive.py
-if [ -f report.py ]; then /usr/bin/python3 report.py; fi
+/usr/bin/python3 scenes/make_sky.py
+/usr/bin/python3 charts/convergence.py
+/usr/bin/python3 charts/approximations.py
+/usr/bin/python3 charts/lobes.py
+/usr/bin/python3 charts/stability.py
+/usr/bin/python3 charts/adaptive.py
+if [ -f charts/report.py ]; then /usr/bin/python3 charts/report.py; fi

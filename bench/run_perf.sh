@@ -63,7 +63,7 @@ quick_flag=()
 [ "$quick" = 1 ] && quick_flag=(--quick)
 
 echo "== the 1M-triangle scene"
-mesh_json="$($py "$root/bench/make_mesh.py" --triangles 1000000 --out "$build_dir/perf/meshes" | tail -1 | awk '{print $2}')"
+mesh_json="$($py "$root/bench/scenes/make_mesh.py" --triangles 1000000 --out "$build_dir/perf/meshes" | tail -1 | awk '{print $2}')"
 
 echo "== ceiling (raw Embree on radiant's ray mix)"
 RADIANT_CEILING_SCENES="$mesh_json" "$build_dir/radiant_bench" --benchmark_filter='^BM_Ceiling' \
@@ -74,23 +74,23 @@ micro_min_time=()
 [ "$quick" = 1 ] && micro_min_time=(--benchmark_min_time=0.01)
 "$build_dir/radiant_bench" --benchmark_filter='^BM_Micro' "${micro_min_time[@]}" \
   --benchmark_out="$out/micro_raw.json" --benchmark_out_format=json >/dev/null
-$py "$root/bench/micro_table.py" "$out/micro_raw.json" --json "$out/micro.json" | head -5
+$py "$root/bench/micro/micro_table.py" "$out/micro_raw.json" --json "$out/micro.json" | head -5
 
 echo "== end to end"
-$py "$root/bench/end_to_end.py" --radiant "$radiant" --repeats "$repeats" "${quick_flag[@]}" \
+$py "$root/bench/perf/end_to_end.py" --radiant "$radiant" --repeats "$repeats" "${quick_flag[@]}" \
   --work "$build_dir/perf" --json "$out/end_to_end.json"
 
 echo "== scaling"
-$py "$root/bench/scaling.py" --radiant "$radiant" --repeats "$repeats" "${quick_flag[@]}" \
+$py "$root/bench/perf/scaling.py" --radiant "$radiant" --repeats "$repeats" "${quick_flag[@]}" \
   --work "$build_dir/perf" --json "$out/scaling.json"
 
 echo "== Embree's tutorial path tracer"
-$py "$root/bench/peer_embree.py" --radiant "$radiant" --repeat "$repeats" --json "$out/peer_embree.json"
+$py "$root/bench/peers/peer_embree.py" --radiant "$radiant" --repeat "$repeats" --json "$out/peer_embree.json"
 
 rm -f "$out/peer_cycles.json"
 if [ "$with_cycles" = 1 ]; then
   echo "== Blender Cycles"
-  $py "$root/bench/peer_cycles.py" --radiant "$radiant" --repeat "$repeats" --json "$out/peer_cycles.json"
+  $py "$root/bench/peers/peer_cycles.py" --radiant "$radiant" --repeat "$repeats" --json "$out/peer_cycles.json"
 fi
 
 $py - "$out/machine.json" <<'EOF'
@@ -103,4 +103,4 @@ EOF
 readme_flag=()
 [ "$readme" = 1 ] && readme_flag=(--readme "$root/README.md")
 echo "== table"
-$py "$root/bench/perf_table.py" "$out" --out "$root/docs/performance_results.md" "${readme_flag[@]}"
+$py "$root/bench/perf/perf_table.py" "$out" --out "$root/docs/performance_results.md" "${readme_flag[@]}"

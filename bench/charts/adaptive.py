@@ -12,7 +12,7 @@ pixels of |error| / reference (luminance-free, channel G). Writes
 docs/charts/adaptive.png and docs/charts/adaptive.json; with --json OUT,
 also the figures there.
 
-    bench/adaptive.py [--json OUT]     (about 3 minutes on 2 idle cores)
+    bench/charts/adaptive.py [--json OUT]     (about 3 minutes on 2 idle cores)
 """
 import json
 import os
@@ -23,6 +23,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
 from common import CHARTS, ROOT, compare, render, run, work_dir
 
 SCENES = {"quad_occlusion": ("scenes/bench/quad_occlusion.json", 96),

@@ -20,12 +20,14 @@ against the reference, one point per method.
 import copy
 import json
 import os
+import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
 from common import CHARTS, ROOT, compare, load_scene, render, work_dir, write_scene
 
 MC_SPP = [1, 4, 16, 64, 256]

@@ -5,12 +5,14 @@ docs/charts/convergence_<scene>.png and docs/charts/convergence_slopes.json
 (the fitted slopes quoted in docs/convergence.md)."""
 import json
 import os
+import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
 from common import CHARTS, ROOT, render, run, work_dir
 
 SCENES = {

@@ -3,7 +3,9 @@
 Lambert, normalized Phong and Blinn-Phong at 45 degrees of incidence, as
 SVG and PNG in docs/charts/."""
 import os
+import sys
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
 from common import CHARTS, run
 
 MATERIALS = {

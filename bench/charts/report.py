@@ -16,6 +16,7 @@ import shutil
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
 from common import CHARTS, ROOT, compare, load_scene, render, work_dir, write_scene
 
 ESTIMATORS = ["uniform", "cosine", "bsdf", "light", "mis"]

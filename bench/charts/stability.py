@@ -10,7 +10,9 @@ import json
 import math
 import os
 import re
+import sys
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
 from common import CHARTS, ROOT, compare, load_scene, render, work_dir, write_scene
 
 ESTIMATORS = ["uniform", "cosine", "bsdf", "light", "light-area", "mis"]

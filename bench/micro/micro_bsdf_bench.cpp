@@ -21,7 +21,7 @@
 // Run:
 //   build/radiant_bench --benchmark_filter='^BM_MicroBsdf'
 //   build/radiant_bench --benchmark_filter='^BM_Micro' --benchmark_out=micro.json --benchmark_out_format=json
-//   /usr/bin/python3 bench/micro_table.py micro.json
+//   /usr/bin/python3 bench/micro/micro_table.py micro.json
 #include <radiant/bsdf.h>
 #include <radiant/sampling.h>
 

@@ -19,13 +19,13 @@
 //                       2 + 4 x 3 + 4 x 3 = 26 dimensions; items = pixel samples
 // The sequences also report a "dimensions" rate counter (coordinates per
 // second). Items = calls (or pixel samples, as said); the label names the
-// routine. (bench/estimator_bench.cpp's BM_Sampler2D is the older
+// routine. (bench/micro/estimator_bench.cpp's BM_Sampler2D is the older
 // start+get_2d case at dimension 2.)
 //
 // Run:
 //   build/radiant_bench --benchmark_filter='^BM_MicroSampler'
 //   build/radiant_bench --benchmark_filter='^BM_Micro' --benchmark_out=micro.json --benchmark_out_format=json
-//   /usr/bin/python3 bench/micro_table.py micro.json
+//   /usr/bin/python3 bench/micro/micro_table.py micro.json
 #include <radiant/sampler.h>
 
 #include <benchmark/benchmark.h>

@@ -16,7 +16,7 @@
 // Run (all micro-benchmarks, a few seconds each file):
 //   build/radiant_bench --benchmark_filter='^BM_MicroSampling'
 //   build/radiant_bench --benchmark_filter='^BM_Micro' --benchmark_out=micro.json --benchmark_out_format=json
-//   /usr/bin/python3 bench/micro_table.py micro.json
+//   /usr/bin/python3 bench/micro/micro_table.py micro.json
 #include <radiant/sampling.h>
 #include <radiant/spherical.h>
 

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The micro-benchmarks as a table: cost of one call of every sampling routine.
 
-The micro-benchmarks (bench/micro_sampling_bench.cpp, micro_bsdf_bench.cpp,
+The micro-benchmarks (bench/micro/micro_sampling_bench.cpp, micro_bsdf_bench.cpp,
 micro_light_bench.cpp, micro_sampler_bench.cpp; all named BM_Micro...) time
 one call of one routine per Google Benchmark iteration, on precomputed inputs
 (so the random number generator is not measured), single-threaded. Run them
@@ -9,7 +9,7 @@ and turn Google Benchmark's JSON into a markdown table:
 
     build/radiant_bench --benchmark_filter='^BM_Micro' \\
         --benchmark_out=micro.json --benchmark_out_format=json
-    /usr/bin/python3 bench/micro_table.py micro.json [--json micro_figures.json]
+    /usr/bin/python3 bench/micro/micro_table.py micro.json [--json micro_figures.json]
 
 The whole set (215 cases) takes about 40 s with the default settings (each case runs for
 at least 0.05 s). With --benchmark_repetitions=N the table uses the median of
@@ -34,9 +34,12 @@ Columns:
 """
 
 import argparse
-import json
+import os
 import statistics
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
+from common import read_json, write_json  # noqa: E402
 
 
 def routine_of(entry):
@@ -80,16 +83,14 @@ def main():
     parser.add_argument("benchmark_json", help="Google Benchmark output (--benchmark_out_format=json)")
     parser.add_argument("--json", metavar="OUT", help="write {routine_ns_per_call: ns} here")
     args = parser.parse_args()
-    with open(args.benchmark_json) as f:
-        data = json.load(f)
+    data = read_json(args.benchmark_json)
     figures = collect(data)
     if not figures:
         sys.exit(f"{args.benchmark_json}: no BM_Micro cases with items_per_second")
     print(table(figures))
     if args.json:
-        with open(args.json, "w") as f:
-            json.dump({f"{k}_ns_per_call": round(v, 3) for k, v in figures.items()}, f, separators=(",", ":"))
-            f.write("\n")
+        write_json(args.json, {f"{k}_ns_per_call": round(v, 3) for k, v in figures.items()},
+                   indent=None, separators=(",", ":"))
 
 
 if __name__ == "__main__":

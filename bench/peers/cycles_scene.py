@@ -1,14 +1,14 @@
 """Builds a radiant JSON scene in Blender's Cycles and renders it at a list of
 sample counts, each to a linear float EXR. Runs inside Blender:
 
-    blender -b --factory-startup -P bench/cycles_scene.py -- \\
+    blender -b --factory-startup -P bench/peers/cycles_scene.py -- \\
         --scene SCENE.json --out-dir DIR [--spp 1,2,4] [--resolution W H] \\
         [--seed N] [--threads N] [--pattern pmj|sobol] [--repeat R] [--serve]
 
 For every spp of the list (repeated R times, each a fresh render of the
 same scene, same seed) it writes DIR/cycles_<spp>spp_<rep>.exr. Around each
 render it prints `PEER_CYCLES_BEGIN spp=<spp> rep=<r> file=<path>` and
-`PEER_CYCLES_END spp=<spp> rep=<r> wall=<s>`; bench/peer_cycles.py reads
+`PEER_CYCLES_END spp=<spp> rep=<r> wall=<s>`; bench/peers/peer_cycles.py reads
 Cycles' "Render time (without synchronization)" in between (run Blender
 with --debug-cycles). `wall` is the Python-side time of
 bpy.ops.render.render, which includes the scene sync (BVH build, image
@@ -16,7 +16,7 @@ load, light distribution). With --serve it builds the scene once, prints
 PEER_CYCLES_READY and then renders one request per stdin line, "SPP REP",
 until "quit": the driver interleaves these with radiant's renders.
 
-The correspondence with radiant, item by item (bench/peer_cycles.py's
+The correspondence with radiant, item by item (bench/peers/peer_cycles.py's
 docstring has the full table and the measurements that check it):
 
 - Axes: radiant is y-up, Blender z-up. A radiant point (x, y, z) becomes the
@@ -48,14 +48,15 @@ docstring has the full table and the measurements that check it):
   transparent, view transform Standard, look None, exposure 0, gamma 1,
   EXR float 32, RGB, no compositing or sequencer.
 """
-import json
 import math
 import os
-import re
 import sys
 import time
 
 import bpy
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
+from common import load_scene  # noqa: E402
 
 
 # ---------------------------------------------------------------- arguments
@@ -89,16 +90,6 @@ def parse_args(argv):
     if not args["scene"] or not args["out_dir"]:
         sys.exit("cycles_scene.py: --scene and --out-dir are required")
     return args
-
-
-def load_scene(path):
-    """radiant scene JSON with // and /* */ comments (outside strings)."""
-    with open(path) as f:
-        text = f.read()
-    text = re.sub(r'"(?:\\.|[^"\\])*"|//[^\n]*|/\*.*?\*/',
-                  lambda m: m.group(0) if m.group(0).startswith('"') else "",
-                  text, flags=re.S)
-    return json.loads(text)
 
 
 # --------------------------------------------------------------- geometry

@@ -4,7 +4,7 @@ each need to reach the same relative MSE against one converged reference, on
 the quad-light scene with occlusion and on the HDR-environment scene. Opt-in
 (Blender is a large install; not run in CI).
 
-    /usr/bin/python3 bench/peer_cycles.py [--json OUT.json] [--radiant BIN]
+    /usr/bin/python3 bench/peers/peer_cycles.py [--json OUT.json] [--radiant BIN]
         [--resolution N] [--reference-spp 4096] [--max-spp 256] [--repeat 5]
         [--targets 3e-3,1e-3,3e-4] [--no-agreement] [--scenes a,b]
 
@@ -73,7 +73,7 @@ Times
   (10 ms ticks); the slope drops the fixed parts (radiant's process start,
   ~0.3 CPU s; Blender's sync). It counts work, not parallel efficiency.
 
-How the scenes correspond (bench/cycles_scene.py builds the Cycles scene
+How the scenes correspond (bench/peers/cycles_scene.py builds the Cycles scene
 from radiant's own JSON file, so both render the same description)
 ------------------------------------------------------------------
 | radiant | Cycles (Blender 3.4.1) |
@@ -137,33 +137,24 @@ import math
 import os
 import re
 import resource
-import shutil
 import statistics
 import subprocess
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from common import ROOT, load_scene, radiant_binary, work_dir  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
+from common import ROOT, bench_path, ensure_package, load_scene, radiant_binary, render_seconds, work_dir  # noqa: E402
 
 SCENES = {
     "quad_occlusion": "scenes/bench/quad_occlusion.json",
     "hdr_environment_lambert": "scenes/bench/hdr_environment_lambert.json",
 }
-CYCLES_SCRIPT = os.path.join(ROOT, "bench", "cycles_scene.py")
+CYCLES_SCRIPT = bench_path("peers", "cycles_scene.py")
 AREA_LIGHT_WATTS_PER_RADIANCE_AREA = 4.0  # Blender 3.4: P = 4 A L
 
 
 # ------------------------------------------------------------------ setup
 def ensure_blender():
-    status = subprocess.run(["dpkg-query", "-W", "-f=${Status}", "blender"],
-                            capture_output=True, text=True).stdout
-    if status.strip() != "install ok installed" or not shutil.which("blender"):
-        print("peer_cycles: installing Debian's blender package", flush=True)
-        sudo = [] if os.geteuid() == 0 else ["sudo"]
-        env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
-        subprocess.run(sudo + ["apt-get", "update"], check=True, env=env)
-        subprocess.run(sudo + ["apt-get", "install", "-y", "--no-install-recommends", "blender"],
-                       check=True, env=env)
+    ensure_package("blender", "blender", "peer_cycles")
     out = subprocess.run(["blender", "-b", "--factory-startup", "--version"],
                          capture_output=True, text=True).stdout
     m = re.search(r"Blender (\d+\.\d+(?:\.\d+)?)", out)
@@ -206,9 +197,7 @@ class Radiant:
             self.run(args + ["--stats-json", stats])
             with open(stats) as f:
                 return float(json.load(f)["render_seconds"])
-        text = self.run(args)
-        m = re.search(r", ([0-9.eE+-]+) s, ", text)
-        return float(m.group(1))
+        return render_seconds(self.run(args))
 
     def rel_mse(self, image, reference):
         d = json.loads(self.run(["compare", image, reference, "--json"]))
@@ -218,7 +207,7 @@ class Radiant:
 # ----------------------------------------------------------------- Cycles
 class Cycles:
     """One Blender process that builds the scene once and renders on request
-    (bench/cycles_scene.py --serve), so Cycles' renders can be interleaved
+    (bench/peers/cycles_scene.py --serve), so Cycles' renders can be interleaved
     with radiant's rung by rung."""
 
     def __init__(self, scene, out_dir, seed, resolution):
@@ -333,14 +322,14 @@ def main():
     args = ap.parse_args()
 
     blender_version = ensure_blender()
-    radiant = Radiant(args.radiant or radiant_binary())
+    radiant = Radiant(radiant_binary(args.radiant))
     targets = [float(t) for t in args.targets.split(",")]
     spps = []
     n = 1
     while n <= args.max_spp:
         spps.append(n)
         n *= 2
-    out_root = os.path.join(work_dir(), "peer_cycles")
+    out_root = work_dir("peer_cycles")
     res = args.resolution or None
     figures = {
         "blender_version": blender_version,

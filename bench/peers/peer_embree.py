@@ -19,7 +19,7 @@ at 1 spp, divided into the extra samples (start-up, scene load, BVH build and
 image writing cancel out). It records the 1-minute load average before and
 after, next to the CPU count.
 
-    /usr/bin/python3 bench/peer_embree.py [--json OUT] [--radiant BIN]
+    /usr/bin/python3 bench/peers/peer_embree.py [--json OUT] [--radiant BIN]
         [--size 512] [--spp 4] [--frames 4] [--repeat 3]
 
 The script installs `embree-tools` with apt-get (with sudo when not root)
@@ -110,13 +110,14 @@ import argparse
 import json
 import os
 import re
-import shutil
 import subprocess
 import sys
 
 import numpy as np
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
+from common import ROOT, ensure_package, radiant_binary, work_dir  # noqa: E402
+
 MODELS = "/usr/share/doc/embree3/models"
 ECS = os.path.join(MODELS, "cornell_box.ecs")
 SCENE = os.path.join(ROOT, "scenes", "bench", "embree_cornell.json")
@@ -124,26 +125,13 @@ PACKAGE = "embree-tools"
 
 
 def ensure_pathtracer():
-    status = subprocess.run(["dpkg-query", "-W", "-f=${Status}", PACKAGE],
-                            capture_output=True, text=True).stdout
-    if status.strip() != "install ok installed" or not shutil.which("pathtracer"):
-        print(f"peer_embree: installing Debian's {PACKAGE} package", flush=True)
-        sudo = [] if os.geteuid() == 0 else ["sudo"]
-        subprocess.run(sudo + ["apt-get", "install", "-y", "--no-install-recommends", PACKAGE],
-                       check=True)
+    pathtracer = ensure_package(PACKAGE, "pathtracer", "peer_embree")
     if not os.path.exists(ECS):
         sys.exit(f"peer_embree: {ECS} is missing (it ships with {PACKAGE})")
-    return shutil.which("pathtracer")
+    return pathtracer
 
 
-def radiant_binary(arg):
-    for p in (arg, os.environ.get("RADIANT"), os.path.join(ROOT, "build", "radiant")):
-        if p and os.path.exists(p):
-            return p
-    sys.exit("peer_embree: no radiant binary (give --radiant or set RADIANT)")
-
-
-def run(cmd, log, keep_output=True):
+def run_logged(cmd, log, keep_output=True):
     p = subprocess.run([str(c) for c in cmd], capture_output=True, text=True)
     with open(log, "a") as f:
         f.write("$ " + " ".join(str(c) for c in cmd) + "\n")
@@ -160,7 +148,7 @@ def thread_flags(threads):
 
 def embree_run(pt, a, threads, log):
     """One benchmark run of the tutorial; returns (samples/s, rays/sample)."""
-    text = run([pt, "-c", ECS, "--max-path-length", 1, "--spp", a.spp, "--size", a.size, a.size,
+    text = run_logged([pt, "-c", ECS, "--max-path-length", 1, "--spp", a.spp, "--size", a.size, a.size,
                 *thread_flags(threads), "--benchmark", 1, a.frames, "--legacy"], log)
     fps = float(re.search(r"BENCHMARK_RENDER_AVG ([0-9.eE+-]+)", text).group(1))
     mrays = float(re.search(r"BENCHMARK_RENDER_MRAYPS_AVG ([0-9.eE+-]+)", text).group(1))
@@ -170,7 +158,7 @@ def embree_run(pt, a, threads, log):
 
 def radiant_run(rb, a, threads, out, log):
     stats = os.path.join(out, "radiant_stats.json")
-    run([rb, "render", SCENE, "-o", os.path.join(out, "radiant_bench.exr"), "--quiet",
+    run_logged([rb, "render", SCENE, "-o", os.path.join(out, "radiant_bench.exr"), "--quiet",
          "--resolution", a.size, a.size, "--spp", a.spp * a.frames, "--threads", threads,
          "--stats-json", stats], log)
     with open(stats) as f:
@@ -221,7 +209,7 @@ def read_ppm(path):
 
 def read_exr(path, log):
     """Linear RGB of an EXR as floats, top row first (oiiotool --dumpdata)."""
-    text = run(["oiiotool", "--dumpdata", path], log, keep_output=False)
+    text = run_logged(["oiiotool", "--dumpdata", path], log, keep_output=False)
     w, h = (int(x) for x in re.search(r":\s*(\d+) x\s*(\d+), 3 channel", text).groups())
     img = np.zeros((h, w, 3))
     for m in re.finditer(r"Pixel \((\d+), (\d+)\): (\S+) (\S+) (\S+)", text):
@@ -239,9 +227,9 @@ def save_png(path, rgb8):
 def compare_images(pt, rb, a, out, log):
     spp = a.spp * a.frames
     ppm = os.path.join(out, "tutorial.ppm")
-    run([pt, "-c", ECS, "--max-path-length", 1, "--spp", spp, "--size", a.size, a.size, "-o", ppm], log)
+    run_logged([pt, "-c", ECS, "--max-path-length", 1, "--spp", spp, "--size", a.size, a.size, "-o", ppm], log)
     exr = os.path.join(out, "radiant.exr")
-    run([rb, "render", SCENE, "-o", exr, "--preview", os.path.join(out, "radiant_srgb.png"),
+    run_logged([rb, "render", SCENE, "-o", exr, "--preview", os.path.join(out, "radiant_srgb.png"),
          "--quiet", "--resolution", a.size, a.size, "--spp", spp], log)
     e8 = read_ppm(ppm)
     r = read_exr(exr, log)
@@ -278,9 +266,7 @@ def main():
 
     pt = ensure_pathtracer()
     rb = radiant_binary(a.radiant)
-    out = os.path.join(os.environ.get("RADIANT_BENCH_OUT", os.path.join(ROOT, "build-bench-out")),
-                       "peer_embree")
-    os.makedirs(out, exist_ok=True)
+    out = work_dir("peer_embree")
     log = os.path.join(out, "log.txt")
     open(log, "w").close()
 

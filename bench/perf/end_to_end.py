@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """End-to-end benchmark of `radiant render` on the three standard scenes.
 
-    bench/end_to_end.py [--radiant build/radiant] [--json OUT.json] [--quick]
+    bench/perf/end_to_end.py [--radiant build/radiant] [--json OUT.json] [--quick]
                         [--repeats 3] [--work build/perf]
 
 For each scene it runs `radiant render SCENE --stats-json S.json --quiet`
@@ -42,7 +42,7 @@ seed 0; only resolution and spp are set on the command line):
 | key | file | lights | size | spp |
 |-----|------|--------|------|-----|
 | `cornell` | scenes/default.json | quad light + point + spot (shadows on) | 384 x 384 | 8 |
-| `mesh_1m` | build/perf/meshes/bumpy_1002252.json (bench/make_mesh.py, 1 002 252 triangles + a 2-triangle floor) | HDR environment scenes/bench/sky.hdr | 256 x 256 | 16 |
+| `mesh_1m` | build/perf/meshes/bumpy_1002252.json (bench/scenes/make_mesh.py, 1 002 252 triangles + a 2-triangle floor) | HDR environment scenes/bench/sky.hdr | 256 x 256 | 16 |
 | `glossy` | scenes/bench/glossy_phong.json | two quad lights (its render block turns shadows off) | 256 x 256 | 32 |
 
 `--quick` runs each scene once at a quarter of the samples (~15 s in all, once the mesh exists; the default run takes ~1 minute).
@@ -64,9 +64,10 @@ import tempfile
 import threading
 import time
 
-import make_mesh
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
+from common import ROOT, radiant_binary  # noqa: E402
+from scenes import make_mesh  # noqa: E402
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TIME_KEYS = ("render_seconds", "load_seconds", "bvh_build_seconds", "wall_seconds")
 
 SCENES = {
@@ -76,10 +77,6 @@ SCENES = {
     "glossy": (os.path.join(ROOT, "scenes", "bench", "glossy_phong.json"), 256, 32),
 }
 MESH_TRIANGLES = 1000000
-
-
-def default_binary():
-    return os.path.join(ROOT, "build", "radiant")
 
 
 def ensure_mesh(work, triangles=MESH_TRIANGLES):
@@ -337,14 +334,13 @@ def scene_path(key, work, mesh_triangles=MESH_TRIANGLES):
 
 def main():
     ap = argparse.ArgumentParser(description="End-to-end benchmark of radiant render")
-    ap.add_argument("--radiant", default=default_binary(), help="the radiant binary (default build/radiant)")
+    ap.add_argument("--radiant", help="the radiant binary (default $RADIANT, else build/radiant)")
     ap.add_argument("--json", help="write all figures to this file")
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--quick", action="store_true", help="one run per scene at a quarter of the samples")
     ap.add_argument("--work", default=os.path.join(ROOT, "build", "perf"), help="generated meshes go here")
     a = ap.parse_args()
-    if not os.path.exists(a.radiant):
-        sys.exit(f"end_to_end: no radiant binary at {a.radiant} (use --radiant)")
+    a.radiant = radiant_binary(a.radiant)
     repeats = 1 if a.quick else a.repeats
     stats = has_stats_json(a.radiant)
     if not stats:

@@ -1,12 +1,12 @@
 #!/usr/bin/python3
 """Turns the JSON files of one `bench/run_perf.sh` run into markdown tables.
 
-    bench/perf_table.py RESULTS_DIR [--out docs/performance_results.md] [--readme README.md]
+    bench/perf/perf_table.py RESULTS_DIR [--out docs/performance_results.md] [--readme README.md]
 
 RESULTS_DIR holds what run_perf.sh wrote: ceiling.json (Google Benchmark
 output of BM_Ceiling), micro_raw.json (BM_Micro*), end_to_end.json,
 scaling.json, peer_embree.json and, when Cycles was run, peer_cycles.json.
-A missing file leaves its section out; steps.json (bench/steps.py, run
+A missing file leaves its section out; steps.json (bench/perf/steps.py, run
 separately because it builds radiant at several commits) adds the table of
 what each optimisation step bought. The tables go to stdout, to --out
 (the whole set, micro-benchmarks included) and, with --readme, between the
@@ -15,21 +15,18 @@ summary and the main tables, without the micro-benchmarks).
 """
 import argparse
 import datetime
-import json
 import os
 import platform
 import subprocess
 import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
+from common import bench_path, read_json  # noqa: E402
 
 
 def load(results, name):
     path = os.path.join(results, name)
-    if not os.path.exists(path):
-        return None
-    with open(path) as f:
-        return json.load(f)
+    return read_json(path) if os.path.exists(path) else None
 
 
 def fmt(v, spec=".2f", none="n/a"):
@@ -66,7 +63,7 @@ def ceiling_section(results):
              "",
              "Millions of rays per second, one thread. The ray mix is the one a `mis` render traces "
              "(camera rays in 16x16 tiles, one shadow ray per light sample, one BSDF ray), traced "
-             "by Embree alone with each interface (bench/ceiling_bench.cpp); radiant's figure is "
+             "by Embree alone with each interface (bench/perf/ceiling_bench.cpp); radiant's figure is "
              "the rays it counted over its render time.",
              "",
              "| scene | rtcIntersect1/Occluded1 | packets of 8 | packets of 16 | streams (1M) | best | radiant | radiant / best |",
@@ -92,7 +89,7 @@ def end_to_end_section(results):
         return [], []
     lines = ["### End to end: `radiant render` on the standard scenes",
              "",
-             "All cores, best of the repeats (bench/end_to_end.py); rays are radiant's own count.",
+             "All cores, best of the repeats (bench/perf/end_to_end.py); rays are radiant's own count.",
              "",
              "| scene | size | spp | triangles | render s | Msamples/s | Mrays/s | rays/sample | load s | BVH s | peak MiB |",
              "|-------|------|----:|----------:|---------:|-----------:|--------:|------------:|-------:|------:|---------:|"]
@@ -116,7 +113,7 @@ def scaling_section(results):
         lines += ["### Scaling with threads",
                   "",
                   "Efficiency = T1 / (N x TN). The idle estimate removes the time radiant's threads "
-                  "waited for a core held by another process (from /proc schedstat; bench/scaling.py).",
+                  "waited for a core held by another process (from /proc schedstat; bench/perf/scaling.py).",
                   "",
                   "| scene | N | T1 s | TN s | efficiency | idle estimate | other load before |",
                   "|-------|--:|-----:|-----:|-----------:|--------------:|------------------:|"]
@@ -138,7 +135,7 @@ def scaling_section(results):
         fit = tri.get("fit", {})
         lines += ["### Scaling with triangle count",
                   "",
-                  f"The generated bumpy object (bench/make_mesh.py) under the HDR sky, {tri['width']}x{tri['height']}, "
+                  f"The generated bumpy object (bench/scenes/make_mesh.py) under the HDR sky, {tri['width']}x{tri['height']}, "
                   f"{tri['spp']} spp.",
                   "",
                   "| triangles | render s | Mrays/s | load s | BVH s | peak MiB |",
@@ -179,7 +176,7 @@ def peer_embree_section(results):
              "",
              f"Its Cornell box (cornell_box.obj and .ecs camera), one point light, {d.get('width', '?')}x{d.get('height', '?')}, "
              f"`pathtracer --max-path-length 1` against `radiant render scenes/bench/embree_cornell.json` "
-             "(bench/peer_embree.py); samples per second, best of the repeats.",
+             "(bench/peers/peer_embree.py); samples per second, best of the repeats.",
              "",
              "| threads | Embree pathtracer | radiant | radiant / Embree |",
              "|---------|------------------:|--------:|-----------------:|"]
@@ -210,7 +207,7 @@ def peer_cycles_section(results):
     lines = ["### Against Blender Cycles (opt-in)",
              "",
              "Time to reach a relative MSE against a converged reference, both with direct light only "
-             "(bench/peer_cycles.py).",
+             "(bench/peers/peer_cycles.py).",
              "",
              "| scene | target relMSE | radiant spp | Cycles spp | radiant s | Cycles s | Cycles s / radiant s |",
              "|-------|--------------:|------------:|-----------:|----------:|---------:|---------------------:|"]
@@ -239,7 +236,7 @@ def steps_section(results):
     scenes = d["scenes"]
     lines = ["### What each step bought",
              "",
-             "radiant built at each commit, one thread, best of the repeats; bench/steps.py times "
+             "radiant built at each commit, one thread, best of the repeats; bench/perf/steps.py times "
              "all versions in one run of its own (before the run above); speed-up over the first row.",
              "",
              "| step | commit | " + " | ".join(f"{s} s" for s in scenes) + " |",
@@ -255,9 +252,9 @@ def micro_section(results):
     raw = os.path.join(results, "micro_raw.json")
     if not os.path.exists(raw):
         return []
-    table = subprocess.run([sys.executable, os.path.join(HERE, "micro_table.py"), raw],
+    table = subprocess.run([sys.executable, bench_path("micro", "micro_table.py"), raw],
                            capture_output=True, text=True, check=True).stdout
-    return ["### Micro-benchmarks", "", "CPU time per call (bench/micro_*_bench.cpp, one thread).", "", table.strip(), ""]
+    return ["### Micro-benchmarks", "", "CPU time per call (bench/micro/micro_*_bench.cpp, one thread).", "", table.strip(), ""]
 
 
 def build(results):
@@ -286,7 +283,7 @@ def main():
     print(text)
     if args.out:
         full = ["# radiant performance: the latest run", "",
-                "Written by `bench/run_perf.sh` (bench/perf_table.py); how each figure is measured is in "
+                "Written by `bench/run_perf.sh` (bench/perf/perf_table.py); how each figure is measured is in "
                 "[performance.md](performance.md).", ""] + main_lines + micro_section(args.results)
         with open(args.out, "w") as f:
             f.write("\n".join(full) + "\n")

@@ -1,12 +1,12 @@
 #!/usr/bin/python3
 """Scaling benchmarks of `radiant render`: threads, triangle count, image size.
 
-    bench/scaling.py [--radiant build/radiant] [--json OUT.json] [--quick]
+    bench/perf/scaling.py [--radiant build/radiant] [--json OUT.json] [--quick]
                      [--repeats 3] [--work build/perf] [--only threads,triangles,image]
                      [--wait-quiet SECONDS]
 
 Every figure is the best (minimum time) of `--repeats` runs (default 3),
-measured with bench/end_to_end.py's harness (`--stats-json` plus
+measured with bench/perf/end_to_end.py's harness (`--stats-json` plus
 `/usr/bin/time -v`); memory is the largest over the runs. The whole default
 run takes ~3 minutes on 2 cores shared with other work; the 2M-triangle OBJ
 is generated once (~10 s) and cached under WORK/meshes. `--quick` (one run
@@ -41,7 +41,7 @@ each, fewer sizes) takes about a minute.
      busy just before (/proc/stat over 1 s). The efficiency is only
      meaningful when this is near 0; `--wait-quiet SECONDS` waits up to that
      long for it to drop below 0.25 before each scene.
-2. Triangle count (`triangles`): the same bumpy object (bench/make_mesh.py)
+2. Triangle count (`triangles`): the same bumpy object (bench/scenes/make_mesh.py)
    at 10k, 30k, 100k, 300k, 1M and 2M triangles (exact counts 12 n^2, plus the
    2-triangle floor), same camera, 256x256, 4 spp:
    `render_seconds`, `load_seconds` (OBJ parse + mesh build), `bvh_build_seconds`,
@@ -101,9 +101,10 @@ import sys
 
 import numpy as np
 
-import end_to_end as e2e
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
+from common import ROOT, radiant_binary  # noqa: E402
+import end_to_end as e2e  # noqa: E402 (same room)
 
-ROOT = e2e.ROOT
 TRIANGLE_COUNTS = [10000, 30000, 100000, 300000, 1000000, 2000000]
 IMAGE_SIZES = [64, 128, 256, 512, 1024]
 THREAD_SCENES = {"cornell": 4, "mesh_1m": 8, "glossy": 16}  # spp (half the end-to-end spp)
@@ -275,7 +276,7 @@ def print_results(res):
 
 def main():
     ap = argparse.ArgumentParser(description="Scaling benchmarks of radiant render")
-    ap.add_argument("--radiant", default=e2e.default_binary())
+    ap.add_argument("--radiant", help="the radiant binary (default $RADIANT, else build/radiant)")
     ap.add_argument("--json")
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--quick", action="store_true")
@@ -284,8 +285,7 @@ def main():
     ap.add_argument("--wait-quiet", type=float, default=0.0,
                     help="wait up to this many seconds for an idle machine before each thread-scaling scene")
     a = ap.parse_args()
-    if not os.path.exists(a.radiant):
-        sys.exit(f"scaling: no radiant binary at {a.radiant} (use --radiant)")
+    a.radiant = radiant_binary(a.radiant)
     if not e2e.has_stats_json(a.radiant):
         sys.exit("scaling: this radiant has no --stats-json (rebuild it)")
     repeats = 1 if a.quick else a.repeats

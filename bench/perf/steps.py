@@ -2,7 +2,7 @@
 """What each optimisation step bought: radiant built at several commits, the
 same renders timed in one run.
 
-    bench/steps.py COMMIT[=LABEL] COMMIT[=LABEL] ... [--json OUT] [--repeat 3]
+    bench/perf/steps.py COMMIT[=LABEL] COMMIT[=LABEL] ... [--json OUT] [--repeat 3]
                    [--work build/steps]
 
 Each commit is checked out into its own git worktree under --work and only
@@ -18,7 +18,7 @@ Scenes: scenes/default.json (Cornell-like, quad + point + spot light,
 16 spp), scenes/bench/quad_occlusion.json at 256x256 (64 spp),
 scenes/bench/embree_cornell.json (Embree's Cornell box with a point light,
 16 spp), and the generated 1M-triangle mesh under the HDR sky (16 spp;
-bench/make_mesh.py, made when missing).
+bench/scenes/make_mesh.py, made when missing).
 """
 import argparse
 import json
@@ -27,7 +27,8 @@ import re
 import subprocess
 import sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
+from common import ROOT, bench_path  # noqa: E402
 
 
 def build(commit, work):
@@ -43,7 +44,9 @@ def build(commit, work):
     return os.path.join(out, "radiant")
 
 
-def render_seconds(binary, scene, extra, out):
+def time_render(binary, scene, extra, out):
+    """One-thread render time of `binary` (any step's build; its output format may be older than
+    the one common.render_seconds reads, hence the looser pattern)."""
     r = subprocess.run([binary, "render", scene, "-o", out, "--threads", "1", "--quiet"] + extra,
                        capture_output=True, text=True, check=True)
     m = re.search(r"spp, ([0-9.]+) s", r.stdout)
@@ -61,7 +64,7 @@ def main():
     ap.add_argument("--keep", action="store_true", help="keep the worktrees and their builds")
     args = ap.parse_args()
     os.makedirs(args.work, exist_ok=True)
-    mesh = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "bench", "make_mesh.py"), "--triangles", "1000000",
+    mesh = subprocess.run(["/usr/bin/python3", bench_path("scenes", "make_mesh.py"), "--triangles", "1000000",
                            "--out", os.path.join(ROOT, "build", "perf", "meshes")],
                           capture_output=True, text=True, check=True).stdout.split()[1]
     scenes = [
@@ -82,7 +85,7 @@ def main():
     for _ in range(args.repeat):
         for name, path, extra in scenes:
             for v in versions:
-                t = render_seconds(v["binary"], path, extra, os.path.join(args.work, "render.exr"))
+                t = time_render(v["binary"], path, extra, os.path.join(args.work, "render.exr"))
                 best[(v["commit"], name)] = min(best[(v["commit"], name)], t)
     head = "| step | commit | " + " | ".join(f"{s[0]} s (speed-up)" for s in scenes) + " |"
     print("\n" + head)

@@ -4,7 +4,7 @@ N triangles (10k .. 2M and beyond) as a Wavefront OBJ with per-vertex normals,
 plus a radiant scene JSON beside it that puts it on a floor quad under the HDR
 sky of the standard scenes (scenes/bench/sky.hdr, referenced by absolute path).
 
-    bench/make_mesh.py --triangles 1000000 [--out build/perf/meshes] [--force]
+    bench/scenes/make_mesh.py --triangles 1000000 [--out build/perf/meshes] [--force]
 
 writes OUT/bumpy_<N>.obj and OUT/bumpy_<N>.json (N = the exact triangle count
 of the object, printed on stdout as "OBJ JSON N"). A file that already exists
@@ -42,8 +42,10 @@ import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
+from common import ROOT  # noqa: E402
+
 VERSION = 1
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SKY = os.path.join(ROOT, "scenes", "bench", "sky.hdr")
 CENTER = np.array([0.0, 1.25, 0.0])
 WAVES = 48
@@ -119,7 +121,7 @@ def write_rows(f, fmt, rows, chunk=200000):
 def write_obj(path, verts, normals, tris):
     tmp = path + ".tmp"
     with open(tmp, "w") as f:
-        f.write(f"# radiant bench/make_mesh.py version {VERSION}: {len(tris)} triangles, {len(verts)} vertices\n")
+        f.write(f"# radiant bench/scenes/make_mesh.py version {VERSION}: {len(tris)} triangles, {len(verts)} vertices\n")
         write_rows(f, "v %.6f %.6f %.6f\n", verts)
         write_rows(f, "vn %.5f %.5f %.5f\n", normals)
         t1 = tris + 1
@@ -150,7 +152,7 @@ def header_ok(path, triangles):
             first = f.readline()
     except OSError:
         return False
-    return first.startswith(f"# radiant bench/make_mesh.py version {VERSION}: {triangles} triangles")
+    return first.startswith(f"# radiant bench/scenes/make_mesh.py version {VERSION}: {triangles} triangles")
 
 
 def make(triangles, out_dir, force=False, resolution=256):
@@ -169,7 +171,7 @@ def make(triangles, out_dir, force=False, resolution=256):
         verts = verts + CENTER
         write_obj(obj, verts, normals, tris)
     with open(scene, "w") as f:
-        f.write("// bench/make_mesh.py: the bumpy object under the HDR sky (see the script's docstring).\n")
+        f.write("// bench/scenes/make_mesh.py: the bumpy object under the HDR sky (see the script's docstring).\n")
         json.dump(scene_json(os.path.basename(obj), resolution), f, indent=1)
     return obj, scene, exact
 

@@ -10,6 +10,9 @@ import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
+from common import ROOT  # noqa: E402
+
 W, H = 256, 128
 SUN_DIR = np.array([0.45, 0.62, 0.64])
 SUN_DIR /= np.linalg.norm(SUN_DIR)
@@ -60,8 +63,7 @@ def mean_radiance(img):
 
 
 if __name__ == "__main__":
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "scenes", "bench", "sky.hdr")
+    out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "scenes", "bench", "sky.hdr")
     image = sky()
     write_hdr(out, image)
     print(f"wrote {out}; mean radiance {mean_radiance(image).round(4).tolist()}")

@@ -1,4 +1,4 @@
-// The HTML report (bench/report.py) opened in headless Chromium: every image
+// The HTML report (bench/charts/report.py) opened in headless Chromium: every image
 // loads and the comparison slider moves. Slow (it renders a small report and
 // starts a browser), so it runs under the CTest label "slow"; it skips when
 // chromium or /usr/bin/python3 is not installed.
