@@ -5,9 +5,11 @@
 #   tools/setup.sh              install + build + render scenes/default.json
 #   tools/setup.sh --deps-only  install the missing packages and stop
 #   tools/setup.sh --no-render  install + build, no render
+#   tools/setup.sh --test-deps  also install chromium and blender-data
 #
 # Environment: RADIANT_BUILD_DIR (default: build), RADIANT_JOBS (default: the
-# number of cores).
+# number of cores). --test-deps combines with the others (tools/test.sh runs
+# `tools/setup.sh --deps-only --test-deps`).
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -16,11 +18,13 @@ case "$build_dir" in /*) ;; *) build_dir="$root/$build_dir" ;; esac
 jobs="${RADIANT_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 
 mode=all
+test_deps=0
 for arg in "$@"; do
   case "$arg" in
     --deps-only) mode=deps ;;
     --no-render) mode=build ;;
-    -h|--help) sed -n '2,10p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --test-deps) test_deps=1 ;;
+    -h|--help) sed -n '2,12p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "setup.sh: unknown option '$arg' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -36,9 +40,17 @@ packages=(
   libgtest-dev libbenchmark-dev
   clang libclang-rt-14-dev llvm
   python3-matplotlib python3-numpy
+)
+# Only tools/test.sh and some scenes use these two, so the first command
+# leaves them out: chromium opens the HTML report in the slow test
+# ReportSlow.OpensInHeadlessChromium, blender-data holds the real HDR maps of
+# the EnvironmentRealMap tests and scenes/envmaps/sunset.json (both skip or
+# fail with a message naming the file when it is missing).
+test_packages=(
   chromium
   blender-data
 )
+[ "$test_deps" = 1 ] && packages+=("${test_packages[@]}")
 
 installed() {
   [ "$(dpkg-query -W -f='${Status}' "$1" 2>/dev/null)" = "install ok installed" ]

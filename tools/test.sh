@@ -29,7 +29,8 @@ for arg in "$@"; do
   esac
 done
 
-"$root/tools/setup.sh" --deps-only
+# --test-deps: also chromium and blender-data, which only the tests use.
+"$root/tools/setup.sh" --deps-only --test-deps
 if [ "$sanitize_only" = 0 ]; then
   cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release
   cmake --build "$build_dir" -j "$jobs"

@@ -56,14 +56,37 @@ TEST(Readme, CiRunsTheSecondCommandAndTheScriptsAreExecutable) {
   EXPECT_NE(read_text("README.md").find("-L slow"), std::string::npos);
 }
 
+// The words of the bash array `name=( ... )` in `script` ("" if there is none).
+std::string bash_array(const std::string& script, const std::string& name) {
+  const std::string open = "\n" + name + "=(";
+  const size_t begin = script.find(open);
+  if (begin == std::string::npos) return "";
+  const size_t end = script.find("\n)", begin);
+  return script.substr(begin + open.size(), end == std::string::npos ? std::string::npos : end - begin - open.size()) +
+         "\n";
+}
+
+bool has_word(const std::string& words, const std::string& word) {
+  return words.find(" " + word + " ") != std::string::npos || words.find(" " + word + "\n") != std::string::npos;
+}
+
 TEST(Readme, SetupInstallsEveryDependency) {
   const std::string setup = read_text("tools/setup.sh");
+  const std::string first = bash_array(setup, "packages");
   for (const char* package :
        {"build-essential", "cmake", "pkg-config", "libembree-dev", "libopenimageio-dev", "openimageio-tools",
         "libopenexr-dev", "libimath-dev", "libglm-dev", "libtinyobjloader-dev", "libtbb-dev", "nlohmann-json3-dev",
-        "libgtest-dev", "libbenchmark-dev", "python3-matplotlib", "python3-numpy", "chromium", "blender-data"}) {
-    EXPECT_NE(setup.find(std::string(" ") + package), std::string::npos) << package;
+        "libgtest-dev", "libbenchmark-dev", "python3-matplotlib", "python3-numpy"}) {
+    EXPECT_TRUE(has_word(first, package)) << package;
   }
+  // What only the tests use is left out of the first command and installed
+  // by the second (tools/test.sh passes --test-deps).
+  const std::string for_tests = bash_array(setup, "test_packages");
+  for (const char* package : {"chromium", "blender-data"}) {
+    EXPECT_TRUE(has_word(for_tests, package)) << package;
+    EXPECT_FALSE(has_word(first, package)) << package << " is installed by the first command";
+  }
+  EXPECT_NE(read_text("tools/test.sh").find("tools/setup.sh\" --deps-only --test-deps"), std::string::npos);
   EXPECT_NE(setup.find("dpkg-query"), std::string::npos);
   EXPECT_NE(setup.find("DEBIAN_FRONTEND=noninteractive"), std::string::npos);
   EXPECT_NE(setup.find("scenes/default.json"), std::string::npos);

@@ -1,5 +1,5 @@
 // The environment light on real HDR photographs: the CC0 latitude-longitude
-// maps Debian's blender-data ships (tools/setup.sh installs it). A sunset
+// maps Debian's blender-data ships (tools/test.sh installs it). A sunset
 // with the sun in the frame has a dynamic range no synthetic sky here has.
 #include <radiant/image_io.h>
 #include <radiant/integrator.h>
@@ -61,7 +61,7 @@ std::string plane_scene(const std::string& map, float tilt) {
 
 TEST(EnvironmentRealMap, LightAndMisMatchTheQuadrature) {
   const std::string path = std::string(kMapDir) + "sunset.exr";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing: tools/setup.sh installs blender-data";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing: tools/test.sh installs blender-data";
   const Image map = read_image(path);
   for (float tilt : {0.0f, 60.0f}) {
     const float t = radians(tilt);
@@ -89,7 +89,7 @@ TEST(EnvironmentRealMap, CosineSamplingMissesTheSunThatLightSamplingFinds) {
   // error does not show it: the stability study's failure mode); sampling the
   // map's luminance has.
   const std::string path = std::string(kMapDir) + "sunset.exr";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing: tools/setup.sh installs blender-data";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing: tools/test.sh installs blender-data";
   const Image map = read_image(path);
   const float t = radians(60.0f);
   const double expected = irradiance_by_quadrature(map, Vec3d(-std::sin(t), std::cos(t), 0.0)) / M_PI;
