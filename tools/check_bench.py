@@ -33,7 +33,10 @@ IMPORT = re.compile(r"^(from common import |import common\b)", re.M)
 
 def public_functions(path):
     with open(path) as f:
-        tree = ast.parse(f.read(), path)
+        try:
+            tree = ast.parse(f.read(), path)
+        except SyntaxError:
+            return set()  # byte_compile reports it
     return {n.name for n in tree.body if isinstance(n, ast.FunctionDef) and not n.name.startswith("_")}
 
 
