@@ -33,7 +33,7 @@ TEST(ReportSlow, OpensInHeadlessChromium) {
 
   // A small report.
   const std::string make = "RADIANT=" + std::string(RADIANT_BINARY) + " /usr/bin/python3 " +
-                           std::string(RADIANT_SOURCE_DIR) + "/bench/report.py --quick " + dir.string() + " > " +
+                           std::string(RADIANT_SOURCE_DIR) + "/bench/charts/report.py --quick " + dir.string() + " > " +
                            (dir / "report.log").string() + " 2>&1";
   ASSERT_EQ(std::system(make.c_str()), 0) << "report.py failed, see " << (dir / "report.log");
   ASSERT_TRUE(fs::exists(dir / "report.html"));
