@@ -7,12 +7,15 @@
   line that puts bench/ on sys.path, and defines none of common.py's public
   functions again;
 - every Python file byte-compiles (py_compile; the bytecode goes to a
-  temporary folder, never into the checkout).
+  temporary folder, never into the checkout);
+- every bench/ file the README, docs/, tests/, tools/, CMakeLists.txt and
+  bench/ itself name exists (src/ and include/ are not read).
 
     /usr/bin/python3 tools/check_bench.py [BENCH_DIR]
 
 Prints one line per problem and exits with status 1 if there is any."""
 import ast
+import glob
 import os
 import py_compile
 import re
@@ -59,6 +62,29 @@ def byte_compile(path, out_dir, problems):
         problems.append(f"{path}: does not byte-compile: {e.msg.strip().splitlines()[-1]}")
 
 
+NAMED = re.compile(r"(?<![\w.-])(?<!scenes/)bench/((?:[\w*-]+/)*[\w*-]+\.(?:py|cpp|sh))\b")
+NAMING = ["README.md", "CMakeLists.txt", "docs", "tests", "tools", "bench"]
+
+
+def check_named_paths(bench, problems):
+    """Every bench/ path named in the project's text still exists."""
+    root = os.path.dirname(bench)
+    files = []
+    for name in NAMING:
+        path = os.path.join(root, name)
+        if os.path.isfile(path):
+            files.append(path)
+        for top, dirs, names in os.walk(path) if os.path.isdir(path) else ():
+            dirs[:] = [d for d in dirs if d != "__pycache__"]
+            files += [os.path.join(top, n) for n in names if n.endswith((".md", ".cpp", ".h", ".py", ".sh", ".txt"))]
+    for path in sorted(files):
+        with open(path, errors="replace") as f:
+            for number, line in enumerate(f, 1):
+                for m in NAMED.finditer(line):
+                    if not glob.glob(os.path.join(bench, m.group(1))):
+                        problems.append(f"{path}:{number}: names bench/{m.group(1)}, which does not exist")
+
+
 def main():
     bench = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.abspath(__file__)),
                                                                "..", "bench")
@@ -87,6 +113,7 @@ def main():
         for path in drivers:
             check_driver(path, shared, problems)
             byte_compile(path, out_dir, problems)
+    check_named_paths(bench, problems)
     for p in problems:
         print(p)
     if not drivers:

@@ -51,7 +51,7 @@ back to the stdout line ("wrote X (WxH, N spp, S s, ...)") and
 /usr/bin/time -v: rays and load/BVH split are then missing (null).
 
 `--json OUT` writes {"machine": ..., "scenes": {key: {figures}}}. The helpers
-here (run_radiant, best_of, ensure_mesh) are shared with bench/scaling.py.
+here (run_radiant, best_of, ensure_mesh) are shared with bench/perf/scaling.py.
 """
 import argparse
 import json
