@@ -1,6 +1,6 @@
 // Warps from the unit square to directions and points, each with its density
 // (and the cosine warp with its inverse, which the round-trip test uses; the
-// other inverses only the micro-benchmarks use: bench/inverse_warps.h). Densities of directions are per unit
+// other inverses only the micro-benchmarks use: bench/micro/inverse_warps.h). Densities of directions are per unit
 // solid angle (sr^-1); densities of points are per unit area (m^-2). Local
 // directions have the normal along +z.
 #pragma once

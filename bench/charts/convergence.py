@@ -10,12 +10,14 @@ R = 1, 4, 8 replicates (true error bars) costs, with the slopes under
 alone."""
 import json
 import os
+import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
 from common import CHARTS, ROOT, render, run, work_dir
 
 SCENES = {

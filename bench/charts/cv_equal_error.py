@@ -15,12 +15,14 @@ RADIANT_CV_SCENES=quad_occlusion,... limits the scenes; RADIANT_CV_THREADS
 import json
 import math
 import os
+import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
 from common import CHARTS, ROOT, compare, render, work_dir
 
 # scene file, reference estimator, reference spp, extra flags

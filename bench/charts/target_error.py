@@ -14,12 +14,13 @@ the two stderr AOVs, against the fraction expected by chance) which says
 whether the reported error bars are true. Prints a Markdown table (quoted
 in docs/long_renders.md) and, with --json OUT, writes the figures.
 
-    bench/target_error.py [--json OUT]     (a few minutes on 2 cores)
+    bench/charts/target_error.py [--json OUT]     (a few minutes on 2 cores)
 """
 import json
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
 from common import ROOT, compare, render, run, work_dir
 
 SCENES = {"default": "scenes/default.json", "quad_occlusion": "scenes/bench/quad_occlusion.json"}
