@@ -1,6 +1,5 @@
 // Micro-benchmarks of the sampling routines: every warp of
-// include/radiant/sampling.h with its density and its inverse (those that
-// only this file uses live beside it, in inverse_warps.h), the
+// include/radiant/sampling.h with its density and its inverse, the
 // solid-angle warps of include/radiant/spherical.h (spherical rectangle and
 // triangle: construction from a viewpoint, sample, invert, solid angle),
 // Distribution1D / Distribution2D sampling and densities at the sizes the
@@ -18,8 +17,6 @@
 //   build/radiant_bench --benchmark_filter='^BM_MicroSampling'
 //   build/radiant_bench --benchmark_filter='^BM_Micro' --benchmark_out=micro.json --benchmark_out_format=json
 //   /usr/bin/python3 bench/micro/micro_table.py micro.json
-#include "inverse_warps.h"
-
 #include <radiant/sampling.h>
 #include <radiant/spherical.h>
 
@@ -123,13 +120,13 @@ void register_warps() {
   });
   add("uniform_hemisphere_to_square", [] {
     auto w = derived<Vec3>(square_to_uniform_hemisphere);
-    return [w](size_t i) { return bench::uniform_hemisphere_to_square(w[i]); };
+    return [w](size_t i) { return uniform_hemisphere_to_square(w[i]); };
   });
   add("uniform_sphere", [] { return [](size_t i) { return square_to_uniform_sphere(points()[i]); }; });
   add("uniform_sphere_pdf", [] { return [](size_t) { return uniform_sphere_pdf(); }; });
   add("uniform_sphere_to_square", [] {
     auto w = derived<Vec3>(square_to_uniform_sphere);
-    return [w](size_t i) { return bench::uniform_sphere_to_square(w[i]); };
+    return [w](size_t i) { return uniform_sphere_to_square(w[i]); };
   });
   add("concentric_disk", [] { return [](size_t i) { return square_to_concentric_disk(points()[i]); }; });
   add("cosine_hemisphere", [] { return [](size_t i) { return square_to_cosine_hemisphere(points()[i]); }; });
@@ -150,7 +147,7 @@ void register_warps() {
   add("uniform_cone_pdf", [] { return [](size_t) { return uniform_cone_pdf(kOneMinusCos); }; });
   add("uniform_cone_to_square", [] {
     auto w = derived<Vec3>([](Vec2 u) { return square_to_uniform_cone(u, kOneMinusCos); });
-    return [w](size_t i) { return bench::uniform_cone_to_square(w[i], kOneMinusCos); };
+    return [w](size_t i) { return uniform_cone_to_square(w[i], kOneMinusCos); };
   });
   add("power_cosine", [] { return [](size_t i) { return square_to_power_cosine(points()[i], kExponent); }; });
   add("power_cosine_pdf", [] {
@@ -159,14 +156,14 @@ void register_warps() {
   });
   add("power_cosine_to_square", [] {
     auto w = derived<Vec3>([](Vec2 u) { return square_to_power_cosine(u, kExponent); });
-    return [w](size_t i) { return bench::power_cosine_to_square(w[i], kExponent); };
+    return [w](size_t i) { return power_cosine_to_square(w[i], kExponent); };
   });
 
   // Triangle barycentrics.
   add("uniform_triangle", [] { return [](size_t i) { return square_to_uniform_triangle(points()[i]); }; });
   add("uniform_triangle_to_square", [] {
     auto b = derived<Vec2>(square_to_uniform_triangle);
-    return [b](size_t i) { return bench::uniform_triangle_to_square(b[i]); };
+    return [b](size_t i) { return uniform_triangle_to_square(b[i]); };
   });
 
   // MIS weight, over pdf pairs spread over six decades.

@@ -1,6 +1,5 @@
 // Warps from the unit square to directions and points, each with its density
-// (and the cosine warp with its inverse, which the round-trip test uses; the
-// other inverses only the micro-benchmarks use: bench/micro/inverse_warps.h). Densities of directions are per unit
+// and, where it exists, its inverse. Densities of directions are per unit
 // solid angle (sr^-1); densities of points are per unit area (m^-2). Local
 // directions have the normal along +z.
 #pragma once
@@ -15,10 +14,12 @@ namespace radiant {
 // Uniform over the hemisphere z >= 0: pdf 1 / (2 pi).
 Vec3 square_to_uniform_hemisphere(Vec2 u);
 float uniform_hemisphere_pdf(Vec3 w);
+Vec2 uniform_hemisphere_to_square(Vec3 w);
 
 // Uniform over the whole sphere: pdf 1 / (4 pi).
 Vec3 square_to_uniform_sphere(Vec2 u);
 float uniform_sphere_pdf();
+Vec2 uniform_sphere_to_square(Vec3 w);
 
 // Concentric map of the square onto the unit disk (Shirley and Chiu 1997).
 Vec2 square_to_concentric_disk(Vec2 u);
@@ -33,12 +34,14 @@ Vec2 cosine_hemisphere_to_square(Vec3 w);
 // their precision): pdf 1 / (2 pi one_minus_cos).
 Vec3 square_to_uniform_cone(Vec2 u, float one_minus_cos);
 float uniform_cone_pdf(float one_minus_cos);
+Vec2 uniform_cone_to_square(Vec3 w, float one_minus_cos);
 
 // Power-cosine lobe about +z: pdf (n + 1) / (2 pi) cos(theta)^n over the
 // hemisphere (the sampling density of a Phong lobe). Computed from
 // 1 - cos(theta), so that exponents of 1e5 keep their precision.
 Vec3 square_to_power_cosine(Vec2 u, float exponent);
 float power_cosine_pdf(Vec3 w, float exponent);
+Vec2 power_cosine_to_square(Vec3 w, float exponent);
 
 // 1 - cos(theta) = sin^2 / (1 + cos) of a unit direction, without the
 // cancellation of 1 - w.z near +z; for w.z <= 0, 1 - w.z.
@@ -52,6 +55,7 @@ float pow_one_minus(float x, float exponent);
 // Uniform barycentric coordinates (b1, b2) over a triangle, b0 = 1 - b1 - b2
 // (the square-root parameterisation, pbrt-v4 SampleUniformTriangle's idea).
 Vec2 square_to_uniform_triangle(Vec2 u);
+Vec2 uniform_triangle_to_square(Vec2 b);
 
 // Piecewise-constant density on [0, 1) with n equal bins, sampled by
 // inversion of its cumulative table. Weights must be finite and >= 0; an

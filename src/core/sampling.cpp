@@ -14,12 +14,13 @@ Vec3 square_to_uniform_hemisphere(Vec2 u) {
 
 float uniform_hemisphere_pdf(Vec3 w) { return w.z >= 0.0f ? kInvTwoPi : 0.0f; }
 
-// phi / (2 pi) in [0, 1), for the inverse warp below.
 static float wrapped_phi01(Vec3 w) {
   float phi = std::atan2(w.y, w.x) * kInvTwoPi;
   if (phi < 0.0f) phi += 1.0f;
   return std::min(phi, kOneMinusEpsilon);
 }
+
+Vec2 uniform_hemisphere_to_square(Vec3 w) { return {w.z, wrapped_phi01(w)}; }
 
 Vec3 square_to_uniform_sphere(Vec2 u) {
   const float z = 1.0f - 2.0f * u.x;
@@ -29,6 +30,8 @@ Vec3 square_to_uniform_sphere(Vec2 u) {
 }
 
 float uniform_sphere_pdf() { return kInvFourPi; }
+
+Vec2 uniform_sphere_to_square(Vec3 w) { return {(1.0f - w.z) * 0.5f, wrapped_phi01(w)}; }
 
 Vec2 square_to_concentric_disk(Vec2 u) {
   const Vec2 o = 2.0f * u - Vec2(1.0f);
@@ -68,6 +71,13 @@ Vec3 square_to_uniform_cone(Vec2 u, float one_minus_cos) {
 
 float uniform_cone_pdf(float one_minus_cos) { return 1.0f / (kTwoPi * one_minus_cos); }
 
+Vec2 uniform_cone_to_square(Vec3 w, float one_minus_cos) {
+  // 1 - cos(theta) from sin^2 / (1 + cos), accurate near the axis.
+  const float sin2 = w.x * w.x + w.y * w.y;
+  const float omc = sin2 / (1.0f + w.z);
+  return {std::min(omc / one_minus_cos, kOneMinusEpsilon), wrapped_phi01(w)};
+}
+
 float one_minus_cos_theta(Vec3 w) {
   if (!(w.z > 0.0f)) return 1.0f - w.z;
   return std::min((w.x * w.x + w.y * w.y) / (1.0f + w.z), 1.0f);
@@ -94,9 +104,19 @@ float power_cosine_pdf(Vec3 w, float exponent) {
   return (exponent + 1.0f) * kInvTwoPi * pow_one_minus(one_minus_cos_theta(w), exponent);
 }
 
+Vec2 power_cosine_to_square(Vec3 w, float exponent) {
+  if (w.z <= 0.0f) return {0.0f, wrapped_phi01(w)};
+  return {std::min(pow_one_minus(one_minus_cos_theta(w), exponent + 1.0f), kOneMinusEpsilon), wrapped_phi01(w)};
+}
+
 Vec2 square_to_uniform_triangle(Vec2 u) {
   const float su = std::sqrt(u.x);
   return {1.0f - su, u.y * su};
+}
+
+Vec2 uniform_triangle_to_square(Vec2 b) {
+  const float su = 1.0f - b.x;
+  return {su * su, su > 0.0f ? b.y / su : 0.0f};
 }
 
 // ---------------------------------------------------------------------------
