@@ -147,7 +147,7 @@ TEST(ErrorBars, StderrMatchesTheSpreadAndIntervalsCoverOnThreeScenes) {
   // 10 seeds of 128 spp: the coverage of ~1700 intervals per case is known
   // to about +-0.5% (correlated pixels: a little more), so the band is
   // widened by 1% below; the slow run holds 93-97%.
-  run_error_bars(128, 10, 0.92, 0.97);
+  run_error_bars(256, 10, 0.92, 0.97);
 }
 
 TEST(ErrorBarsSlow, FiftySeedsOnThreeScenes) { run_error_bars(256, 50, 0.93, 0.97); }
