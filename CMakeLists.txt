@@ -48,15 +48,19 @@ file(GLOB_RECURSE RADIANT_LIB_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/src/core/*.cpp ${CMAKE_SOURCE_DIR}/src/accel/*.cpp
      ${CMAKE_SOURCE_DIR}/src/lights/*.cpp ${CMAKE_SOURCE_DIR}/src/bsdfs/*.cpp
      ${CMAKE_SOURCE_DIR}/src/samplers/*.cpp ${CMAKE_SOURCE_DIR}/src/integrators/*.cpp
-     ${CMAKE_SOURCE_DIR}/src/io/*.cpp ${CMAKE_SOURCE_DIR}/src/tools/*.cpp)
+     ${CMAKE_SOURCE_DIR}/src/io/*.cpp ${CMAKE_SOURCE_DIR}/src/scene/*.cpp
+     ${CMAKE_SOURCE_DIR}/src/tools/*.cpp)
 add_library(radiant_lib STATIC ${RADIANT_LIB_SOURCES})
 target_include_directories(radiant_lib PUBLIC ${CMAKE_SOURCE_DIR}/include
                                        PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(radiant_lib PUBLIC RADIANT_VERSION="${PROJECT_VERSION}"
                                               GLM_FORCE_XYZW_ONLY)
 target_compile_options(radiant_lib PRIVATE -Wall -Wextra -Wno-unused-parameter)
-target_link_libraries(radiant_lib PUBLIC embree OpenImageIO::OpenImageIO TBB::tbb
-                                         nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader)
+# Embree and OpenImageIO are radiant's own business (src/accel/, src/io/):
+# the library's users see neither; a test or benchmark that calls one
+# directly links it itself.
+target_link_libraries(radiant_lib PUBLIC TBB::tbb nlohmann_json::nlohmann_json
+                                  PRIVATE embree OpenImageIO::OpenImageIO tinyobjloader::tinyobjloader)
 if(RADIANT_FUZZ)
   # The library gets libFuzzer's coverage instrumentation; only the harnesses
   # link libFuzzer's main.
@@ -74,7 +78,7 @@ if(RADIANT_BUILD_TESTS)
   file(GLOB_RECURSE RADIANT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
   add_executable(radiant_tests ${RADIANT_TEST_SOURCES})
   target_include_directories(radiant_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/src)
-  target_link_libraries(radiant_tests PRIVATE radiant_lib GTest::gtest GTest::gtest_main)
+  target_link_libraries(radiant_tests PRIVATE radiant_lib OpenImageIO::OpenImageIO GTest::gtest GTest::gtest_main)
   target_compile_definitions(radiant_tests PRIVATE
       RADIANT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       RADIANT_BINARY="$<TARGET_FILE:radiant>")

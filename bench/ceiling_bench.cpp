@@ -19,6 +19,7 @@
 #include <radiant/render.h>
 #include <radiant/sampling.h>
 #include <radiant/scene_file.h>
+#include <radiant/scene_loader.h>
 
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>

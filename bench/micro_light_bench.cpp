@@ -38,6 +38,7 @@
 #include <radiant/light.h>
 #include <radiant/scene.h>
 #include <radiant/scene_file.h>
+#include <radiant/scene_loader.h>
 
 #include "lights/environment.h"
 

@@ -8,6 +8,7 @@
 //   radiant_bench --benchmark_filter=Tessellation
 #include <radiant/render.h>
 #include <radiant/scene_file.h>
+#include <radiant/scene_loader.h>
 
 #include <benchmark/benchmark.h>
 

@@ -9,6 +9,7 @@
 #include <radiant/hash.h>
 #include <radiant/render.h>
 #include <radiant/scene_file.h>
+#include <radiant/scene_loader.h>
 
 #include <benchmark/benchmark.h>
 

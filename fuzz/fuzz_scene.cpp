@@ -25,6 +25,7 @@
 #include <radiant/integrator.h>
 #include <radiant/scene.h>
 #include <radiant/scene_file.h>
+#include <radiant/scene_loader.h>
 
 #include <cstddef>
 #include <cstdint>

@@ -60,6 +60,11 @@ struct PixelState {
   uint32_t pass_target = 0;
 };
 
+// The AOVs a Film can add (SPEC.md --aov) from a comma-separated list:
+// "albedo", "normal", "depth", "stderr", each once, in the order given.
+// Throws InputError naming --aov for any other name.
+std::vector<std::string> parse_aov_list(const std::string& list);
+
 class Film {
  public:
   // `aovs` as parse_aov_list() returns them ("albedo", "normal", "depth",

@@ -16,9 +16,6 @@
 
 namespace radiant {
 
-// AOVs a render can add (SPEC.md --aov): "albedo", "normal", "depth", "stderr".
-std::vector<std::string> parse_aov_list(const std::string& list);
-
 struct RenderStats {
   double seconds = 0.0;                 // rendering only, not loading
   double mean_relative_stderr = 0.0;    // Film::mean_relative_error() at the end

@@ -28,6 +28,8 @@ class SceneBuilder {
   const TriangleMesh* add_mesh(std::unique_ptr<TriangleMesh> mesh, std::vector<int> face_bsdf, int light,
                                Vec3 tangent = Vec3(0.0f));
   void add_sphere(Vec3 center, float radius, int bsdf, int light);
+  // Appends a light to Scene::lights and returns its index.
+  int add_light(std::unique_ptr<Light> light);
   // The two triangles of the parallelogram corner + s edge_u + t edge_v,
   // counter-clockwise about edge_u x edge_v.
   static std::unique_ptr<TriangleMesh> quad_mesh(Vec3 corner, Vec3 edge_u, Vec3 edge_v);

@@ -6,6 +6,7 @@
 #include <radiant/memory_budget.h>
 #include <radiant/render.h>
 #include <radiant/scene_file.h>
+#include <radiant/scene_loader.h>
 
 #include <malloc.h>
 #include <signal.h>

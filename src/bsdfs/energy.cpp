@@ -1,8 +1,8 @@
 #include "bsdfs/energy.h"
 
-#include <radiant/scene_file.h>
+#include <radiant/params.h>
 
-#include "io/scene_builder.h"
+#include <radiant/scene_builder.h>
 
 #include <sstream>
 

@@ -1,7 +1,7 @@
 #include "bsdfs/ggx.h"
 
 #include <radiant/sampling.h>
-#include <radiant/scene_file.h>
+#include <radiant/params.h>
 
 namespace radiant {
 

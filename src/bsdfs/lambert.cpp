@@ -1,7 +1,7 @@
 #include "bsdfs/lambert.h"
 
 #include <radiant/sampling.h>
-#include <radiant/scene_file.h>
+#include <radiant/params.h>
 
 namespace radiant {
 

@@ -3,7 +3,7 @@
 #include "bsdfs/energy.h"
 
 #include <radiant/sampling.h>
-#include <radiant/scene_file.h>
+#include <radiant/params.h>
 
 namespace radiant {
 

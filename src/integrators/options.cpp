@@ -2,7 +2,7 @@
 // "render" block.
 #include <radiant/error.h>
 #include <radiant/integrator.h>
-#include <radiant/scene_file.h>
+#include <radiant/params.h>
 
 #include <array>
 #include <utility>

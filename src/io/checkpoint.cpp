@@ -1,8 +1,8 @@
 #include <radiant/checkpoint.h>
 #include <radiant/error.h>
+#include <radiant/film.h>
 #include <radiant/hash.h>
 #include <radiant/image_io.h>
-#include <radiant/render.h>
 
 #include <cmath>
 #include <cstdio>

@@ -1,6 +1,6 @@
 #include "lights/directional.h"
 
-#include <radiant/scene_file.h>
+#include <radiant/params.h>
 
 namespace radiant {
 

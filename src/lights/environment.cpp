@@ -2,9 +2,9 @@
 
 #include <radiant/error.h>
 #include <radiant/image_io.h>
-#include <radiant/scene_file.h>
+#include <radiant/params.h>
 
-#include "io/scene_builder.h"
+#include <radiant/scene_builder.h>
 #include "lights/directional.h"
 
 #include <algorithm>

@@ -22,9 +22,7 @@
 namespace radiant {
 
 class ParamSet;
-class Scene;
 class SceneBuilder;
-struct ObjData;
 struct TriangleMesh;
 
 class MeshLight final : public Light {
@@ -68,11 +66,5 @@ class MeshLight final : public Light {
   Distribution1D m_select;
   float m_power = 0.0f;
 };
-
-// Adds an OBJ shape's surfaces: faces whose MTL material has a non-zero Ke
-// become a MeshLight (appended to scene.lights, radiance Ke per face, no
-// BSDF: they only emit); the other faces keep face_bsdf (one entry for all,
-// or one per triangle of obj.mesh).
-void add_obj_surfaces(ObjData obj, std::vector<int> face_bsdf, Scene& scene, SceneBuilder& builder);
 
 }  // namespace radiant

@@ -1,6 +1,6 @@
 #include "lights/point.h"
 
-#include <radiant/scene_file.h>
+#include <radiant/params.h>
 
 namespace radiant {
 

@@ -1,9 +1,9 @@
 #include "lights/sphere.h"
 
 #include <radiant/sampling.h>
-#include <radiant/scene_file.h>
+#include <radiant/params.h>
 
-#include "io/scene_builder.h"
+#include <radiant/scene_builder.h>
 #include "lights/stand_in.h"
 
 namespace radiant {

@@ -2,7 +2,7 @@
 
 #include "lights/point.h"
 
-#include <radiant/scene_file.h>
+#include <radiant/params.h>
 
 namespace radiant {
 

@@ -14,6 +14,7 @@
 #include <radiant/image_io.h>
 #include <radiant/render.h>
 #include <radiant/scene_file.h>
+#include <radiant/scene_loader.h>
 
 #include <cmath>
 #include <cstdio>

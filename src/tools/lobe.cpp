@@ -14,6 +14,7 @@
 #include <radiant/image_io.h>
 #include <radiant/scene.h>
 #include <radiant/scene_file.h>
+#include <radiant/scene_loader.h>
 
 #include <cstdio>
 #include <sstream>

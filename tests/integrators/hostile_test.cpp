@@ -10,6 +10,7 @@
 
 #include <radiant/render.h>
 #include <radiant/scene_file.h>
+#include <radiant/scene_loader.h>
 
 #include <gtest/gtest.h>
 

@@ -8,6 +8,7 @@
 #include <radiant/error.h>
 #include <radiant/render.h>
 #include <radiant/scene_file.h>
+#include <radiant/scene_loader.h>
 
 #include <gtest/gtest.h>
 

@@ -6,6 +6,7 @@
 #include <radiant/image_io.h>
 #include <radiant/scene.h>
 #include <radiant/scene_file.h>
+#include <radiant/scene_loader.h>
 
 #include "lights/light_test_support.h"
 #include "support/scene_support.h"

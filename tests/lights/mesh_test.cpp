@@ -3,6 +3,7 @@
 #include <radiant/error.h>
 #include <radiant/scene.h>
 #include <radiant/scene_file.h>
+#include <radiant/scene_loader.h>
 #include <radiant/spherical.h>
 
 #include "lights/light_test_support.h"

@@ -1,6 +1,7 @@
 #include "support/scene_support.h"
 
 #include <radiant/scene_file.h>
+#include <radiant/scene_loader.h>
 
 namespace radiant::test {
 

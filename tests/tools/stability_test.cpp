@@ -7,6 +7,7 @@
 
 #include <radiant/render.h>
 #include <radiant/scene_file.h>
+#include <radiant/scene_loader.h>
 
 #include <gtest/gtest.h>
 
