@@ -94,6 +94,9 @@ if(RADIANT_BUILD_TESTS)
     set_tests_properties(unit_shard_${_shard} PROPERTIES LABELS "unit"
         ENVIRONMENT "GTEST_TOTAL_SHARDS=${RADIANT_TEST_SHARDS};GTEST_SHARD_INDEX=${_shard}")
   endforeach()
+  # The floors of src/ point one way (tools/layers.txt, docs/layout.md).
+  add_test(NAME layering COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_layers.py ${CMAKE_SOURCE_DIR})
+  set_tests_properties(layering PROPERTIES LABELS "unit")
   add_test(NAME slow_statistics COMMAND radiant_tests --gtest_filter=*Slow*)
   set_tests_properties(slow_statistics PROPERTIES LABELS "slow")
 endif()

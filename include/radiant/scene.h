@@ -1,6 +1,6 @@
 // The renderable scene: camera, materials, lights and the surfaces Embree
-// traces. Built from a SceneDescription (scene_file.h); read-only while
-// rendering.
+// traces. Built from a SceneDescription (scene_file.h) by build_scene
+// (scene_loader.h); read-only while rendering.
 #pragma once
 
 #include <radiant/bsdf.h>
@@ -98,7 +98,7 @@ class Scene {
   // What building the scene warned about (an MTL's Ks scaled down, clamped
   // texels). build_scene() prints nothing: the caller prints these on
   // stderr once its own checks have passed, so that bad input found after
-  // building still prints exactly one line (print_warnings in scene_file.h).
+  // building still prints exactly one line (print_warnings in scene_loader.h).
   std::vector<std::string> warnings;
 
   // Builds the acceleration structure and hands lights the scene bounds.
