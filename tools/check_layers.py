@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Fails when a file of src/ or include/radiant includes a header of a higher
-floor (or of another folder on its own floor). The floors are written down once,
+floor (or of another folder on its own floor), or reaches Embree outside
+src/accel/. The floors are written down once,
 in tools/layers.txt. Usage: check_layers.py [ROOT] (default: the checkout)."""
 import pathlib
 import re
@@ -39,6 +40,22 @@ def target_of(name, root):
     return None
 
 
+def embree_outside_accel(root, files):
+    """Only src/accel/ reaches Embree: no embree3/ include elsewhere, and no
+    call of Scene::accel() in src/ (it is there for the tests of src/accel/)."""
+    problems = []
+    for path in files:
+        rel = path.relative_to(root).as_posix()
+        if rel.startswith('src/accel/'):
+            continue
+        for number, line in enumerate(path.read_text().splitlines(), 1):
+            if re.match(r'\s*#\s*include\s*[<"]embree', line):
+                problems.append(f'{rel}:{number}: includes Embree outside src/accel/')
+            elif rel.startswith('src/') and re.search(r'\baccel\(\)', line.split('//', 1)[0]):
+                problems.append(f'{rel}:{number}: calls Scene::accel() outside src/accel/')
+    return problems
+
+
 def check(root):
     owner = read_floors(root / 'tools' / 'layers.txt')
     problems, unplaced = [], []
@@ -63,6 +80,7 @@ def check(root):
                                 f'({"a higher floor" if upward else "another folder of its floor"})')
             elif there is None and target:
                 unplaced.append(target)
+    problems += embree_outside_accel(root, files)
     for rel in sorted(set(unplaced)):
         problems.append(f'{rel}: on no floor of tools/layers.txt')
     return problems

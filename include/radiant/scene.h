@@ -111,6 +111,13 @@ class Scene {
   // True when something blocks the segment from sp.p along wi up to dist
   // (dist = infinity: the whole ray). The origin is offset off the surface.
   bool occluded(const ShadingPoint& sp, Vec3 wi, float dist) const;
+  // Any-hit queries for a batch of rays (the render loop's deferred shadow
+  // rays) in 16-wide packets: blocked[i] = 1 when something blocks rays[i].
+  void occluded(std::span<const Ray> rays, std::span<uint8_t> blocked) const;
+  // Rays traced so far (EmbreeScene::ray_counts), and the seconds commit()
+  // took to build the acceleration structure.
+  RayCounts ray_counts() const;
+  double build_seconds() const;
   // The ray occluded() traces: from sp offset off the surface towards the
   // point sp.p + dist wi, ending just short of it (tfar = 0 when nothing is
   // left to test); for dist = infinity, the ray along wi.
@@ -123,6 +130,8 @@ class Scene {
   // The bounding sphere of all surfaces.
   Vec3 bounds_center() const { return m_bounds_center; }
   float bounds_radius() const { return m_bounds_radius; }
+  // The acceleration structure itself, for the tests and benchmarks of
+  // src/accel/; radiant's own code goes through the queries above.
   const EmbreeScene& accel() const { return *m_accel; }
 
  private:

@@ -216,7 +216,7 @@ nlohmann::json stats_json(const std::string& scene_path, const Scene& scene, con
   const uint32_t lo = result.film.min_samples(), hi = result.film.max_samples();
   size_t triangles = 0;
   for (const auto& mesh : scene.meshes) triangles += mesh->triangle_count();
-  const double bvh = scene.accel().build_seconds();
+  const double bvh = scene.build_seconds();
   const double per_s = stats.seconds > 0.0 ? 1.0 / stats.seconds : 0.0;
   const unsigned threads =
       options.threads > 0 ? unsigned(options.threads) : std::max(1u, std::thread::hardware_concurrency());

@@ -135,6 +135,14 @@ void Scene::intersect(std::span<const Ray> rays, std::span<std::optional<Surface
   }
 }
 
+void Scene::occluded(std::span<const Ray> rays, std::span<uint8_t> blocked) const {
+  m_accel->occluded(rays, blocked, TraceMode::Packet16);
+}
+
+RayCounts Scene::ray_counts() const { return m_accel->ray_counts(); }
+
+double Scene::build_seconds() const { return m_accel->build_seconds(); }
+
 Ray Scene::spawn_ray(const ShadingPoint& sp, Vec3 wi) const {
   Ray r;
   r.o = offset_ray_origin(sp.p, sp.ng, glm::dot(wi, sp.ng) >= 0.0f ? 1.0f : -1.0f);

@@ -137,7 +137,7 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
   if (options.threads > 0) {
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, options.threads);
   }
-  const RayCounts rays_before = scene.accel().ray_counts();
+  const RayCounts rays_before = scene.ray_counts();
   const auto start = Clock::now();
   const auto elapsed = [&start] { return std::chrono::duration<double>(Clock::now() - start).count(); };
   double next_checkpoint = control.checkpoint_seconds > 0.0 ? control.checkpoint_seconds : -1.0;
@@ -248,7 +248,7 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
           // The tile's shadow rays, coherent (one light, neighbouring
           // pixels), as 16-wide packets; unblocked ones add their light.
           blocked.resize(deferred.rays.size());
-          scene.accel().occluded(deferred.rays, blocked, TraceMode::Packet16);
+          scene.occluded(deferred.rays, blocked);
           for (size_t j = 0; j < deferred.rays.size(); ++j) {
             if (!blocked[j]) values[deferred.samples[j]] += deferred.contributions[j];
           }
@@ -304,7 +304,7 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
   RenderResult result{std::move(film), end, {}};
   RenderStats& stats = result.stats;
   stats.seconds = elapsed();
-  const RayCounts rays_after = scene.accel().ray_counts();
+  const RayCounts rays_after = scene.ray_counts();
   const uint64_t camera_rays = samples_drawn.load();
   const uint64_t closest = rays_after.closest - rays_before.closest;
   stats.camera_samples = camera_rays;
