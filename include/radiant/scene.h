@@ -1,6 +1,6 @@
 // The renderable scene: camera, materials, lights and the surfaces Embree
-// traces. Built from a SceneDescription (scene_file.h); read-only while
-// rendering.
+// traces. Built from a SceneDescription (scene_file.h) by build_scene
+// (scene_loader.h); read-only while rendering.
 #pragma once
 
 #include <radiant/bsdf.h>
@@ -98,7 +98,7 @@ class Scene {
   // What building the scene warned about (an MTL's Ks scaled down, clamped
   // texels). build_scene() prints nothing: the caller prints these on
   // stderr once its own checks have passed, so that bad input found after
-  // building still prints exactly one line (print_warnings in scene_file.h).
+  // building still prints exactly one line (print_warnings in scene_loader.h).
   std::vector<std::string> warnings;
 
   // Builds the acceleration structure and hands lights the scene bounds.
@@ -111,6 +111,13 @@ class Scene {
   // True when something blocks the segment from sp.p along wi up to dist
   // (dist = infinity: the whole ray). The origin is offset off the surface.
   bool occluded(const ShadingPoint& sp, Vec3 wi, float dist) const;
+  // Any-hit queries for a batch of rays (the render loop's deferred shadow
+  // rays) in 16-wide packets: blocked[i] = 1 when something blocks rays[i].
+  void occluded(std::span<const Ray> rays, std::span<uint8_t> blocked) const;
+  // Rays traced so far (EmbreeScene::ray_counts), and the seconds commit()
+  // took to build the acceleration structure.
+  RayCounts ray_counts() const;
+  double build_seconds() const;
   // The ray occluded() traces: from sp offset off the surface towards the
   // point sp.p + dist wi, ending just short of it (tfar = 0 when nothing is
   // left to test); for dist = infinity, the ray along wi.
@@ -120,6 +127,8 @@ class Scene {
 
   // The lights that are environments (seen by rays that escape).
   std::span<const int> environment_lights() const { return m_environment_lights; }
+  // The acceleration structure itself, for the tests and benchmarks of
+  // src/accel/; radiant's own code goes through the queries above.
   const EmbreeScene& accel() const { return *m_accel; }
 
  private:
