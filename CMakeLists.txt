@@ -24,6 +24,8 @@ set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRE
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tinyobjloader REQUIRED)
+# The command line of every sub-command (src/tools/cli.h); header-only.
+find_package(CLI11 2.1 REQUIRED)
 find_package(glm QUIET)
 
 # Sanitizers and fuzzing (docs/fuzzing.md). RADIANT_SANITIZE is a list of
@@ -50,6 +52,7 @@ file(GLOB_RECURSE RADIANT_LIB_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/src/samplers/*.cpp ${CMAKE_SOURCE_DIR}/src/integrators/*.cpp
      ${CMAKE_SOURCE_DIR}/src/io/*.cpp ${CMAKE_SOURCE_DIR}/src/tools/*.cpp)
 add_library(radiant_lib STATIC ${RADIANT_LIB_SOURCES})
+target_link_libraries(radiant_lib PRIVATE CLI11::CLI11)
 target_include_directories(radiant_lib PUBLIC ${CMAKE_SOURCE_DIR}/include
                                        PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(radiant_lib PUBLIC RADIANT_VERSION="${PROJECT_VERSION}"
@@ -65,7 +68,7 @@ endif()
 
 add_executable(radiant src/app/main.cpp)
 target_include_directories(radiant PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(radiant PRIVATE radiant_lib)
+target_link_libraries(radiant PRIVATE radiant_lib CLI11::CLI11)
 
 option(RADIANT_BUILD_TESTS "Build the test suite" ON)
 if(RADIANT_BUILD_TESTS)

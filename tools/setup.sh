@@ -33,7 +33,7 @@ packages=(
   build-essential cmake pkg-config
   libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev
   libglm-dev libtinyobjloader-dev libtbb-dev nlohmann-json3-dev
-  libgtest-dev libbenchmark-dev
+  libgtest-dev libbenchmark-dev libcli11-dev
   clang libclang-rt-14-dev llvm
   python3-matplotlib python3-numpy
   chromium

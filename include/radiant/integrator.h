@@ -48,6 +48,10 @@ struct RenderOptions {
 Estimator parse_estimator(const std::string& name);
 ShadingMode parse_shading_mode(const std::string& name);
 LightSelection parse_light_selection(const std::string& name);
+// The names the three parse_* above accept, in order (for --help).
+std::vector<std::string> estimator_names();
+std::vector<std::string> shading_mode_names();
+std::vector<std::string> light_selection_names();
 std::string to_string(Estimator e);
 std::string to_string(ShadingMode m);
 std::string to_string(LightSelection s);

@@ -11,6 +11,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace radiant {
 
@@ -70,6 +71,8 @@ int effective_replicates(SamplerType type, int replicates);
 std::unique_ptr<Sampler> make_sampler(SamplerType type, int spp, uint64_t seed, int replicates = 1);
 // Parses "independent", "stratified" or "sobol"; throws InputError otherwise.
 SamplerType parse_sampler_type(const std::string& name);
+// The names parse_sampler_type accepts, in order (for --help).
+std::vector<std::string> sampler_type_names();
 std::string to_string(SamplerType type);
 
 }  // namespace radiant

@@ -23,25 +23,26 @@
 #include <string>
 #include <vector>
 
-#include "app/args.h"
 #include "app/progress_bar.h"
 #include "app/signal_watcher.h"
 #include "io/output_file.h"
 #include "io/scene_inputs.h"
+#include "tools/cli.h"
 #include "tools/commands.h"
 
 namespace radiant {
 namespace {
 
-const char* kUsage =
+const char* kRenderUsage =
     "usage: radiant render SCENE.json [-o OUT] [--preview PNG] [--spp N] [--estimator E]\n"
     "                      [--sampler S] [--replicates R] [--seed N] [--threads N] [--no-shadows]\n"
     "                      [--shading M] [--light-selection all|uniform|power] [--light-samples N]\n"
     "                      [--bsdf-samples N] [--resolution W H] [--aov LIST] [--exposure STOPS]\n"
     "                      [--stats-json FILE|-] [--time-limit S] [--target-error E] [--min-spp N]\n"
     "                      [--checkpoint S] [--keep-state] [--strict-energy] [--quiet]\n"
-    "       radiant render --resume OUT.exr [-o OUT] [--spp N] [--time-limit S] [--target-error E] ...\n"
-    "       radiant compare|converge|lobe ...   (see docs/)\n"
+    "       radiant render --resume OUT.exr [-o OUT] [--spp N] [--time-limit S] [--target-error E] ...";
+const char* kOtherUsage =
+    "       radiant compare|converge|lobe ...   (see radiant COMMAND --help)\n"
     "       radiant --help | --version\n";
 
 std::string replace_extension(const std::string& path, const std::string& ext) {
@@ -72,94 +73,98 @@ struct RenderCommand {
   double checkpoint_seconds = 60.0;
   bool keep_state = false;
   bool strict_energy = false;  // the energy rule as an error (docs/materials.md)
+  int seed = 0;                // read as an int, kept as RenderOptions::seed
+  bool no_shadows = false;
   bool help = false;
 };
 
-RenderCommand parse_render_command(Args& args) {
+// The flags of long renders: stopping, checkpoints and resuming
+// (docs/long_renders.md).
+void declare_control_flags(CommandLine& cli, RenderCommand& cmd) {
+  RenderControl& c = cmd.control;
+  cli.number<float>("--time-limit", c.time_limit_seconds, "Stops after S seconds of rendering, keeping the state",
+                    [](double s) { return s > 0.0 ? "" : "must be a positive number of seconds"; })
+      ->type_name("S > 0");
+  cli.number<float>("--target-error", c.target_error, "Adaptive sampling down to this mean relative standard error",
+                    [](double e) {
+                      return e > 0.0 && e < 1.0 ? "" : "expected a relative standard error in (0, 1), e.g. 0.01";
+                    })
+      ->type_name("E in (0, 1)");
+  cli.integer("--min-spp", c.min_spp, 1, kMaxSpp, "With --target-error: every pixel's first pass")
+      ->default_str(std::to_string(RenderControl{}.min_spp));
+  cli.number<float>("--checkpoint", cmd.checkpoint_seconds, "Writes the render so far every S seconds (0: never)",
+                    [](double s) { return s >= 0.0 ? "" : "must be a number of seconds (0: no checkpoints)"; })
+      ->type_name("S >= 0")
+      ->default_str("60");
+  cli.flag("--keep-state", cmd.keep_state, "A complete EXR keeps its state channels, to be resumed");
+  cli.text("--resume", cmd.resume_path, "OUT.exr", "Continues a checkpoint; the scene and sampling come from it");
+}
+
+// "a|b|c" for --help.
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : "|") + n;
+  return out;
+}
+
+// Declares `radiant render`'s flags (docs/command_line.md) on `cli`.
+void declare_render_flags(CommandLine& cli, RenderCommand& cmd, const RenderOptions& d) {
+  RenderOptions& f = cmd.flags;
+  cli.text("-o,--output", cmd.out_path, "OUT", "The output file; its extension chooses the format")
+      ->default_str("SCENE with .exr");
+  cli.text("--preview", cmd.preview_path, "PNG", "Also an 8-bit sRGB preview, scaled by --exposure");
+  cli.integer("--spp", f.spp, 1, kMaxSpp, "Camera samples per pixel")->default_str(std::to_string(d.spp));
+  cli.parsed("--estimator", f.estimator, parse_estimator, joined(estimator_names()), "How extended lights are integrated")
+      ->default_str(to_string(d.estimator));
+  cli.parsed("--sampler", f.sampler, parse_sampler_type, joined(sampler_type_names()), "The sample generator")
+      ->default_str(to_string(d.sampler));
+  cli.integer("--replicates", f.replicates, 1, kMaxReplicates, "Randomised replicates per pixel (quasi-random samplers)")
+      ->default_str(std::to_string(d.replicates));
+  cli.integer("--seed", cmd.seed, 0, 2147483647, "Seed of every sampler")->default_str(std::to_string(d.seed));
+  cli.integer("--threads", f.threads, 0, 4096, "Worker threads (0: all cores); the pixels do not depend on it")
+      ->default_str(std::to_string(d.threads));
+  cli.flag("--no-shadows", cmd.no_shadows, "No shadow rays: every light reaches every surface");
+  cli.parsed("--shading", f.shading, parse_shading_mode, joined(shading_mode_names()), "Shading mode")
+      ->default_str(to_string(d.shading));
+  cli.parsed("--light-selection", f.light_selection, parse_light_selection, joined(light_selection_names()),
+             "Which extended lights each hit samples")
+      ->default_str(to_string(d.light_selection));
+  cli.integer("--light-samples", f.light_samples, 0, 4096, "Light samples per hit (per light with all)")
+      ->default_str(std::to_string(d.light_samples));
+  cli.integer("--bsdf-samples", f.bsdf_samples, 0, 4096, "BSDF samples per hit")
+      ->default_str(std::to_string(d.bsdf_samples));
+  cli.integer_pair("--resolution", f.resolution, 1, 32768, "Overrides camera.resolution")->default_str("the camera's");
+  cli.parsed("--aov", cmd.aovs, parse_aov_list, "LIST of albedo,normal,depth,stderr", "Extra EXR channels");
+  cli.number<float>("--exposure", f.exposure, "The PNG is scaled by 2^STOPS (the EXR never is)")
+      ->type_name("STOPS")
+      ->default_str("0");
+  cli.text("--stats-json", cmd.stats_path, "FILE|-", "Also the performance figures as JSON (-: stdout)");
+  declare_control_flags(cli, cmd);
+  cli.flag("--strict-energy", cmd.strict_energy, "A material that reflects more than it receives is an error");
+  cli.flag("-q,--quiet", f.quiet, "No progress bar");
+  cli.footer("Defaults are radiant's: a scene's render block overrides them, and a flag overrides the render block.");
+}
+
+RenderCommand parse_render_command(const std::vector<std::string>& args) {
   RenderCommand cmd;
-  while (!args.done()) {
-    const std::string a = args.next();
-    if (a == "-o" || a == "--output") {
-      cmd.out_path = args.value(a);
-    } else if (a == "--preview") {
-      cmd.preview_path = args.value(a);
-    } else if (a == "--stats-json") {
-      cmd.stats_path = args.value(a);
-    } else if (a == "--spp") {
-      cmd.flags.spp = args.integer(a, 1, kMaxSpp);
-      cmd.given.spp = true;
-    } else if (a == "--estimator") {
-      cmd.flags.estimator = args.named(a, parse_estimator);
-      cmd.given.estimator = true;
-    } else if (a == "--sampler") {
-      cmd.flags.sampler = args.named(a, parse_sampler_type);
-      cmd.given.sampler = true;
-    } else if (a == "--replicates") {
-      cmd.flags.replicates = args.integer(a, 1, kMaxReplicates);
-      cmd.given.replicates = true;
-    } else if (a == "--seed") {
-      cmd.flags.seed = static_cast<uint64_t>(args.integer(a, 0, 2147483647));
-      cmd.given.seed = true;
-    } else if (a == "--threads") {
-      cmd.flags.threads = args.integer(a, 0, 4096);
-    } else if (a == "--strict-energy") {
-      cmd.strict_energy = true;
-    } else if (a == "--no-shadows") {
-      cmd.flags.shadows = false;
-      cmd.given.shadows = true;
-    } else if (a == "--shading") {
-      cmd.flags.shading = args.named(a, parse_shading_mode);
-      cmd.given.shading = true;
-    } else if (a == "--light-selection") {
-      cmd.flags.light_selection = args.named(a, parse_light_selection);
-      cmd.given.selection = true;
-    } else if (a == "--light-samples") {
-      cmd.flags.light_samples = args.integer(a, 0, 4096);
-      cmd.given.light_samples = true;
-    } else if (a == "--bsdf-samples") {
-      cmd.flags.bsdf_samples = args.integer(a, 0, 4096);
-      cmd.given.bsdf_samples = true;
-    } else if (a == "--resolution") {
-      const int w = args.integer(a, 1, 32768), h = args.integer(a, 1, 32768);
-      cmd.flags.resolution = std::make_pair(w, h);
-      cmd.given.resolution = true;
-    } else if (a == "--aov") {
-      cmd.aovs = parse_aov_list(args.value(a));
-      cmd.given.aovs = true;
-    } else if (a == "--exposure") {
-      cmd.flags.exposure = args.number(a);
-      cmd.given.exposure = true;
-    } else if (a == "--time-limit") {
-      cmd.control.time_limit_seconds = args.number(a);
-      if (!(cmd.control.time_limit_seconds > 0.0)) throw InputError(a + ": must be a positive number of seconds");
-    } else if (a == "--target-error") {
-      cmd.control.target_error = args.number(a);
-      if (!(cmd.control.target_error > 0.0 && cmd.control.target_error < 1.0))
-        throw InputError(a + ": expected a relative standard error in (0, 1), e.g. 0.01");
-      cmd.given.target_error = true;
-    } else if (a == "--min-spp") {
-      cmd.control.min_spp = args.integer(a, 1, kMaxSpp);
-      cmd.given.min_spp = true;
-    } else if (a == "--checkpoint") {
-      cmd.checkpoint_seconds = args.number(a);
-      if (cmd.checkpoint_seconds < 0.0) throw InputError(a + ": must be a number of seconds (0: no checkpoints)");
-    } else if (a == "--keep-state") {
-      cmd.keep_state = true;
-    } else if (a == "--resume") {
-      cmd.resume_path = args.value(a);
-    } else if (a == "--help" || a == "-h") {
-      cmd.help = true;
-      return cmd;
-    } else if (a == "--quiet" || a == "-q") {
-      cmd.flags.quiet = true;
-    } else if (!a.empty() && a[0] == '-') {
-      throw InputError("unknown option '" + a + "' (see radiant --help)");
-    } else if (cmd.scene_path.empty()) {
-      cmd.scene_path = a;
-    } else {
-      throw InputError("unexpected argument '" + a + "'");
-    }
+  CommandLine cli("render", "", kRenderUsage);
+  std::vector<std::string> scene;
+  cli.positionals(scene, "SCENE.json", 1);
+  declare_render_flags(cli, cmd, RenderOptions{});
+  if (!cli.parse(args)) {
+    cmd.help = true;
+    return cmd;
   }
+  if (!scene.empty()) cmd.scene_path = scene.front();
+  cmd.flags.seed = uint64_t(cmd.seed);
+  cmd.flags.shadows = !cmd.no_shadows;
+  RenderCommand::Given& g = cmd.given;
+  g.spp = cli.given("--spp"), g.estimator = cli.given("--estimator"), g.sampler = cli.given("--sampler");
+  g.replicates = cli.given("--replicates"), g.seed = cli.given("--seed"), g.shadows = cli.given("--no-shadows");
+  g.shading = cli.given("--shading"), g.selection = cli.given("--light-selection");
+  g.light_samples = cli.given("--light-samples"), g.bsdf_samples = cli.given("--bsdf-samples");
+  g.exposure = cli.given("--exposure"), g.aovs = cli.given("--aov"), g.resolution = cli.given("--resolution");
+  g.target_error = cli.given("--target-error"), g.min_spp = cli.given("--min-spp");
   return cmd;
 }
 
@@ -262,12 +267,9 @@ void check_render_files(const RenderCommand& cmd, const SceneDescription& desc, 
   prepare_outputs(outputs, inputs, true);
 }
 
-int run_render(Args& args) {
+int run_render(const std::vector<std::string>& args) {
   RenderCommand cmd = parse_render_command(args);
-  if (cmd.help) {
-    std::printf("%s", kUsage);
-    return 0;
-  }
+  if (cmd.help) return 0;
   std::string &scene_path = cmd.scene_path, &out_path = cmd.out_path, &preview_path = cmd.preview_path;
   const std::string &stats_path = cmd.stats_path, &resume_path = cmd.resume_path;
   const RenderCommand::Given& given = cmd.given;
@@ -430,25 +432,22 @@ int run_render(Args& args) {
   return 0;
 }
 
+// The first argument names the sub-command; its flags are its own.
 int run(int argc, char** argv) {
-  Args args(argc, argv);
-  if (args.done()) throw InputError("missing command (see radiant --help)");
-  const std::string command = args.next();
-  if (command == "render") return run_render(args);
+  if (argc < 2) throw InputError("missing command (see radiant --help)");
+  const std::string command = argv[1];
+  const std::vector<std::string> rest(argv + 2, argv + argc);
+  if (command == "render") return run_render(rest);
   if (command == "--version") {
     std::printf("radiant %s\n", RADIANT_VERSION);
     return 0;
   }
   if (command == "--help" || command == "-h") {
-    std::printf("%s", kUsage);
+    std::printf("%s\n%s", kRenderUsage, kOtherUsage);
     return 0;
   }
   const CommandFn extra = find_command(command);
-  if (extra) {
-    std::vector<std::string> rest;
-    while (!args.done()) rest.push_back(args.next());
-    return extra(rest);
-  }
+  if (extra) return extra(rest);
   throw InputError("unknown command '" + command + "' (see radiant --help)");
 }
 

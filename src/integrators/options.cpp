@@ -6,6 +6,7 @@
 
 #include <array>
 #include <utility>
+#include <vector>
 
 namespace radiant {
 
@@ -45,6 +46,13 @@ T parse_name(const std::array<std::pair<const char*, T>, N>& table, const std::s
 }
 
 template <typename T, size_t N>
+std::vector<std::string> names_of(const std::array<std::pair<const char*, T>, N>& table) {
+  std::vector<std::string> out;
+  for (const auto& entry : table) out.push_back(entry.first);
+  return out;
+}
+
+template <typename T, size_t N>
 std::string name_of(const std::array<std::pair<const char*, T>, N>& table, T value) {
   for (const auto& [n, v] : table)
     if (v == value) return n;
@@ -57,6 +65,9 @@ ShadingMode parse_shading_mode(const std::string& name) { return parse_name(kSha
 LightSelection parse_light_selection(const std::string& name) {
   return parse_name(kSelections, name, "light selection");
 }
+std::vector<std::string> estimator_names() { return names_of(kEstimators); }
+std::vector<std::string> shading_mode_names() { return names_of(kShadingModes); }
+std::vector<std::string> light_selection_names() { return names_of(kSelections); }
 std::string to_string(Estimator e) { return name_of(kEstimators, e); }
 std::string to_string(ShadingMode m) { return name_of(kShadingModes, m); }
 std::string to_string(LightSelection s) { return name_of(kSelections, s); }

@@ -30,6 +30,8 @@ SamplerType parse_sampler_type(const std::string& name) {
   throw InputError("unknown sampler '" + name + "' (expected independent, stratified or sobol)");
 }
 
+std::vector<std::string> sampler_type_names() { return {"independent", "stratified", "sobol"}; }
+
 std::string to_string(SamplerType type) {
   switch (type) {
     case SamplerType::Independent: return "independent";

@@ -3,7 +3,7 @@
 // Error metrics of A (the image under test) against B (the reference).
 #include "tools/commands.h"
 #include "tools/image_metrics.h"
-#include "tools/tool_args.h"
+#include "tools/cli.h"
 
 #include <radiant/image_io.h>
 
@@ -28,42 +28,35 @@ void print_row(const char* name, const ErrorMetrics& m) {
 }  // namespace
 
 int run_compare(const std::vector<std::string>& argv) {
-  ToolArgs args("compare", argv);
+  CommandLine cli("compare", "compare: ", kCompareUsage);
   std::vector<std::string> files;
   bool json = false, ztest = false;
   double z = 3.0;
   std::string heatmap;
   HeatmapMetric metric = HeatmapMetric::Absolute;
   float heatmap_max = 0.0f;
-  while (!args.done()) {
-    const std::string a = args.next();
-    if (a == "--json") {
-      json = true;
-    } else if (a == "--heatmap") {
-      heatmap = args.value(a);
-    } else if (a == "--heatmap-metric") {
-      const std::string m = args.value(a);
-      if (m == "abs") metric = HeatmapMetric::Absolute;
-      else if (m == "rel") metric = HeatmapMetric::Relative;
-      else args.fail(a + ": expected abs or rel, got '" + m + "'");
-    } else if (a == "--heatmap-max") {
-      heatmap_max = float(args.number(a));
-    } else if (a == "--z-test") {
-      ztest = true;
-    } else if (a == "--z") {
-      z = args.number(a);
-      if (!(z > 0.0)) args.fail("--z: must be positive");
-      ztest = true;
-    } else if (a == "--help" || a == "-h") {
-      std::printf("%s\n", kCompareUsage);
-      return 0;
-    } else if (!a.empty() && a[0] == '-') {
-      args.fail("unknown option '" + a + "'\n" + kCompareUsage);
-    } else {
-      files.push_back(a);
-    }
-  }
-  if (files.size() != 2) args.fail(std::string("expected two images A and B\n") + kCompareUsage);
+  cli.positionals(files, "A.exr B.exr", 2);
+  cli.flag("--json", json, "Prints the metrics as JSON");
+  cli.text("--heatmap", heatmap, "OUT.png", "Writes the per-pixel error as a colour map");
+  cli.parsed(
+         "--heatmap-metric", metric,
+         [](const std::string& m) {
+           if (m == "abs") return HeatmapMetric::Absolute;
+           if (m == "rel") return HeatmapMetric::Relative;
+           throw InputError("expected abs or rel, got '" + m + "'");
+         },
+         "abs|rel", "The heatmap's error: absolute or relative")
+      ->default_str("abs");
+  cli.number<double>("--heatmap-max", heatmap_max, "The error shown at full scale (0: the image's largest)")
+      ->default_str("0");
+  cli.flag("--z-test", ztest, "Tests A against B pixel by pixel with their stderr AOVs");
+  cli.number<double>("--z", z, "The z-test's threshold (implies --z-test)",
+                     [](double v) { return v > 0.0 ? "" : "must be positive"; })
+      ->type_name("Z > 0")
+      ->default_str("3");
+  if (!cli.parse(argv)) return 0;
+  if (cli.given("--z")) ztest = true;
+  if (files.size() != 2) cli.fail("expected two images A and B (see radiant compare --help)");
 
   if (!heatmap.empty()) check_output_path(heatmap, "--heatmap");
   prepare_outputs({{"--heatmap", heatmap}}, {{"image A", files[0]}, {"image B", files[1]}});

@@ -7,7 +7,7 @@
 // and the wall time of the rendering alone (not loading or comparing).
 #include "tools/commands.h"
 #include "tools/image_metrics.h"
-#include "tools/tool_args.h"
+#include "tools/cli.h"
 #include "io/output_file.h"
 #include "io/scene_inputs.h"
 
@@ -32,21 +32,47 @@ const char* kConvergeUsage =
 
 // "1,2,4,...,64" -> 1 2 4 8 16 32 64: "..." continues the doubling from the
 // value before it up to the value after it.
-std::vector<int> parse_spp_list(const ToolArgs& args, const std::string& list) {
-  const std::vector<std::string> items = ToolArgs::split_list(list);
+// "a,b,c" -> {"a", "b", "c"} (empty items dropped).
+std::vector<std::string> split_list(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+int spp_item(const std::string& v) {
+  const std::optional<int> n = CommandLine::to_integer(v, 1, 1 << 24);
+  if (!n) throw InputError("expected an integer in [1, 16777216], got '" + v + "'");
+  return *n;
+}
+
+// "1,2,4,...,64" -> 1 2 4 8 16 32 64: "..." continues the doubling from the
+// value before it up to the value after it.
+std::vector<int> parse_spp_list(const std::string& list) {
+  const std::vector<std::string> items = split_list(list);
   std::vector<int> out;
   for (size_t i = 0; i < items.size(); ++i) {
     if (items[i] == "...") {
-      if (out.empty() || i + 1 >= items.size()) args.fail("--spp: '...' needs a value on each side");
-      const int last = args.parse_integer("--spp", items[i + 1], 1, 1 << 24);
+      if (out.empty() || i + 1 >= items.size()) throw InputError("'...' needs a value on each side");
+      const int last = spp_item(items[i + 1]);
       for (int v = out.back() * 2; v < last; v *= 2) out.push_back(v);
       continue;
     }
-    out.push_back(args.parse_integer("--spp", items[i], 1, 1 << 24));
+    out.push_back(spp_item(items[i]));
   }
-  if (out.empty()) args.fail("--spp: empty list");
+  if (out.empty()) throw InputError("empty list");
   for (size_t i = 1; i < out.size(); ++i)
-    if (out[i] <= out[i - 1]) args.fail("--spp: the list must increase");
+    if (out[i] <= out[i - 1]) throw InputError("the list must increase");
+  return out;
+}
+
+// Each name of a comma-separated list, checked by `parse`.
+template <typename Parse>
+std::vector<std::string> checked_list(const std::string& list, Parse parse) {
+  std::vector<std::string> out = split_list(list);
+  for (const std::string& name : out) parse(name);
   return out;
 }
 
@@ -77,43 +103,42 @@ struct Row {
 }  // namespace
 
 int run_converge(const std::vector<std::string>& argv) {
-  ToolArgs args("converge", argv);
-  std::string scene_path, reference_path, csv_path, json_path;
-  bool analytic = false, quiet = false, no_shadows = false, seed_given = false;
-  std::vector<std::string> estimators, samplers;
+  CommandLine cli("converge", "converge: ", kConvergeUsage);
+  std::string reference_path, csv_path, json_path;
+  bool analytic = false, quiet = false, no_shadows = false;
+  std::vector<std::string> scene_arg, estimators, samplers;
   std::vector<int> spps;
-  uint64_t seed = 0;
-  int threads = 0, reference_spp = 64;
+  int seed = 0, threads = 0, reference_spp = 64;
   std::optional<std::pair<int, int>> resolution;
-  while (!args.done()) {
-    const std::string a = args.next();
-    if (a == "--reference") reference_path = args.value(a);
-    else if (a == "--analytic") analytic = true;
-    else if (a == "--estimators") estimators = ToolArgs::split_list(args.value(a));
-    else if (a == "--samplers") samplers = ToolArgs::split_list(args.value(a));
-    else if (a == "--spp") spps = parse_spp_list(args, args.value(a));
-    else if (a == "--csv") csv_path = args.value(a);
-    else if (a == "--json") json_path = args.value(a);
-    else if (a == "--seed") seed = uint64_t(args.integer(a, 0, 2147483647)), seed_given = true;
-    else if (a == "--threads") threads = args.integer(a, 0, 4096);
-    else if (a == "--no-shadows") no_shadows = true;
-    else if (a == "--reference-spp") reference_spp = args.integer(a, 1, 1 << 20);
-    else if (a == "--resolution") {
-      const int w = args.integer(a, 1, 32768), h = args.integer(a, 1, 32768);
-      resolution = std::make_pair(w, h);
-    } else if (a == "--quiet" || a == "-q") quiet = true;
-    else if (a == "--help" || a == "-h") {
-      std::printf("%s\n", kConvergeUsage);
-      return 0;
-    } else if (!a.empty() && a[0] == '-') args.fail("unknown option '" + a + "'\n" + kConvergeUsage);
-    else if (scene_path.empty()) scene_path = a;
-    else args.fail("unexpected argument '" + a + "'");
-  }
-  if (scene_path.empty()) args.fail(std::string("missing SCENE.json\n") + kConvergeUsage);
-  if (analytic == !reference_path.empty()) args.fail("give exactly one of --reference REF.exr and --analytic");
-  if (estimators.empty()) args.fail("--estimators: missing (e.g. --estimators cosine,light,mis)");
-  if (samplers.empty()) args.fail("--samplers: missing (e.g. --samplers independent,stratified,sobol)");
-  if (spps.empty()) args.fail("--spp: missing (e.g. --spp 1,2,4,...,256)");
+  cli.positionals(scene_arg, "SCENE.json", 1);
+  cli.text("--reference", reference_path, "REF.exr", "The reference image (or --analytic)");
+  cli.flag("--analytic", analytic, "The closed-form reference, unshadowed (or --reference)");
+  const auto estimator_list = [](const std::string& v) { return checked_list(v, parse_estimator); };
+  const auto sampler_list = [](const std::string& v) { return checked_list(v, parse_sampler_type); };
+  std::string est_names, smp_names;
+  for (const std::string& n : estimator_names()) est_names += (est_names.empty() ? "" : ",") + n;
+  for (const std::string& n : sampler_type_names()) smp_names += (smp_names.empty() ? "" : ",") + n;
+  cli.parsed("--estimators", estimators, estimator_list, "LIST of " + est_names, "The estimators to run");
+  cli.parsed("--samplers", samplers, sampler_list, "LIST of " + smp_names, "The samplers to run");
+  cli.parsed("--spp", spps, parse_spp_list, "LIST like 1,2,4,...,N",
+             "Increasing spp, each in [1, 16777216]; ... doubles up to the next");
+  cli.text("--csv", csv_path, "OUT.csv", "Writes the table as CSV");
+  cli.text("--json", json_path, "OUT.json", "Writes the table and fitted slopes as JSON");
+  cli.integer("--seed", seed, 0, 2147483647, "Seed of every render")->default_str("the render block's, else 0");
+  cli.integer("--threads", threads, 0, 4096, "Worker threads (0: all cores)")->default_str("0");
+  cli.flag("--no-shadows", no_shadows, "No shadow rays");
+  cli.integer_pair("--resolution", resolution, 1, 32768, "Overrides camera.resolution")->default_str("the camera's");
+  cli.integer("--reference-spp", reference_spp, 1, 1 << 20, "Samples per pixel of a reference rendered here")
+      ->default_str("64");
+  cli.flag("-q,--quiet", quiet, "No progress lines");
+  if (!cli.parse(argv)) return 0;
+  const bool seed_given = cli.given("--seed");
+  if (scene_arg.empty()) cli.fail("missing SCENE.json (see radiant converge --help)");
+  const std::string scene_path = scene_arg.front();
+  if (analytic == !reference_path.empty()) cli.fail("give exactly one of --reference REF.exr and --analytic");
+  if (estimators.empty()) cli.fail("--estimators: missing (e.g. --estimators cosine,light,mis)");
+  if (samplers.empty()) cli.fail("--samplers: missing (e.g. --samplers independent,stratified,sobol)");
+  if (spps.empty()) cli.fail("--spp: missing (e.g. --spp 1,2,4,...,256)");
   std::vector<Estimator> est;
   for (const auto& e : estimators) est.push_back(parse_estimator(e));
   std::vector<SamplerType> smp;

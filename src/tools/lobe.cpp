@@ -7,7 +7,7 @@
 // so neither needs Python.
 #include "tools/commands.h"
 #include "tools/raster.h"
-#include "tools/tool_args.h"
+#include "tools/cli.h"
 #include "io/output_file.h"
 #include "io/scene_inputs.h"
 
@@ -31,7 +31,7 @@ const char* kLobeUsage =
 
 // The material as a built Bsdf: a JSON object, a bare type name, or a name
 // in a scene file. The Scene keeps it alive.
-Scene material_scene(const ToolArgs& args, const std::string& material, const std::string& scene_path,
+Scene material_scene(const CommandLine& args, const std::string& material, const std::string& scene_path,
                      int* index) {
   if (!scene_path.empty()) {
     Scene scene = load_scene(scene_path);
@@ -147,28 +147,24 @@ Image png_of(const LobeCurve& c, const std::string& title, int size) {
 }  // namespace
 
 int run_lobe(const std::vector<std::string>& argv) {
-  ToolArgs args("lobe", argv);
+  CommandLine args("lobe", "lobe: ", kLobeUsage);
   std::string material, scene_path, out;
   float theta = 45.0f;
   int size = 480;
-  bool theta_given = false, log_scale = false;
-  while (!args.done()) {
-    const std::string a = args.next();
-    if (a == "--material") material = args.value(a);
-    else if (a == "--scene") scene_path = args.value(a);
-    else if (a == "--theta") theta = float(args.number(a)), theta_given = true;
-    else if (a == "-o" || a == "--output") out = args.value(a);
-    else if (a == "--size") size = args.integer(a, 64, 4096);
-    else if (a == "--log") log_scale = true;
-    else if (a == "--help" || a == "-h") {
-      std::printf("%s\n", kLobeUsage);
-      return 0;
-    } else args.fail("unexpected argument '" + a + "'\n" + kLobeUsage);
-  }
-  if (material.empty()) args.fail(std::string("--material: missing\n") + kLobeUsage);
-  if (out.empty()) args.fail(std::string("-o: missing output file (.svg or .png)\n") + kLobeUsage);
+  bool log_scale = false;
+  args.text("--material", material, "JSON_OR_NAME", "The material (required; see above)");
+  args.text("--scene", scene_path, "SCENE.json", "Looks --material up by name in this scene");
+  args.number<double>("--theta", theta, "The incidence angle theta_i in degrees (required)",
+                      [](double t) { return float(t) >= 0.0f && float(t) < 90.0f ? "" : "must lie in [0, 90)"; })
+      ->type_name("DEG in [0, 90)");
+  args.text("-o,--output", out, "OUT.svg|OUT.png", "The plot (required)");
+  args.integer("--size", size, 64, 4096, "The image's width and height in pixels")->default_str("480");
+  args.flag("--log", log_scale, "A logarithmic radius");
+  if (!args.parse(argv)) return 0;
+  const bool theta_given = args.given("--theta");
+  if (material.empty()) args.fail("--material: missing (see radiant lobe --help)");
+  if (out.empty()) args.fail("-o: missing output file (.svg or .png)");
   if (!theta_given) args.fail("--theta: missing incidence angle in degrees");
-  if (!(theta >= 0.0f && theta < 90.0f)) args.fail("--theta: must lie in [0, 90)");
   const std::string ext = out.size() >= 4 ? out.substr(out.size() - 4) : "";
   if (ext != ".svg" && ext != ".png") args.fail("-o: the output must end in .svg or .png");
 
