@@ -1,4 +1,4 @@
-// Sub-commands beyond `render` (compare, converge, lobe, report), each in its
+// Sub-commands beyond `render` (compare, converge, lobe), each in its
 // own file under src/tools/, looked up by name.
 #pragma once
 
@@ -13,5 +13,7 @@ using CommandFn = int (*)(const std::vector<std::string>& args);
 
 // The sub-command called `name`, or nullptr.
 CommandFn find_command(const std::string& name);
+// Every sub-command's name, `render` included (for the docs' check).
+std::vector<std::string> command_names();
 
 }  // namespace radiant
