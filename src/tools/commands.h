@@ -1,6 +1,6 @@
 // Sub-commands beyond `render` (compare, converge, lobe), each in its own
 // file under src/tools/, looked up by name. The HTML report is not one: it
-// is bench/report.py.
+// is bench/charts/report.py.
 #pragma once
 
 #include <string>
@@ -14,5 +14,7 @@ using CommandFn = int (*)(const std::vector<std::string>& args);
 
 // The sub-command called `name`, or nullptr.
 CommandFn find_command(const std::string& name);
+// Every sub-command's name, `render` included (for the docs' check).
+std::vector<std::string> command_names();
 
 }  // namespace radiant
