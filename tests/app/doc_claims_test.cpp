@@ -11,6 +11,7 @@
 #include <radiant/render.h>
 #include <radiant/scene.h>
 #include <radiant/scene_file.h>
+#include <radiant/scene_loader.h>
 
 #include <gtest/gtest.h>
 
