@@ -63,21 +63,8 @@ std::vector<std::filesystem::path> docs() {
   return out;
 }
 
-TEST(DocClaims, EveryFlagOfCommandLineMdIsInTheCodeAndBack) {
-  const std::string doc = read_text(source_path("docs/command_line.md"));
-  // In the docs: "`--flag" (a code span or a usage block line); in the code:
-  // the string literals of the command-line parsers.
-  const std::set<std::string> documented = matches(doc, std::regex(R"((?:`|\[| )(--[a-z][a-z0-9-]*))"));
-  const std::regex literal(R"re("(--[a-z][a-z0-9-]*))re");
-  const std::set<std::string> render = matches(sources("src/app", {".cpp", ".h"}), literal);
-  std::set<std::string> known = matches(sources("src/tools", {".cpp", ".h"}), literal);
-  known.insert(render.begin(), render.end());
-  known.insert("--info");  // oiiotool's, for reading an EXR header
-  ASSERT_GE(render.size(), 20u);
-  for (const std::string& f : documented) EXPECT_TRUE(known.count(f)) << f << " is in command_line.md, not in src/";
-  // Every flag of `radiant render` (src/app) is documented.
-  for (const std::string& f : render) EXPECT_TRUE(documented.count(f)) << f << " is in src/app, not in command_line.md";
-}
+// Flags: CommandLineDoc (command_line_doc_test.cpp) checks every table of
+// command_line.md against the --help of its sub-command, both ways.
 
 TEST(DocClaims, EveryOutputFormatCommandLineMdListsIsAccepted) {
   const std::string doc = read_text(source_path("docs/command_line.md"));
