@@ -70,7 +70,7 @@ if(RADIANT_FUZZ)
   target_compile_options(radiant_lib PRIVATE -fsanitize=fuzzer-no-link)
 endif()
 
-add_executable(radiant src/app/main.cpp)
+add_executable(radiant src/app/main.cpp src/app/render_command.cpp)
 target_include_directories(radiant PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(radiant PRIVATE radiant_lib CLI11::CLI11)
 
