@@ -67,6 +67,13 @@ def render(scene, out, *flags):
     return render_seconds(run(["render", scene, "-o", out, "--quiet"] + list(flags)))
 
 
+def stats_render(scene, out, *flags):
+    """Renders with --stats-json beside `out` and returns the figures it wrote."""
+    stats = out + ".stats.json"
+    run(["render", scene, "-o", out, "--quiet", "--stats-json", stats] + list(flags))
+    return read_json(stats)
+
+
 def render_seconds(text):
     """The render time from what `radiant render` prints ("..., 1.23 s, ...")."""
     m = re.search(r", ([0-9.eE+-]+) s, ", text)

@@ -24,19 +24,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
-from common import CHARTS, ROOT, compare, render, run, work_dir
+from common import CHARTS, ROOT, compare, render, run, stats_render, work_dir
 
 SCENES = {"quad_occlusion": ("scenes/bench/quad_occlusion.json", 96),
           "default": ("scenes/default.json", 96)}
 UNIFORM_SPP = [16, 32, 64, 128, 256, 512, 1024]
 TARGETS = [0.08, 0.04, 0.02, 0.01, 0.005]
-
-
-def stats_render(scene, out, *flags):
-    stats = out + ".stats.json"
-    run(["render", scene, "-o", out, "--quiet", "--stats-json", stats] + list(flags))
-    with open(stats) as f:
-        return json.load(f)
 
 
 def main():

@@ -21,7 +21,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
-from common import ROOT, compare, render, run, work_dir
+from common import ROOT, compare, render, run, stats_render, work_dir
 
 SCENES = {"default": "scenes/default.json", "quad_occlusion": "scenes/bench/quad_occlusion.json"}
 RES = 96
@@ -31,13 +31,6 @@ VARIANTS = {
     "sobol, 1 replicate (per-sample error)": ["--sampler", "sobol", "--replicates", "1"],
     "independent": ["--sampler", "independent"],
 }
-
-
-def stats_render(scene, out, *flags):
-    stats = out + ".stats.json"
-    run(["render", scene, "-o", out, "--quiet", "--stats-json", stats] + list(flags))
-    with open(stats) as f:
-        return json.load(f)
 
 
 def main():

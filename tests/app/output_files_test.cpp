@@ -6,6 +6,7 @@
 // write names the file and the OS's reason; the temporaries of killed runs
 // are cleaned up, never those of a live process.
 #include "app/binary_runner.h"
+#include "app/scene_dir.h"
 
 #include <radiant/image_io.h>
 
@@ -38,35 +39,6 @@ constexpr const char* kScene = R"({
              {"type": "environment", "file": "sky.hdr"}],
   "render": {"spp": 1}
 })";
-constexpr const char* kObj = "mtllib tri.mtl\nv -1 -1 0\nv 1 -1 0\nv 0 1 0\nusemtl grey\nf 1 2 3\n";
-constexpr const char* kMtl = "newmtl grey\nKd 0.5 0.5 0.5\n";
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// A scene directory: s.json, tri.obj, tri.mtl and sky.hdr (a 4x2 map).
-struct SceneDir {
-  ScratchDir dir;
-  std::string scene;
-  SceneDir() {
-    scene = dir.write("s.json", kScene).string();
-    dir.write("tri.obj", kObj);
-    dir.write("tri.mtl", kMtl);
-    Image sky(4, 2, {"R", "G", "B"});
-    for (auto& plane : sky.planes) std::fill(plane.begin(), plane.end(), 0.5f);
-    write_image(sky, (dir / "sky.hdr").string());
-  }
-  std::string operator/(const std::string& name) const { return (dir / name).string(); }
-  std::vector<std::string> render(const std::vector<std::string>& more) const {
-    std::vector<std::string> args = {"render", scene, "--quiet"};
-    args.insert(args.end(), more.begin(), more.end());
-    return args;
-  }
-};
 
 // Exit 2, one "radiant: error:" line holding every string of `must_name`.
 void expect_refused(const RunResult& r, const std::vector<std::string>& must_name) {
@@ -78,7 +50,7 @@ void expect_refused(const RunResult& r, const std::vector<std::string>& must_nam
 }
 
 TEST(OutputFiles, ACharacterDeviceIsWrittenIntoNotReplaced) {
-  SceneDir s;
+  SceneDir s(kScene, 0.5f);
   const std::string null = s / "null";
   if (::mknod(null.c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0)
     GTEST_SKIP() << "mknod is not permitted here: " << std::strerror(errno);
@@ -91,7 +63,7 @@ TEST(OutputFiles, ACharacterDeviceIsWrittenIntoNotReplaced) {
 }
 
 TEST(OutputFiles, AFifoIsWrittenIntoNotReplaced) {
-  SceneDir s;
+  SceneDir s(kScene, 0.5f);
   const std::string fifo = s / "stats.fifo";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0) << std::strerror(errno);
   // Held open for reading and writing, the FIFO never blocks radiant's
@@ -114,7 +86,7 @@ TEST(OutputFiles, AFifoIsWrittenIntoNotReplaced) {
 TEST(OutputFiles, StatsJsonDashAndDevStdoutAreStandardOutput) {
   for (const std::string path : {"-", "/dev/stdout"}) {
     SCOPED_TRACE(path);
-    SceneDir s;
+    SceneDir s(kScene, 0.5f);
     const RunResult r = run_radiant(s.render({"-o", s / "a.exr", "--stats-json", path}), s.dir.path());
     ASSERT_EQ(r.status, 0) << r.err;
     // stdout holds the statistics alone; the summary line went to stderr.
@@ -125,7 +97,7 @@ TEST(OutputFiles, StatsJsonDashAndDevStdoutAreStandardOutput) {
 }
 
 TEST(OutputFiles, ASymbolicLinkIsWrittenThroughAndStays) {
-  SceneDir s;
+  SceneDir s(kScene, 0.5f);
   fs::create_directory(s.dir.path() / "real");
   const std::string target = s / "real/stats.json", image = s / "real/image.exr";
   std::ofstream(target) << "old";
@@ -145,7 +117,7 @@ TEST(OutputFiles, ASymbolicLinkIsWrittenThroughAndStays) {
 }
 
 TEST(OutputFiles, AReadOnlyFileIsRefusedBeforeRendering) {
-  SceneDir s;
+  SceneDir s(kScene, 0.5f);
   const std::string ro = s / "ro.json";
   std::ofstream(ro) << "keep me";
   fs::permissions(ro, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
@@ -155,7 +127,7 @@ TEST(OutputFiles, AReadOnlyFileIsRefusedBeforeRendering) {
 }
 
 TEST(OutputFiles, AnOutputThatIsAnInputIsRefusedHoweverSpelt) {
-  SceneDir s;
+  SceneDir s(kScene, 0.5f);
   const std::string before = read_file(s.scene);
   const std::string dir = s.dir.path().string();
   fs::create_hard_link(s.scene, s.dir.path() / "hard.json");
@@ -183,7 +155,7 @@ TEST(OutputFiles, AnOutputThatIsAnInputIsRefusedHoweverSpelt) {
 }
 
 TEST(OutputFiles, ToolOutputsThatAreInputsAreRefused) {
-  SceneDir s;
+  SceneDir s(kScene, 0.5f);
   ASSERT_EQ(run_radiant(s.render({"-o", s / "a.exr"})).status, 0);
   ASSERT_EQ(run_radiant(s.render({"-o", s / "b.exr", "--seed", "2"})).status, 0);
   fs::create_hard_link(s / "b.exr", s.dir.path() / "b_link.png");
@@ -213,7 +185,7 @@ TEST(OutputFiles, ToolOutputsThatAreInputsAreRefused) {
 
 TEST(OutputFiles, AnOutputThatCannotBeCreatedIsFoundBeforeRendering) {
   // No file can be created in /proc, not even by root.
-  SceneDir s;
+  SceneDir s(kScene, 0.5f);
   for (const std::string flag : {"-o", "--preview", "--stats-json"}) {
     SCOPED_TRACE(flag);
     const std::string path = flag == "--stats-json" ? "/proc/radiant-test.json" : "/proc/radiant-test.png";
@@ -235,7 +207,7 @@ TEST(OutputFiles, AnOutputThatCannotBeCreatedIsFoundBeforeRendering) {
 
 TEST(OutputFiles, AFailedStatsWriteNamesTheFileAndTheReason) {
   if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
-  SceneDir s;
+  SceneDir s(kScene, 0.5f);
   fs::create_symlink("/dev/full", s.dir.path() / "full.json");
   const RunResult r = run_radiant(s.render({"-o", s / "a.exr", "--stats-json", s / "full.json"}));
   EXPECT_EQ(r.status, 1) << r.err;
@@ -247,7 +219,7 @@ TEST(OutputFiles, AFailedStatsWriteNamesTheFileAndTheReason) {
 TEST(OutputFiles, AFailedImageWriteNamesTheFileAndTheOsReason) {
   // A file size limit of 16 KiB (inherited by radiant, with SIGXFSZ ignored)
   // makes the EXR's write fail with EFBIG, as a full disk fails with ENOSPC.
-  SceneDir s;
+  SceneDir s(kScene, 0.5f);
   rlimit old{};
   ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
   rlimit small = old;
@@ -274,7 +246,7 @@ pid_t dead_pid() {
 }
 
 TEST(OutputFiles, StaleTemporariesOfDeadProcessesAreRemovedNotLiveOnes) {
-  SceneDir s;
+  SceneDir s(kScene, 0.5f);
   fs::create_directory(s.dir.path() / "elsewhere");
   const std::string dead = ".radiant-" + std::to_string(dead_pid()) + "-a.exr";
   const std::string live = ".radiant-" + std::to_string(::getpid()) + "-a.exr";  // this test runs

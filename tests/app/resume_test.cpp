@@ -3,6 +3,7 @@
 // below the samples already drawn is bad input; an edit of any file the
 // scene reads (OBJ, MTL, image) stops the resume with one line naming it.
 #include "app/binary_runner.h"
+#include "app/scene_dir.h"
 
 #include <radiant/image_io.h>
 
@@ -22,15 +23,6 @@ constexpr const char* kScene = R"({
   "lights": [{"type": "point", "position": [0, 1, 3], "intensity": 2},
              {"type": "environment", "file": "sky.hdr"}]
 })";
-constexpr const char* kObj = "mtllib tri.mtl\nv -1 -1 0\nv 1 -1 0\nv 0 1 0\nusemtl grey\nf 1 2 3\n";
-constexpr const char* kMtl = "newmtl grey\nKd 0.5 0.5 0.5\n";
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // Exit 2, one line naming `must_name`, and the checkpoint left as it was.
 void expect_resume_refused(const std::vector<std::string>& args, const std::string& must_name, const fs::path& ck) {
@@ -43,22 +35,8 @@ void expect_resume_refused(const std::vector<std::string>& args, const std::stri
   EXPECT_TRUE(read_file(ck) == before) << "the checkpoint changed";
 }
 
-struct SceneDir {
-  ScratchDir dir;
-  std::string scene;
-  SceneDir() {
-    scene = dir.write("s.json", kScene).string();
-    dir.write("tri.obj", kObj);
-    dir.write("tri.mtl", kMtl);
-    Image sky(4, 2, {"R", "G", "B"});
-    for (auto& plane : sky.planes) std::fill(plane.begin(), plane.end(), 0.25f);
-    write_image(sky, (dir / "sky.hdr").string());
-  }
-  std::string operator/(const std::string& name) const { return (dir / name).string(); }
-};
-
 TEST(Resume, KeepStateAndPreviewAreRememberedAndThePreviewRefreshed) {
-  SceneDir s;
+  SceneDir s(kScene, 0.25f);
   const std::string ck = s / "k.exr", png = s / "k.png";
   ASSERT_EQ(run_radiant({"render", s.scene, "-o", ck, "--preview", png, "--spp", "2", "--keep-state", "--quiet"}).status, 0);
   fs::remove(png);
@@ -84,7 +62,7 @@ TEST(Resume, KeepStateAndPreviewAreRememberedAndThePreviewRefreshed) {
 }
 
 TEST(Resume, SppBelowTheSamplesAlreadyDrawnIsBadInput) {
-  SceneDir s;
+  SceneDir s(kScene, 0.25f);
   const std::string ck = s / "k.exr";
   ASSERT_EQ(run_radiant({"render", s.scene, "-o", ck, "--spp", "8", "--keep-state", "--quiet"}).status, 0);
   expect_resume_refused({"render", "--resume", ck, "--spp", "4"},
@@ -99,7 +77,7 @@ TEST(Resume, SppBelowTheSamplesAlreadyDrawnIsBadInput) {
 TEST(Resume, AnEditedObjMtlOrImageStopsTheResumeNamingTheFile) {
   for (const std::string file : {"tri.obj", "tri.mtl", "sky.hdr"}) {
     SCOPED_TRACE(file);
-    SceneDir s;
+    SceneDir s(kScene, 0.25f);
     const std::string ck = s / "k.exr";
     ASSERT_EQ(run_radiant({"render", s.scene, "-o", ck, "--spp", "2", "--keep-state", "--quiet"}).status, 0);
     const std::string original = read_file(s / file);
@@ -118,7 +96,7 @@ TEST(Resume, AnEditedObjMtlOrImageStopsTheResumeNamingTheFile) {
 
 TEST(Resume, ACheckpointWithoutTheNewHeaderKeysStillResumes) {
   // As written before radiant recorded scene_files, keep_state and preview.
-  SceneDir s;
+  SceneDir s(kScene, 0.25f);
   const std::string ck = s / "k.exr";
   ASSERT_EQ(run_radiant({"render", s.scene, "-o", ck, "--spp", "2", "--keep-state", "--quiet"}).status, 0);
   Image old = read_image(ck);
