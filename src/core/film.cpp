@@ -205,11 +205,14 @@ Image Film::to_image(bool with_state) const {
     image.uint_channels.push_back(kTargetChannel);
     image.uint_planes.emplace_back(count);
     for (size_t i = 0; i < count; ++i) image.uint_planes.back()[i] = m_pixels[i].pass_target;
-    for (const auto& [name, field] : state_fields(*this))
-      put_double_plane(image, name, count, [this, &field](size_t i) {
+    // (Named fields, not a structured binding: clang 14 cannot capture one.)
+    for (const auto& state : state_fields(*this)) {
+      const auto& field = state.second;
+      put_double_plane(image, state.first, count, [this, &field](size_t i) {
         PixelState p = m_pixels[i];
         return field(p);
       });
+    }
     if (m_replicates > 1)
       for (int r = 0; r < m_replicates; ++r)
         for (int c = 0; c < 3; ++c)
@@ -230,7 +233,9 @@ Film Film::from_image(const Image& image, const std::vector<std::string>& aovs, 
     film.m_pixels[i].radiance.n = image.uint_planes[count][i];
     film.m_pixels[i].pass_target = image.uint_planes[target][i];
   }
-  for (const auto& [name, field] : state_fields(film)) {
+  for (const auto& state : state_fields(film)) {
+    const std::string& name = state.first;
+    const auto& field = state.second;
     const bool non_negative = name.find(".m2.") != std::string::npos || name == "state.depth.Z";
     get_double_plane(image, name, file, non_negative, [&film, &field](size_t i, double v) { field(film.m_pixels[i]) = v; });
   }
