@@ -6,7 +6,10 @@
 
 #include <glm/vec3.hpp>
 
+#include <array>
 #include <optional>
+#include <span>
+#include <vector>
 
 namespace radiant {
 
@@ -69,7 +72,14 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
   // The light samples and their unshadowed values.
   const ShadingPoint sp = hit.shading_point();
   const int n = m_samples;
-  std::vector<CvDraw> draws(static_cast<size_t>(n));
+  // On the stack for the usual counts (2 x --light-samples), so that a hit
+  // allocates nothing; the heap only past kInlineDraws.
+  constexpr int kInlineDraws = 8;
+  std::array<CvDraw, kInlineDraws> inline_draws;
+  std::vector<CvDraw> heap_draws;
+  if (n > kInlineDraws) heap_draws.resize(static_cast<size_t>(n));
+  const std::span<CvDraw> draws = n > kInlineDraws ? std::span<CvDraw>(heap_draws)
+                                                   : std::span<CvDraw>(inline_draws).first(static_cast<size_t>(n));
   int valid = 0;
   for (CvDraw& d : draws) {
     d.ls = light.sample_li(sp, sampler.get_2d(), LightStrategy::Best);
@@ -107,9 +117,6 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
   return sum;
 }
 
-}  // namespace radiant
-
-namespace radiant {
 
 std::string light_estimators(const Scene& scene, const RenderOptions& options) {
   const bool cv = options.estimator == Estimator::Cv || options.estimator == Estimator::Auto;
