@@ -47,7 +47,8 @@ class PositionScanner {
       if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
         advance();
       } else if (at("//")) {
-        while (m_at < m_text.size() && peek() != '\n') advance();
+        // The parser ends a line comment at a carriage return too.
+        while (m_at < m_text.size() && peek() != '\n' && peek() != '\r') advance();
       } else if (at("/*")) {
         advance(), advance();
         while (m_at < m_text.size() && !at("*/")) advance();
@@ -111,7 +112,11 @@ class PositionScanner {
     advance();  // [
     skip_blanks();
     for (size_t i = 0; peek() != ']' && m_at < m_text.size(); ++i) {
+      const size_t before = m_at;
       value(path + "[" + std::to_string(i) + "]", here());
+      // The parser has accepted the text, so every element moves on; should
+      // the two ever disagree, the positions end here rather than loop.
+      if (m_at == before) break;
       skip_blanks();
       if (peek() == ',') advance();
       skip_blanks();

@@ -178,6 +178,10 @@ class SectionReader {
 
 SceneDescription parse_scene_text(const std::string& text, const std::string& file,
                                   const std::filesystem::path& dir) {
+  // The JSON parser takes a NUL byte for the end of the text (and of a line
+  // comment), so it would ignore whatever follows one: a scene is text.
+  if (const size_t nul = text.find('\0'); nul != std::string::npos)
+    throw InputError(file + ": malformed JSON at " + line_column(text, nul) + ": a NUL byte; a scene file is text");
   json root;
   PathTracker tracker(file);
   try {
