@@ -84,8 +84,9 @@ class Film {
   int replicates() const { return m_replicates; }
 
   // Adds the pixel's next sample (number pixel(i).radiance.n, so of
-  // replicate n % R) to pixel i.
-  void add_sample(size_t i, Rgb value);
+  // replicate n % R) to pixel i. A sample that is not finite is counted as 0
+  // and never written: the answer is false then.
+  bool add_sample(size_t i, Rgb value);
   // The sum of replicate r's samples of pixel i (R > 1 only).
   const Vec3d& replicate_sum(size_t i, int r) const { return m_replicate_sums[i * m_replicates + r]; }
 

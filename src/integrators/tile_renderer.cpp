@@ -1,0 +1,96 @@
+#include "integrators/tile_renderer.h"
+
+#include <algorithm>
+
+namespace radiant {
+
+namespace {
+// A round of a tile traces about this many samples at once.
+constexpr size_t kRoundSamples = 16 * 16;
+}  // namespace
+
+TileRenderer::TileRenderer(const Scene& scene, const Integrator& integrator, const Sampler& prototype,
+                           const Film& film)
+    : m_scene(scene),
+      m_integrator(integrator),
+      m_sampler(prototype.clone()),
+      m_aov_albedo(film.has_aov("albedo")),
+      m_aov_normal(film.has_aov("normal")),
+      m_aov_depth(film.has_aov("depth")) {}
+
+uint64_t TileRenderer::render(Film& film, const TileRect& tile, StopPolicy& stop) {
+  uint64_t drawn = 0;
+  while (!stop.should_stop() && plan_round(film, tile)) {
+    trace_and_shade();
+    accumulate(film);
+    drawn += m_active.size();
+    stop.progressed();
+  }
+  return drawn;
+}
+
+// One sample per pending pixel, or several in a row when few pixels are
+// pending (late adaptive passes), so that a round traces about a full tile
+// of rays. Each pixel draws sample numbers n, n + 1, ... from its count n.
+bool TileRenderer::plan_round(const Film& film, const TileRect& tile) {
+  size_t pending = 0;
+  for (int y = tile.y0; y < tile.y1; ++y)
+    for (int x = tile.x0; x < tile.x1; ++x) pending += film.pixel(x, y).radiance.n < film.pixel(x, y).pass_target;
+  if (pending == 0) return false;
+  const uint32_t per_pixel = static_cast<uint32_t>(std::max<size_t>(1, kRoundSamples / pending));
+  m_active.clear();
+  for (int y = tile.y0; y < tile.y1; ++y)
+    for (int x = tile.x0; x < tile.x1; ++x) {
+      const PixelState& p = film.pixel(x, y);
+      const uint32_t take = p.radiance.n < p.pass_target ? std::min(per_pixel, p.pass_target - p.radiance.n) : 0;
+      for (uint32_t j = 0; j < take; ++j) m_active.push_back({Pixel(x, y), p.radiance.n + j});
+    }
+  return true;
+}
+
+void TileRenderer::trace_and_shade() {
+  // Camera rays for the round, traced together.
+  const size_t count = m_active.size();
+  m_rays.resize(count);
+  m_hits.resize(count);
+  for (size_t i = 0; i < count; ++i) {
+    const Pixel px = m_active[i].pixel;
+    m_sampler->start_pixel_sample(px, m_active[i].index);
+    const Vec2 jitter = m_sampler->get_2d();
+    m_rays[i] = m_scene.camera.generate_ray(Vec2(float(px.x), float(px.y)) + jitter);
+  }
+  m_scene.intersect(m_rays, m_hits);
+  // Shading, resuming each pixel's sample after its two camera dimensions;
+  // shadow rays that only need an occlusion test are collected for the round.
+  m_values.resize(count);
+  m_deferred.clear();
+  for (size_t i = 0; i < count; ++i) {
+    m_sampler->start_pixel_sample(m_active[i].pixel, m_active[i].index, 2);
+    m_deferred.current = static_cast<uint32_t>(i);
+    m_values[i] = m_integrator.li_deferred(m_rays[i], m_hits[i], *m_sampler, m_deferred);
+  }
+  // The round's shadow rays, coherent (one light, neighbouring pixels), as
+  // 16-wide packets; unblocked ones add their light.
+  m_blocked.resize(m_deferred.rays.size());
+  m_scene.occluded(m_deferred.rays, m_blocked);
+  for (size_t j = 0; j < m_deferred.rays.size(); ++j)
+    if (!m_blocked[j]) m_values[m_deferred.samples[j]] += m_deferred.contributions[j];
+}
+
+// The samples into the pixels' statistics, each pixel's in the order of
+// their numbers.
+void TileRenderer::accumulate(Film& film) {
+  const bool aovs = m_aov_albedo || m_aov_normal || m_aov_depth;
+  for (size_t i = 0; i < m_active.size(); ++i) {
+    const size_t index = size_t(m_active[i].pixel.y) * film.width() + m_active[i].pixel.x;
+    m_nonfinite += !film.add_sample(index, m_values[i]);
+    if (!aovs || !m_hits[i]) continue;
+    PixelState& p = film.pixel(index);
+    const SurfaceHit& hit = *m_hits[i];
+    if (m_aov_albedo && hit.bsdf) p.albedo += Vec3d(hit.bsdf->diffuse_albedo());
+    if (m_aov_normal) p.normal += Vec3d(hit.ns);
+    if (m_aov_depth) p.depth += hit.t;
+  }
+}
+
+}  // namespace radiant
