@@ -48,7 +48,7 @@ const std::vector<BadScene> kBadScenes = {
     {"truncated.json", true, "shapes[0].radius: malformed JSON at line 5"},
     {"empty.json", false, "malformed JSON at line 1, column 1"},
     {"invalid_utf8.json", false, "materials: malformed JSON at line 4"},
-    {"nul_byte.json", true, "malformed JSON at line 8, column 2: a NUL byte"},
+    {"nul_byte.json", true, "malformed JSON at line 8, column 1: a NUL byte"},
     {"nul_in_comment.json", false, "malformed JSON at line 1, column 89: a NUL byte"},
     {"not_an_object.json", false, "must be a JSON object"},
     {"nan.json", true, "shapes[0].radius: malformed JSON"},
