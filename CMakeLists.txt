@@ -45,6 +45,35 @@ if(RADIANT_SANITIZE)
   add_link_options(-fsanitize=${_radiant_sanitize} -fno-sanitize-recover=all)
 endif()
 
+# Code generation (docs/performance.md#build-flags). RADIANT_ISA is the
+# instruction-set level the compiled code assumes: "x86-64" (the plain x86-64
+# baseline, SSE2: runs on every x86-64 CPU), "x86-64-v2" (SSE4.2, POPCNT),
+# "x86-64-v3" (AVX2, FMA, BMI2) or "native" (this machine; not portable).
+# Whatever the level, floating-point contraction is off (-ffp-contract=off:
+# an a*b+c is never fused into an FMA), so the pixels do not depend on the
+# level; -ffast-math is never used. -fno-math-errno lets sqrt and friends
+# compile to one instruction (radiant never reads errno).
+set(RADIANT_ISA "x86-64-v2" CACHE STRING "Instruction-set level: x86-64, x86-64-v2, x86-64-v3 or native")
+set_property(CACHE RADIANT_ISA PROPERTY STRINGS x86-64 x86-64-v2 x86-64-v3 native)
+if(NOT RADIANT_ISA MATCHES "^(x86-64|x86-64-v2|x86-64-v3|native)$")
+  message(FATAL_ERROR "RADIANT_ISA must be x86-64, x86-64-v2, x86-64-v3 or native (got '${RADIANT_ISA}')")
+endif()
+option(RADIANT_FRAME_POINTERS "Keep frame pointers (for perf record -g profiles)" OFF)
+option(RADIANT_NO_MATH_ERRNO "Compile with -fno-math-errno" ON)
+set(RADIANT_CODEGEN_FLAGS -ffp-contract=off)
+if(RADIANT_NO_MATH_ERRNO)
+  list(APPEND RADIANT_CODEGEN_FLAGS -fno-math-errno)
+endif()
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  list(APPEND RADIANT_CODEGEN_FLAGS -march=${RADIANT_ISA})
+endif()
+if(RADIANT_FRAME_POINTERS)
+  list(APPEND RADIANT_CODEGEN_FLAGS -fno-omit-frame-pointer)
+endif()
+add_compile_options(${RADIANT_CODEGEN_FLAGS})
+# Shared libraries nothing calls are not loaded; relocations are sorted.
+add_link_options(LINKER:--as-needed LINKER:-O1)
+
 # One library holds all of radiant; the executable and the tests are thin.
 file(GLOB_RECURSE RADIANT_LIB_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/src/core/*.cpp ${CMAKE_SOURCE_DIR}/src/accel/*.cpp
