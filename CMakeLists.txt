@@ -46,31 +46,32 @@ if(RADIANT_SANITIZE)
 endif()
 
 # Code generation (docs/performance.md#build-flags). RADIANT_ISA is the
-# instruction-set level the compiled code assumes: "x86-64" (the plain x86-64
-# baseline, SSE2: runs on every x86-64 CPU), "x86-64-v2" (SSE4.2, POPCNT),
-# "x86-64-v3" (AVX2, FMA, BMI2) or "native" (this machine; not portable).
-# Whatever the level, floating-point contraction is off (-ffp-contract=off:
-# an a*b+c is never fused into an FMA), so the pixels do not depend on the
-# level; -ffast-math is never used. -fno-math-errno lets sqrt and friends
-# compile to one instruction (radiant never reads errno).
-set(RADIANT_ISA "x86-64-v2" CACHE STRING "Instruction-set level: x86-64, x86-64-v2, x86-64-v3 or native")
+# instruction-set level the compiled code assumes: "x86-64" (the default: the
+# x86-64 baseline every x86-64 CPU runs, the compilers' own default, so no
+# flag is passed), "x86-64-v2" (SSE4.2, POPCNT), "x86-64-v3" (AVX2, FMA, BMI2)
+# or "native" (this machine; not portable). A level with FMA instructions
+# gets -ffp-contract=off: an a*b+c is never fused, so the pixels do not
+# depend on the level (the baseline and v2 have no FMA to fuse with).
+# -ffast-math is never used. RADIANT_NO_MATH_ERRNO adds -fno-math-errno.
+set(RADIANT_ISA "x86-64" CACHE STRING "Instruction-set level: x86-64, x86-64-v2, x86-64-v3 or native")
 set_property(CACHE RADIANT_ISA PROPERTY STRINGS x86-64 x86-64-v2 x86-64-v3 native)
 if(NOT RADIANT_ISA MATCHES "^(x86-64|x86-64-v2|x86-64-v3|native)$")
   message(FATAL_ERROR "RADIANT_ISA must be x86-64, x86-64-v2, x86-64-v3 or native (got '${RADIANT_ISA}')")
 endif()
+option(RADIANT_NO_MATH_ERRNO "Compile with -fno-math-errno" OFF)
 option(RADIANT_FRAME_POINTERS "Keep frame pointers (for perf record -g profiles)" OFF)
-option(RADIANT_NO_MATH_ERRNO "Compile with -fno-math-errno" ON)
-set(RADIANT_CODEGEN_FLAGS -ffp-contract=off)
-if(RADIANT_NO_MATH_ERRNO)
-  list(APPEND RADIANT_CODEGEN_FLAGS -fno-math-errno)
+if(NOT RADIANT_ISA STREQUAL "x86-64")
+  if(NOT CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+    message(FATAL_ERROR "RADIANT_ISA=${RADIANT_ISA} is an x86-64 level; this is ${CMAKE_SYSTEM_PROCESSOR}")
+  endif()
+  add_compile_options(-march=${RADIANT_ISA} -ffp-contract=off)
 endif()
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  list(APPEND RADIANT_CODEGEN_FLAGS -march=${RADIANT_ISA})
+if(RADIANT_NO_MATH_ERRNO)
+  add_compile_options(-fno-math-errno)
 endif()
 if(RADIANT_FRAME_POINTERS)
-  list(APPEND RADIANT_CODEGEN_FLAGS -fno-omit-frame-pointer)
+  add_compile_options(-fno-omit-frame-pointer)
 endif()
-add_compile_options(${RADIANT_CODEGEN_FLAGS})
 # Shared libraries nothing calls are not loaded; relocations are sorted.
 add_link_options(LINKER:--as-needed LINKER:-O1)
 
@@ -110,7 +111,9 @@ if(RADIANT_BUILD_TESTS)
   file(GLOB_RECURSE RADIANT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
   add_executable(radiant_tests ${RADIANT_TEST_SOURCES})
   target_include_directories(radiant_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/src)
-  target_link_libraries(radiant_tests PRIVATE radiant_lib OpenImageIO::OpenImageIO GTest::gtest GTest::gtest_main)
+  # tests/accel/watertight_test.cpp also calls Embree itself (a bare scene
+  # without RTC_SCENE_FLAG_ROBUST, to count what the flag prevents).
+  target_link_libraries(radiant_tests PRIVATE radiant_lib OpenImageIO::OpenImageIO embree GTest::gtest GTest::gtest_main)
   target_compile_definitions(radiant_tests PRIVATE
       RADIANT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       RADIANT_BINARY="$<TARGET_FILE:radiant>")

@@ -1,0 +1,131 @@
+// A closed mesh seen from inside lets no ray out (docs/performance.md,
+// "Robust traversal"). Rays leave a point inside a closed triangle mesh
+// (a tessellated sphere, whose triangles share every edge and vertex) aimed
+// exactly at its vertices and at points on its shared edges: the places where
+// a non-watertight triangle test lets a ray slip between two triangles.
+// Through radiant's EmbreeScene (RTC_SCENE_FLAG_ROBUST) every one of them
+// must hit. For the record, the same rays are traced through a bare Embree
+// scene without the flag and the escapes are printed (the one place besides
+// src/accel/ that calls Embree: to measure what the flag buys).
+#include <radiant/embree_scene.h>
+#include <radiant/hash.h>
+
+#include <embree3/rtcore.h>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "support/scene_support.h"
+
+namespace radiant {
+namespace {
+
+struct LeakCase {
+  const char* name;
+  Vec3 center;
+  float radius;
+};
+
+Scene closed_sphere(const LeakCase& c) {
+  char json[512];
+  std::snprintf(json, sizeof json, R"({
+    "camera": {"position": [%.9g, %.9g, %.9g], "look_at": [%.9g, %.9g, %.9g], "resolution": [4, 4]},
+    "materials": {"m": {"type": "lambert", "albedo": 0.5}},
+    "shapes": [{"type": "sphere", "center": [%.9g, %.9g, %.9g], "radius": %.9g,
+                "tessellation": [48, 96], "material": "m"}],
+    "lights": [{"type": "point", "position": [%.9g, %.9g, %.9g], "intensity": 1}]
+  })",
+                c.center.x, c.center.y, c.center.z, c.center.x, c.center.y, c.center.z + 1.0f, c.center.x,
+                c.center.y, c.center.z, c.radius, c.center.x, c.center.y, c.center.z);
+  return test::scene_from_json(json);
+}
+
+// Rays from points near the centre at every vertex and at random points of
+// every triangle's three edges.
+std::vector<Ray> edge_rays(const TriangleMesh& mesh, const LeakCase& c) {
+  std::vector<Ray> rays;
+  for (size_t t = 0; t < mesh.triangle_count(); ++t)
+    for (int e = 0; e < 3; ++e) {
+      const Vec3 a = mesh.vertex(t, e), b = mesh.vertex(t, (e + 1) % 3);
+      for (uint32_t k = 0; k < 6; ++k) {
+        const uint64_t h = hash_values(uint32_t(t), uint32_t(e), k);
+        const Vec3 jitter = (Vec3(bits_to_unit_float(uint32_t(h)), bits_to_unit_float(uint32_t(h >> 21)),
+                                  bits_to_unit_float(uint32_t(h >> 42))) - 0.5f) * (0.5f * c.radius);
+        const float s = k == 0 ? 0.0f : bits_to_unit_float(uint32_t(h >> 11));
+        Ray r;
+        r.o = c.center + jitter;
+        r.d = glm::normalize(a + s * (b - a) - r.o);
+        rays.push_back(r);
+      }
+    }
+  return rays;
+}
+
+size_t escaping_rays(const Scene& scene, const std::vector<Ray>& rays) {
+  std::vector<RayHit> hits(rays.size());
+  scene.accel().intersect(rays, hits, TraceMode::Single);
+  size_t escaped = 0;
+  for (const RayHit& h : hits) escaped += h.hit() ? 0 : 1;
+  return escaped;
+}
+
+// The same rays through a bare Embree scene with the given flags.
+size_t escaping_rays_embree(const TriangleMesh& mesh, const std::vector<Ray>& rays, RTCSceneFlags flags) {
+  RTCDevice device = rtcNewDevice(nullptr);
+  RTCScene scene = rtcNewScene(device);
+  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+  rtcSetSceneFlags(scene, flags);
+  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.positions.data(), 0,
+                             sizeof(Vec3), mesh.positions.size());
+  rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.indices.data(), 0,
+                             3 * sizeof(uint32_t), mesh.triangle_count());
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(scene, geom);
+  rtcReleaseGeometry(geom);
+  rtcCommitScene(scene);
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  size_t escaped = 0;
+  for (const Ray& r : rays) {
+    RTCRayHit rh{};
+    rh.ray.org_x = r.o.x, rh.ray.org_y = r.o.y, rh.ray.org_z = r.o.z;
+    rh.ray.dir_x = r.d.x, rh.ray.dir_y = r.d.y, rh.ray.dir_z = r.d.z;
+    rh.ray.tnear = r.tnear;
+    rh.ray.tfar = r.tfar;
+    rh.ray.mask = ~0u;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene, &context, &rh);
+    escaped += rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? 1 : 0;
+  }
+  rtcReleaseScene(scene);
+  rtcReleaseDevice(device);
+  return escaped;
+}
+
+class Watertight : public ::testing::TestWithParam<LeakCase> {};
+
+TEST_P(Watertight, NoRayEscapesAClosedMeshWithRobustTraversal) {
+  const Scene scene = closed_sphere(GetParam());
+  ASSERT_EQ(scene.meshes.size(), 1u);
+  const TriangleMesh& mesh = *scene.meshes[0];
+  const std::vector<Ray> rays = edge_rays(mesh, GetParam());
+  const size_t radiant = escaping_rays(scene, rays);
+  const size_t robust = escaping_rays_embree(mesh, rays, RTC_SCENE_FLAG_ROBUST);
+  const size_t plain = escaping_rays_embree(mesh, rays, RTC_SCENE_FLAG_NONE);
+  std::printf("[ watertight ] %s: %zu rays at edges and vertices escape: %zu (radiant), %zu (Embree with "
+              "RTC_SCENE_FLAG_ROBUST), %zu (Embree without)\n", GetParam().name, rays.size(), radiant, robust, plain);
+  EXPECT_EQ(radiant, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Accel, Watertight,
+    ::testing::Values(LeakCase{"unit_at_origin", Vec3(0.0f), 1.0f},
+                      LeakCase{"unit_at_1e5", Vec3(1e5f, 1e5f, 1e5f), 1.0f},
+                      LeakCase{"large_1e3_at_1e4", Vec3(1e4f, -2e4f, 3e4f), 1e3f},
+                      LeakCase{"small_1e-3_at_1", Vec3(1.0f, 2.0f, -1.0f), 1e-3f}),
+    [](const ::testing::TestParamInfo<LeakCase>& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace radiant
