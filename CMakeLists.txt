@@ -153,7 +153,8 @@ if(RADIANT_BUILD_BENCH)
        ${CMAKE_SOURCE_DIR}/bench/micro/*.cpp ${CMAKE_SOURCE_DIR}/bench/perf/*.cpp)
   add_executable(radiant_bench ${RADIANT_BENCH_SOURCES})
   target_include_directories(radiant_bench PRIVATE ${CMAKE_SOURCE_DIR}/src)
-  target_link_libraries(radiant_bench PRIVATE radiant_lib benchmark::benchmark)
+  # perf/ceiling_bench.cpp also calls Embree itself (the price of RTC_SCENE_FLAG_ROBUST).
+  target_link_libraries(radiant_bench PRIVATE radiant_lib embree benchmark::benchmark)
   target_compile_definitions(radiant_bench PRIVATE RADIANT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
 

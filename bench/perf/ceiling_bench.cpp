@@ -22,12 +22,14 @@
 #include <radiant/scene_loader.h>
 
 #include <benchmark/benchmark.h>
+#include <embree3/rtcore.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -114,6 +116,72 @@ double trace_mix(const EmbreeScene& accel, const std::vector<Batch>& batches, Tr
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// The price of RTC_SCENE_FLAG_ROBUST: the scene's surfaces in two bare Embree
+// scenes, with and without the flag (the same geometry, masks and build
+// quality as src/accel/embree_scene.cpp), the whole mix traced one ray at a
+// time through each. The only Embree calls outside src/accel/: they measure
+// a flag radiant's EmbreeScene does not expose.
+struct BareScene {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  BareScene(const Scene& s, RTCSceneFlags flags) {
+    device = rtcNewDevice(nullptr);
+    scene = rtcNewScene(device);
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+    rtcSetSceneFlags(scene, flags);
+    for (const Surface& surf : s.surfaces) {
+      const unsigned mask = surf.light >= 0 ? (kMaskSurface | kMaskEmitter) : kMaskSurface;
+      RTCGeometry g;
+      if (surf.kind == Surface::Kind::Triangles) {
+        g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+        rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, surf.mesh->positions.data(), 0,
+                                   sizeof(Vec3), surf.mesh->positions.size());
+        rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, surf.mesh->indices.data(), 0,
+                                   3 * sizeof(uint32_t), surf.mesh->triangle_count());
+      } else {
+        g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+        auto* v = static_cast<float*>(
+            rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
+        const float data[4] = {surf.center.x, surf.center.y, surf.center.z, surf.radius};
+        std::memcpy(v, data, sizeof data);
+      }
+      rtcSetGeometryMask(g, mask);
+      rtcCommitGeometry(g);
+      rtcAttachGeometry(scene, g);
+      rtcReleaseGeometry(g);
+    }
+    rtcCommitScene(scene);
+  }
+  ~BareScene() {
+    rtcReleaseScene(scene);
+    rtcReleaseDevice(device);
+  }
+  // Seconds for the whole mix; `misses` counts camera and BSDF rays that hit nothing.
+  double trace(const std::vector<Batch>& batches, uint64_t& misses) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    misses = 0;
+    const auto start = std::chrono::steady_clock::now();
+    for (const Batch& b : batches) {
+      for (const auto* rays : {&b.camera, &b.bsdf})
+        for (const Ray& r : *rays) {
+          RTCRayHit rh{};
+          rh.ray = {r.o.x, r.o.y, r.o.z, r.tnear, r.d.x, r.d.y, r.d.z, 0.0f, r.tfar, r.mask, 0, 0};
+          rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+          rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+          rtcIntersect1(scene, &context, &rh);
+          misses += rh.hit.geomID == RTC_INVALID_GEOMETRY_ID;
+        }
+      for (const Ray& r : b.shadow) {
+        RTCRay ray{r.o.x, r.o.y, r.o.z, r.tnear, r.d.x, r.d.y, r.d.z, 0.0f, r.tfar, r.mask, 0, 0};
+        rtcOccluded1(scene, &context, &ray);
+        benchmark::DoNotOptimize(ray.tfar);
+      }
+    }
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+};
+
 std::vector<std::string> ceiling_scenes() {
   const std::string root = std::string(RADIANT_SOURCE_DIR) + "/scenes/";
   std::vector<std::string> scenes = {root + "default.json", root + "bench/quad_occlusion.json",
@@ -140,8 +208,8 @@ void BM_Ceiling(benchmark::State& state) {
   const TraceMode modes[] = {TraceMode::Single, TraceMode::Packet8, TraceMode::Packet16, TraceMode::Stream};
   for (auto _ : state) {
     std::printf("\n  ceiling: %d thread(s), %d spp, rays per second (millions)\n", threads, kSpp);
-    std::printf("  %-18s %7s %7s %7s %7s %7s | %7s %9s  %s\n", "scene", "single", "pack8", "pack16", "stream",
-                "best", "radiant", "fraction", "mix c/s/b (bench | radiant), M");
+    std::printf("  %-18s %7s %7s %7s %7s %7s | %7s %9s | %7s %7s %5s  %s\n", "scene", "single", "pack8", "pack16",
+                "stream", "best", "radiant", "fraction", "robust1", "plain1", "cost", "mix c/s/b (bench | radiant), M");
     for (const std::string& path : ceiling_scenes()) {
       Scene scene = load_scene(path);
       if (scene.camera.width() * scene.camera.height() < 256 * 256) {
@@ -163,6 +231,20 @@ void BM_Ceiling(benchmark::State& state) {
         best = std::max(best, rps.back());
         state.counters[name + "_" + to_string(m) + "_rays_per_s"] = rps.back();
       }
+      // Single rays with and without RTC_SCENE_FLAG_ROBUST, best of 3 each.
+      double t_robust = 1e30, t_plain = 1e30;
+      uint64_t miss_robust = 0, miss_plain = 0;
+      {
+        const BareScene robust(scene, RTC_SCENE_FLAG_ROBUST), plain(scene, RTC_SCENE_FLAG_NONE);
+        for (int r = 0; r < 3; ++r) {
+          t_robust = std::min(t_robust, robust.trace(batches, miss_robust));
+          t_plain = std::min(t_plain, plain.trace(batches, miss_plain));
+        }
+      }
+      state.counters[name + "_robust_single_rays_per_s"] = double(mix.total()) / t_robust;
+      state.counters[name + "_plain_single_rays_per_s"] = double(mix.total()) / t_plain;
+      state.counters[name + "_robust_misses"] = double(miss_robust);
+      state.counters[name + "_plain_misses"] = double(miss_plain);
       // radiant itself, on the same scene, spp and threads.
       RenderOptions o;
       o.spp = kSpp;
@@ -177,10 +259,13 @@ void BM_Ceiling(benchmark::State& state) {
       state.counters[name + "_best_rays_per_s"] = best;
       state.counters[name + "_radiant_rays_per_s"] = radiant_rps;
       state.counters[name + "_fraction"] = radiant_rps / best;
-      std::printf("  %-18s %7.2f %7.2f %7.2f %7.2f %7.2f | %7.2f %8.1f%%  %.2f/%.2f/%.2f | %.2f/%.2f/%.2f\n",
+      std::printf("  %-18s %7.2f %7.2f %7.2f %7.2f %7.2f | %7.2f %8.1f%% | %7.2f %7.2f %4.0f%%  %.2f/%.2f/%.2f | "
+                  "%.2f/%.2f/%.2f  misses %llu/%llu\n",
                   name.c_str(), rps[0] * 1e-6, rps[1] * 1e-6, rps[2] * 1e-6, rps[3] * 1e-6, best * 1e-6,
-                  radiant_rps * 1e-6, 100.0 * radiant_rps / best, mix.camera * 1e-6, mix.shadow * 1e-6,
-                  mix.bsdf * 1e-6, stats.camera_rays * 1e-6, stats.shadow_rays * 1e-6, stats.bsdf_rays * 1e-6);
+                  radiant_rps * 1e-6, 100.0 * radiant_rps / best, mix.total() / t_robust * 1e-6,
+                  mix.total() / t_plain * 1e-6, 100.0 * (t_robust / t_plain - 1.0), mix.camera * 1e-6, mix.shadow * 1e-6,
+                  mix.bsdf * 1e-6, stats.camera_rays * 1e-6, stats.shadow_rays * 1e-6, stats.bsdf_rays * 1e-6,
+                  (unsigned long long)miss_robust, (unsigned long long)miss_plain);
     }
   }
 }
