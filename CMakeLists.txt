@@ -72,8 +72,6 @@ endif()
 if(RADIANT_FRAME_POINTERS)
   add_compile_options(-fno-omit-frame-pointer)
 endif()
-# Shared libraries nothing calls are not loaded; relocations are sorted.
-add_link_options(LINKER:--as-needed LINKER:-O1)
 
 # One library holds all of radiant; the executable and the tests are thin.
 file(GLOB_RECURSE RADIANT_LIB_SOURCES CONFIGURE_DEPENDS

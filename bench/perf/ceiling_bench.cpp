@@ -11,7 +11,8 @@
 // same batches are traced with each of Embree's interfaces (TraceMode:
 // rtcIntersect1/rtcOccluded1, 8- and 16-wide packets, 1M streams). The best
 // variant is the ceiling; radiant's figure is the rays it counted in a real
-// render (RenderStats) over its render time, on the same thread count.
+// render (RenderStats) over its CPU time, on the same thread count; every rate
+// is over CPU seconds (cpu_now), so other load on the machine does not lower it.
 //   radiant_bench --benchmark_filter=Ceiling
 // Extra scenes (e.g. the generated 1M-triangle mesh): RADIANT_CEILING_SCENES
 // = "path.json[,path.json...]"; RADIANT_CEILING_THREADS = N (default 1).
@@ -26,7 +27,7 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -97,10 +98,20 @@ MixCount count(const std::vector<Batch>& batches) {
   return c;
 }
 
-// Seconds to trace every batch with one interface, tiles spread over the
+// CPU seconds of the whole process (all its threads). Every figure of this
+// bench is rays over CPU seconds: on a shared machine, wall time also counts
+// the time other processes held the cores; CPU time does not (with one
+// thread, the default, it equals the wall time of an idle machine).
+double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+// CPU seconds to trace every batch with one interface, tiles spread over the
 // threads like the renderer's.
 double trace_mix(const EmbreeScene& accel, const std::vector<Batch>& batches, TraceMode mode) {
-  const auto start = std::chrono::steady_clock::now();
+  const double start = cpu_now();
   tbb::parallel_for(size_t(0), batches.size(), [&](size_t t) {
     thread_local std::vector<RayHit> hits;
     thread_local std::vector<uint8_t> blocked;
@@ -113,7 +124,7 @@ double trace_mix(const EmbreeScene& accel, const std::vector<Batch>& batches, Tr
     benchmark::DoNotOptimize(hits.data());
     benchmark::DoNotOptimize(blocked.data());
   });
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return cpu_now() - start;
 }
 
 // The price of RTC_SCENE_FLAG_ROBUST: the scene's surfaces in two bare Embree
@@ -161,7 +172,7 @@ struct BareScene {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     misses = 0;
-    const auto start = std::chrono::steady_clock::now();
+    const double start = cpu_now();
     for (const Batch& b : batches) {
       for (const auto* rays : {&b.camera, &b.bsdf})
         for (const Ray& r : *rays) {
@@ -178,7 +189,7 @@ struct BareScene {
         benchmark::DoNotOptimize(ray.tfar);
       }
     }
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return cpu_now() - start;
   }
 };
 
@@ -253,8 +264,9 @@ void BM_Ceiling(benchmark::State& state) {
       double radiant_rps = 0.0;
       RenderStats stats;
       for (int r = 0; r < 3; ++r) {
+        const double start = cpu_now();
         render(scene, o, {}, &stats);
-        radiant_rps = std::max(radiant_rps, double(stats.rays()) / stats.seconds);
+        radiant_rps = std::max(radiant_rps, double(stats.rays()) / (cpu_now() - start));
       }
       state.counters[name + "_best_rays_per_s"] = best;
       state.counters[name + "_radiant_rays_per_s"] = radiant_rps;
