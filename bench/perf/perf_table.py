@@ -272,6 +272,9 @@ def build(results):
     return head + body
 
 
+KEPT = ("<!-- kept:begin -->", "<!-- kept:end -->")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("results")
@@ -282,9 +285,17 @@ def main():
     text = "\n".join(main_lines)
     print(text)
     if args.out:
+        # A block between the KEPT markers (figures measured by hand, e.g.
+        # the issue-12 profile) survives the rewrite, right after the intro.
+        kept = []
+        if os.path.exists(args.out):
+            with open(args.out) as f:
+                old = f.read()
+            if KEPT[0] in old and KEPT[1] in old:
+                kept = [KEPT[0] + old.split(KEPT[0], 1)[1].split(KEPT[1], 1)[0] + KEPT[1], ""]
         full = ["# radiant performance: the latest run", "",
                 "Written by `bench/run_perf.sh` (bench/perf/perf_table.py); how each figure is measured is in "
-                "[performance.md](performance.md).", ""] + main_lines + micro_section(args.results)
+                "[performance.md](performance.md).", ""] + kept + main_lines + micro_section(args.results)
         with open(args.out, "w") as f:
             f.write("\n".join(full) + "\n")
     if args.readme:

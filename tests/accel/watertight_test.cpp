@@ -7,8 +7,8 @@
 // through bare Embree scenes with and without the flag (the one place besides
 // src/accel/ that calls Embree: to measure what the flag buys). Embree's
 // robust test is not perfectly watertight either (embree/embree issue 387):
-// measured, it lets about 1 in 2,000 of these rays out where the default test
-// lets out 1 in 10 (docs/performance.md). So radiant must let out at most
+// measured, it lets at most 1 in 2,100 of these rays out where the default
+// test lets out 1 in 11 to 33 (docs/performance.md). So radiant must let out at most
 // 1 in 1,000 and at most a twentieth of what the default test lets out.
 #include <radiant/embree_scene.h>
 #include <radiant/hash.h>
