@@ -68,26 +68,10 @@ struct SampleAovs {
   float depth = 0.0f;
 };
 
-// Shadow rays handed back to the caller instead of traced one by one: the
-// render loop traces a tile's worth together (as packets) and adds each
-// contribution to its pixel sample where the ray is not blocked.
-struct DeferredShadows {
-  std::vector<Ray> rays;
-  std::vector<Rgb> contributions;
-  std::vector<uint32_t> samples;  // which sample of the batch each belongs to
-  uint32_t current = 0;           // the sample being shaded now
-
-  void add(const Ray& ray, Rgb contribution) {
-    rays.push_back(ray);
-    contributions.push_back(contribution);
-    samples.push_back(current);
-  }
-  void clear() {
-    rays.clear();
-    contributions.clear();
-    samples.clear();
-  }
-};
+// The tile renderer's queue of shadow rays (src/integrators/ray_queues.h):
+// the estimators append the rays that need nothing but an occlusion test,
+// and the tile renderer traces a round's worth together as packets.
+struct ShadowQueue;
 
 class Integrator {
  public:
@@ -96,13 +80,6 @@ class Integrator {
   // (nullopt: it escaped). The sampler is positioned after the camera's own
   // dimensions.
   virtual Rgb li(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler& sampler) const = 0;
-  // The same, but shadow rays whose outcome needs nothing but occlusion may
-  // go to `deferred` (their light then is not in the returned value). The
-  // sum of both is li()'s estimate, from the same random numbers.
-  virtual Rgb li_deferred(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler& sampler,
-                          DeferredShadows& deferred) const {
-    return li(ray, hit, sampler);
-  }
 };
 
 // The integrator the options ask for (throws InputError when the scene has
@@ -113,9 +90,9 @@ std::unique_ptr<Integrator> make_integrator(const Scene& scene, const RenderOpti
 // The shadow test of a light sample at sp + dist wi carrying `contribution`:
 // true when the caller should add the contribution now (the segment is
 // clear). With `deferred` the ray goes there with its contribution and the
-// answer is false (the render loop adds it if the ray is not blocked).
+// answer is false (the tile renderer adds it if the ray is not blocked).
 bool visible_now(const Scene& scene, const ShadingPoint& sp, Vec3 wi, float dist, Rgb contribution,
-                 DeferredShadows* deferred);
+                 ShadowQueue* deferred);
 
 // Whether the light sample ls of light index `light` reaches sp: the shadow
 // ray, plus the light's own surface where it can stand in its way.
@@ -130,11 +107,11 @@ std::string light_estimators(const Scene& scene, const RenderOptions& options);
 // `frame` is the shading frame at sp. With `deferred`, the shadow rays and
 // their contributions go there instead of being traced.
 Rgb delta_lights_radiance(const Scene& scene, const ShadingPoint& sp, const Frame& frame, Vec3 wo_world,
-                          const Bsdf& bsdf, bool shadows, DeferredShadows* deferred = nullptr);
+                          const Bsdf& bsdf, bool shadows, ShadowQueue* deferred = nullptr);
 // One delta light's term of that sum (a scene light or a classic stand-in),
 // wo in the local frame.
 Rgb delta_light_radiance(const Scene& scene, const Light& light, const ShadingPoint& sp, const Frame& frame, Vec3 wo,
-                         const Bsdf& bsdf, bool shadows, DeferredShadows* deferred = nullptr);
+                         const Bsdf& bsdf, bool shadows, ShadowQueue* deferred = nullptr);
 
 // Radiance of the lights a ray sees directly: the emitter it hit, or every
 // environment when it escaped.

@@ -114,6 +114,13 @@ class Scene {
   // Any-hit queries for a batch of rays (the render loop's deferred shadow
   // rays) in 16-wide packets: blocked[i] = 1 when something blocks rays[i].
   void occluded(std::span<const Ray> rays, std::span<uint8_t> blocked) const;
+  // Closest hits for a batch of incoherent rays (a round's direction
+  // samples), as raw records: the caller builds a SurfaceHit (surface_hit)
+  // only where the next stage needs one, and light_of tells which hits are
+  // an emitter's surface without building anything.
+  void trace_closest(std::span<const Ray> rays, std::span<RayHit> hits) const;
+  SurfaceHit surface_hit(const Ray& ray, const RayHit& hit) const;
+  int light_of(const RayHit& hit) const { return surfaces[hit.geom_id].light; }
   // Rays traced so far (EmbreeScene::ray_counts), and the seconds commit()
   // took to build the acceleration structure.
   RayCounts ray_counts() const;
@@ -132,7 +139,7 @@ class Scene {
   const EmbreeScene& accel() const { return *m_accel; }
 
  private:
-  SurfaceHit make_hit(const Ray& ray, const RayHit& hit) const;
+  void make_hit(const Ray& ray, const RayHit& hit, SurfaceHit& out) const;
 
   std::unique_ptr<EmbreeScene> m_accel;
   std::vector<int> m_environment_lights;

@@ -70,9 +70,11 @@ void Scene::commit() {
   }
 }
 
-SurfaceHit Scene::make_hit(const Ray& ray, const RayHit& rh) const {
+// Built in place (the caller's record), with no square root it can skip:
+// whether a surface has a tangent hint is a squared length against 0.
+void Scene::make_hit(const Ray& ray, const RayHit& rh, SurfaceHit& h) const {
   const Surface& s = surfaces[rh.geom_id];
-  SurfaceHit h;
+  const bool has_tangent = glm::dot(s.tangent, s.tangent) > 0.0f;
   h.t = rh.t;
   h.surface = rh.geom_id;
   h.prim = rh.prim_id;
@@ -88,7 +90,7 @@ SurfaceHit Scene::make_hit(const Ray& ray, const RayHit& rh) const {
     h.ng = h.ns = h.ng_light = n;
     // Tangent along increasing longitude about the y axis, unless the scene
     // gave one.
-    h.dpdu = glm::length(s.tangent) > 0.0f ? s.tangent : glm::cross(Vec3(0, 1, 0), n);
+    h.dpdu = has_tangent ? s.tangent : glm::cross(Vec3(0, 1, 0), n);
   } else {
     const TriangleMesh& m = *s.mesh;
     const uint32_t* idx = &m.indices[3 * rh.prim_id];
@@ -102,8 +104,8 @@ SurfaceHit Scene::make_hit(const Ray& ray, const RayHit& rh) const {
       const float len = glm::length(n);
       if (len > 0.0f) h.ns = n / len;
     }
-    h.dpdu = glm::length(s.tangent) > 0.0f ? s.tangent : v1 - v0;
-    if (!m.uvs.empty() && !(glm::length(s.tangent) > 0.0f)) {
+    h.dpdu = has_tangent ? s.tangent : v1 - v0;
+    if (!m.uvs.empty() && !has_tangent) {
       // dp/du from the triangle's uv parameterisation where it is not degenerate.
       const Vec2 duv1 = m.uvs[idx[1]] - m.uvs[idx[0]], duv2 = m.uvs[idx[2]] - m.uvs[idx[0]];
       const float det = duv1.x * duv2.y - duv1.y * duv2.x;
@@ -113,13 +115,20 @@ SurfaceHit Scene::make_hit(const Ray& ray, const RayHit& rh) const {
   // Face the side the ray arrived from.
   if (glm::dot(h.ng, ray.d) > 0.0f) h.ng = -h.ng;
   if (glm::dot(h.ns, h.ng) < 0.0f) h.ns = -h.ns;
+}
+
+SurfaceHit Scene::surface_hit(const Ray& ray, const RayHit& hit) const {
+  SurfaceHit h;
+  make_hit(ray, hit, h);
   return h;
 }
 
 std::optional<SurfaceHit> Scene::intersect(const Ray& ray) const {
   const RayHit rh = m_accel->intersect(ray);
   if (!rh.hit()) return std::nullopt;
-  return make_hit(ray, rh);
+  std::optional<SurfaceHit> h(std::in_place);
+  make_hit(ray, rh, *h);
+  return h;
 }
 
 void Scene::intersect(std::span<const Ray> rays, std::span<std::optional<SurfaceHit>> hits) const {
@@ -133,9 +142,19 @@ void Scene::intersect(std::span<const Ray> rays, std::span<std::optional<Surface
     m_accel->intersect(rays.subspan(first, n), std::span<RayHit>(raw.data(), n), TraceMode::Packet16, true);
     for (size_t i = 0; i < n; ++i) {
       const Ray& ray = rays[first + i];
-      hits[first + i] = raw[i].hit() ? std::optional<SurfaceHit>(make_hit(ray, raw[i])) : std::nullopt;
+      if (raw[i].hit()) {
+        make_hit(ray, raw[i], hits[first + i].emplace());
+      } else {
+        hits[first + i].reset();
+      }
     }
   }
+}
+
+void Scene::trace_closest(std::span<const Ray> rays, std::span<RayHit> hits) const {
+  // One ray at a time inside Embree (what intersect(ray) does, so the hits
+  // are the same to the bit), but one call for the batch.
+  m_accel->intersect(rays, hits, TraceMode::Single, false);
 }
 
 void Scene::occluded(std::span<const Ray> rays, std::span<uint8_t> blocked) const {

@@ -54,7 +54,7 @@ bool ControlVariates::covers(int k, const SurfaceHit& hit) const {
 }
 
 Rgb ControlVariates::estimate(const SurfaceHit& hit, const Frame& frame, Vec3 wo, Vec3 wo_world, Sampler& sampler,
-                              DeferredShadows* deferred) const {
+                              ShadowQueue* deferred) const {
   Rgb sum(0.0f);
   for (size_t k = 0; k < m_scene.lights.size(); ++k) {
     if (covers(int(k), hit)) sum += light_estimate(int(k), hit, frame, wo, wo_world, sampler, deferred);
@@ -63,7 +63,7 @@ Rgb ControlVariates::estimate(const SurfaceHit& hit, const Frame& frame, Vec3 wo
 }
 
 Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& frame, Vec3 wo, Vec3 wo_world,
-                                    Sampler& sampler, DeferredShadows* deferred) const {
+                                    Sampler& sampler, ShadowQueue* deferred) const {
   const Light& light = *m_scene.lights[size_t(k)];
   const glm::dvec3 U(unshadowed_reflection(light, hit, wo_world));
   // Without shadows every V is 1 and X is U exactly.

@@ -36,11 +36,11 @@ class ControlVariates {
   // The sum of X over the lights covered at the hit. `frame` is the shading
   // frame, wo the view direction in it, wo_world the same in world space.
   Rgb estimate(const SurfaceHit& hit, const Frame& frame, Vec3 wo, Vec3 wo_world, Sampler& sampler,
-               DeferredShadows* deferred) const;
+               ShadowQueue* deferred) const;
 
  private:
   Rgb light_estimate(int k, const SurfaceHit& hit, const Frame& frame, Vec3 wo, Vec3 wo_world, Sampler& sampler,
-                     DeferredShadows* deferred) const;
+                     ShadowQueue* deferred) const;
 
   const Scene& m_scene;
   bool m_shadows;

@@ -34,14 +34,15 @@ Rgb DirectIntegrator::li(const Ray& ray, const std::optional<SurfaceHit>& hit, S
   return reflected(*hit, -ray.d, sampler);
 }
 
-Rgb DirectIntegrator::li_deferred(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler& sampler,
-                                  DeferredShadows& deferred) const {
+Rgb DirectIntegrator::li_queued(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler& sampler,
+                                RayQueues& queues) const {
   if (!hit || !hit->bsdf) return emitted_radiance(m_scene, ray, hit);
-  return reflected(*hit, -ray.d, sampler, &deferred);
+  return reflected(*hit, -ray.d, sampler, &queues);
 }
 
-Rgb DirectIntegrator::reflected(const SurfaceHit& hit, Vec3 wo_world, Sampler& sampler,
-                                DeferredShadows* deferred) const {
+Rgb DirectIntegrator::reflected(const SurfaceHit& hit, Vec3 wo_world, Sampler& sampler, RayQueues* queues) const {
+  ShadowQueue* deferred = queues ? &queues->shadows : nullptr;
+  DirectionQueue* directions = queues ? &queues->directions : nullptr;
   const Frame frame = Frame::from_normal_tangent(hit.ns, hit.dpdu);
   const Vec3 wo = frame.to_local(wo_world);
   Rgb sum =
@@ -50,19 +51,19 @@ Rgb DirectIntegrator::reflected(const SurfaceHit& hit, Vec3 wo_world, Sampler& s
   switch (m_options.estimator) {
     case Estimator::Uniform:
     case Estimator::Cosine:
-    case Estimator::Bsdf: sum += sample_directions(hit, frame, wo, sampler, false); break;
+    case Estimator::Bsdf: sum += sample_directions(hit, frame, wo, sampler, false, directions); break;
     case Estimator::Light:
     case Estimator::LightArea: sum += sample_lights(hit, frame, wo, sampler, false, deferred); break;
     case Estimator::Mis:
       sum += sample_lights(hit, frame, wo, sampler, true, deferred);
-      sum += sample_directions(hit, frame, wo, sampler, true);
+      sum += sample_directions(hit, frame, wo, sampler, true, directions);
       break;
     case Estimator::Cv:
     case Estimator::Auto:
       sum += m_cv->estimate(hit, frame, wo, wo_world, sampler, deferred);
       if (!needs_mis(hit)) break;
       sum += sample_lights(hit, frame, wo, sampler, true, deferred);
-      sum += sample_directions(hit, frame, wo, sampler, true);
+      sum += sample_directions(hit, frame, wo, sampler, true, directions);
       break;
     case Estimator::Analytic: break;  // handled by its own integrator
   }
@@ -70,7 +71,7 @@ Rgb DirectIntegrator::reflected(const SurfaceHit& hit, Vec3 wo_world, Sampler& s
 }
 
 Rgb DirectIntegrator::sample_lights(const SurfaceHit& hit, const Frame& frame, Vec3 wo, Sampler& sampler,
-                                    bool weighted, DeferredShadows* deferred) const {
+                                    bool weighted, ShadowQueue* deferred) const {
   const int n = m_options.light_samples;
   if (n <= 0) return Rgb(0.0f);
   const ShadingPoint sp = hit.shading_point();
@@ -136,10 +137,14 @@ float DirectIntegrator::direction_weight(float dir_pdf, float light_pdf) const {
 }
 
 Rgb DirectIntegrator::sample_directions(const SurfaceHit& hit, const Frame& frame, Vec3 wo, Sampler& sampler,
-                                        bool weighted) const {
+                                        bool weighted, DirectionQueue* queue) const {
   const int n = m_options.bsdf_samples;
   if (n <= 0) return Rgb(0.0f);
   const ShadingPoint sp = hit.shading_point();
+  // With shadows, a direction sees the first surface along it, which the
+  // tile renderer traces for the round (add_direction finishes it).
+  if (queue && m_options.shadows) queue->has_sum[queue->current] = 1;
+  else queue = nullptr;
   Rgb sum(0.0f);
   for (int j = 0; j < n; ++j) {
     // Draw a direction from the technique the estimator names.
@@ -175,6 +180,10 @@ Rgb DirectIntegrator::sample_directions(const SurfaceHit& hit, const Frame& fram
     // hit after hit) and the environments behind them; otherwise the two
     // techniques would integrate different functions and MIS would be biased.
     Ray ray = m_scene.spawn_ray(sp, wi_world);
+    if (queue) {
+      queue->add(ray, DirectionQueue::Entry{fcos, wi_world, pdf, queue->current, weighted});
+      continue;
+    }
     bool escaped = true;
     if (m_options.shadows) {
       if (const auto next = m_scene.intersect(ray)) {
@@ -192,19 +201,37 @@ Rgb DirectIntegrator::sample_directions(const SurfaceHit& hit, const Frame& fram
         ray.tnear = next->t * (1.0f + 1e-5f) + 1e-6f + kRelativeRayOffset * max_abs_component(next->p);
       }
     }
-    if (escaped) {
-      for (int k : m_scene.environment_lights()) {
-        if (by_control_variate(k, hit)) continue;
-        const Light& light = *m_scene.lights[k];
-        const Rgb le = light.le(wi_world, LightHit{});
-        if (is_black(le)) continue;
-        float w = 1.0f;
-        if (weighted) w = direction_weight(pdf, selection_probability(k) * light.pdf_li(sp, wi_world, LightHit{}, m_strategy));
-        sum += fcos * le * w;
-      }
-    }
+    if (escaped) add_environments(hit, wi_world, fcos, pdf, weighted, sum);
   }
   return sum;
+}
+
+void DirectIntegrator::add_environments(const SurfaceHit& hit, Vec3 wi_world, Rgb fcos, float dir_pdf, bool weighted,
+                                        Rgb& sum) const {
+  const ShadingPoint sp = hit.shading_point();
+  for (int k : m_scene.environment_lights()) {
+    if (by_control_variate(k, hit)) continue;
+    const Light& light = *m_scene.lights[k];
+    const Rgb le = light.le(wi_world, LightHit{});
+    if (is_black(le)) continue;
+    float w = 1.0f;
+    if (weighted) w = direction_weight(dir_pdf, selection_probability(k) * light.pdf_li(sp, wi_world, LightHit{}, m_strategy));
+    sum += fcos * le * w;
+  }
+}
+
+void DirectIntegrator::add_direction(const SurfaceHit& hit, const DirectionQueue::Entry& e, const Ray& ray,
+                                     const RayHit& next, Rgb& sum) const {
+  if (!next.hit()) {
+    add_environments(hit, e.wi_world, e.fcos, e.pdf, e.weighted, sum);
+    return;
+  }
+  // Only an extended light's surface adds anything; the hit record is built
+  // for those alone (emitter_seen would return 0 for the others).
+  const int light = m_scene.light_of(next);
+  const bool emitter = light >= 0 && m_slot_of_light[light] >= 0 && !by_control_variate(light, hit);
+  sum += e.fcos * (emitter ? emitter_seen(hit, e.wi_world, m_scene.surface_hit(ray, next), e.pdf, e.weighted)
+                           : Rgb(0.0f));
 }
 
 }  // namespace radiant

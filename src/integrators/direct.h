@@ -13,6 +13,7 @@
 #include <radiant/sampling.h>
 
 #include "integrators/control_variates.h"
+#include "integrators/ray_queues.h"
 
 #include <optional>
 
@@ -22,20 +23,39 @@ class DirectIntegrator final : public Integrator {
  public:
   DirectIntegrator(const Scene& scene, const RenderOptions& options);
   Rgb li(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler& sampler) const override;
-  Rgb li_deferred(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler& sampler,
-                  DeferredShadows& deferred) const override;
+
+  // The tile renderer's entry points (not virtual). li_queued is li() with
+  // the round's queues: shadow rays that need no more than an occlusion
+  // test go to queues.shadows, and (with shadows on) direction samples to
+  // queues.directions, marking the sample's direction sum. The tile renderer
+  // traces both; li() is then the returned value plus the direction sum
+  // (add_direction for each queued direction, in queue order), plus the
+  // contributions of the unblocked shadow rays, added in that order, which
+  // is li()'s own order of summation.
+  Rgb li_queued(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler& sampler, RayQueues& queues) const;
+  // Adds to `sum` what a queued direction sample from `hit` sees, its ray's
+  // closest hit being `next` (raw; built further only for an emitter).
+  void add_direction(const SurfaceHit& hit, const DirectionQueue::Entry& entry, const Ray& ray, const RayHit& next,
+                     Rgb& sum) const;
 
   // The reflected radiance at a hit (no emission), exposed for tests. With
-  // `deferred`, shadow rays that need no more than an occlusion test go there.
-  Rgb reflected(const SurfaceHit& hit, Vec3 wo_world, Sampler& sampler, DeferredShadows* deferred = nullptr) const;
+  // `queues`, rays go there as in li_queued.
+  Rgb reflected(const SurfaceHit& hit, Vec3 wo_world, Sampler& sampler, RayQueues* queues = nullptr) const;
 
  private:
   // Probability of choosing extended light k in one light sample (1 with
   // LightSelection::All).
   float selection_probability(int k) const;
   Rgb sample_lights(const SurfaceHit& hit, const Frame& frame, Vec3 wo, Sampler& sampler, bool weighted,
-                    DeferredShadows* deferred) const;
-  Rgb sample_directions(const SurfaceHit& hit, const Frame& frame, Vec3 wo, Sampler& sampler, bool weighted) const;
+                    ShadowQueue* deferred) const;
+  // With `queue` (and shadows on) the directions' rays go there and the
+  // returned sum is 0.
+  Rgb sample_directions(const SurfaceHit& hit, const Frame& frame, Vec3 wo, Sampler& sampler, bool weighted,
+                        DirectionQueue* queue) const;
+  // What direction wi_world (density dir_pdf) sees past the hit when it
+  // escapes: the environments, added one by one to `sum`.
+  void add_environments(const SurfaceHit& hit, Vec3 wi_world, Rgb fcos, float dir_pdf, bool weighted,
+                        Rgb& sum) const;
   // MIS weight of a direction found by the direction technique, which light
   // sampling would have produced with density light_pdf.
   float direction_weight(float dir_pdf, float light_pdf) const;

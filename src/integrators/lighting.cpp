@@ -2,10 +2,12 @@
 // emission.
 #include <radiant/integrator.h>
 
+#include "integrators/ray_queues.h"
+
 namespace radiant {
 
 bool visible_now(const Scene& scene, const ShadingPoint& sp, Vec3 wi, float dist, Rgb contribution,
-                 DeferredShadows* deferred) {
+                 ShadowQueue* deferred) {
   if (!deferred) return !scene.occluded(sp, wi, dist);
   const Ray ray = scene.shadow_ray(sp, wi, dist);
   // No segment left to test counts as visible, as in occluded().
@@ -27,7 +29,7 @@ bool light_sample_visible(const Scene& scene, const ShadingPoint& sp, const Ligh
 }
 
 Rgb delta_lights_radiance(const Scene& scene, const ShadingPoint& sp, const Frame& frame, Vec3 wo_world,
-                          const Bsdf& bsdf, bool shadows, DeferredShadows* deferred) {
+                          const Bsdf& bsdf, bool shadows, ShadowQueue* deferred) {
   Rgb sum(0.0f);
   const Vec3 wo = frame.to_local(wo_world);
   for (const auto& light : scene.lights) {
@@ -37,7 +39,7 @@ Rgb delta_lights_radiance(const Scene& scene, const ShadingPoint& sp, const Fram
 }
 
 Rgb delta_light_radiance(const Scene& scene, const Light& light, const ShadingPoint& sp, const Frame& frame, Vec3 wo,
-                         const Bsdf& bsdf, bool shadows, DeferredShadows* deferred) {
+                         const Bsdf& bsdf, bool shadows, ShadowQueue* deferred) {
   const auto ls = light.sample_li(sp, Vec2(0.5f), LightStrategy::Best);
   if (!ls || is_black(ls->li)) return Rgb(0.0f);
   // Below the geometric horizon nothing arrives (SPEC.md).

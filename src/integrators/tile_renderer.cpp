@@ -1,5 +1,7 @@
 #include "integrators/tile_renderer.h"
 
+#include "integrators/direct.h"
+
 #include <algorithm>
 
 namespace radiant {
@@ -13,6 +15,7 @@ TileRenderer::TileRenderer(const Scene& scene, const Integrator& integrator, con
                            const Film& film)
     : m_scene(scene),
       m_integrator(integrator),
+      m_direct(dynamic_cast<const DirectIntegrator*>(&integrator)),
       m_sampler(prototype.clone()),
       m_aov_albedo(film.has_aov("albedo")),
       m_aov_normal(film.has_aov("normal")),
@@ -49,7 +52,8 @@ bool TileRenderer::plan_round(const Film& film, const TileRect& tile) {
 }
 
 void TileRenderer::trace_and_shade() {
-  // Camera rays for the round, traced together.
+  // Camera rays for the round, written straight into the batch, traced
+  // together.
   const size_t count = m_active.size();
   m_rays.resize(count);
   m_hits.resize(count);
@@ -60,21 +64,54 @@ void TileRenderer::trace_and_shade() {
     m_rays[i] = m_scene.camera.generate_ray(Vec2(float(px.x), float(px.y)) + jitter);
   }
   m_scene.intersect(m_rays, m_hits);
-  // Shading, resuming each pixel's sample after its two camera dimensions;
-  // shadow rays that only need an occlusion test are collected for the round.
+  shade();
+  trace_directions();
+  trace_shadows();
+}
+
+// Shading, resuming each pixel's sample after its two camera dimensions;
+// the rays that can wait go to the round's queues.
+void TileRenderer::shade() {
+  const size_t count = m_active.size();
   m_values.resize(count);
-  m_deferred.clear();
+  m_queues.shadows.clear();
+  m_queues.directions.clear(count);
   for (size_t i = 0; i < count; ++i) {
     m_sampler->start_pixel_sample(m_active[i].pixel, m_active[i].index, 2);
-    m_deferred.current = static_cast<uint32_t>(i);
-    m_values[i] = m_integrator.li_deferred(m_rays[i], m_hits[i], *m_sampler, m_deferred);
+    if (m_direct) {
+      m_queues.begin_sample(static_cast<uint32_t>(i));
+      m_values[i] = m_direct->li_queued(m_rays[i], m_hits[i], *m_sampler, m_queues);
+    } else {
+      m_values[i] = m_integrator.li(m_rays[i], m_hits[i], *m_sampler);
+    }
   }
-  // The round's shadow rays, coherent (one light, neighbouring pixels), as
-  // 16-wide packets; unblocked ones add their light.
-  m_blocked.resize(m_deferred.rays.size());
-  m_scene.occluded(m_deferred.rays, m_blocked);
-  for (size_t j = 0; j < m_deferred.rays.size(); ++j)
-    if (!m_blocked[j]) m_values[m_deferred.samples[j]] += m_deferred.contributions[j];
+}
+
+// The round's direction samples in one batch; each sample's direction sum
+// is formed in the order its directions were drawn, then added to the
+// sample, as li() adds it.
+void TileRenderer::trace_directions() {
+  DirectionQueue& q = m_queues.directions;
+  if (q.rays.empty() && std::find(q.has_sum.begin(), q.has_sum.end(), 1) == q.has_sum.end()) return;
+  m_direction_hits.resize(q.rays.size());
+  m_scene.trace_closest(q.rays, m_direction_hits);
+  m_direction_sums.assign(m_active.size(), Rgb(0.0f));
+  for (size_t j = 0; j < q.rays.size(); ++j) {
+    const DirectionQueue::Entry& e = q.entries[j];
+    m_direct->add_direction(*m_hits[e.sample], e, q.rays[j], m_direction_hits[j], m_direction_sums[e.sample]);
+  }
+  for (size_t i = 0; i < m_active.size(); ++i)
+    if (q.has_sum[i]) m_values[i] += m_direction_sums[i];
+}
+
+// The round's shadow rays, coherent (one light, neighbouring pixels), as
+// 16-wide packets; unblocked ones add their light.
+void TileRenderer::trace_shadows() {
+  const ShadowQueue& q = m_queues.shadows;
+  m_blocked.resize(q.rays.size());
+  m_scene.occluded(q.rays, m_blocked);
+  for (size_t j = 0; j < q.rays.size(); ++j)
+    if (!m_blocked[j]) m_values[q.samples[j]] += q.contributions[j];
 }
 
 // The samples into the pixels' statistics, each pixel's in the order of

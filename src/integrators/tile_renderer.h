@@ -1,11 +1,13 @@
 // The tile renderer: draws the samples a pass asks of one tile, in rounds of
-// about a tile's worth of pixel samples: camera rays -> closest hits ->
-// shading -> the round's shadow rays as packets -> the film. It owns its
-// ray, hit and shadow buffers, so one per worker thread serves every tile
-// without allocating.
+// about a tile's worth of pixel samples: camera rays -> closest hits (built
+// in place) -> shading, which queues the rays it can -> the round's
+// direction (BSDF) rays in one batch -> its shadow rays as 16-wide packets
+// -> the film. It owns its ray, hit and queue buffers, so one per worker
+// thread serves every tile without allocating after the first rounds.
 #pragma once
 
 #include "integrators/pass_plan.h"
+#include "integrators/ray_queues.h"
 #include "integrators/stop_policy.h"
 
 #include <radiant/film.h>
@@ -18,6 +20,8 @@
 #include <vector>
 
 namespace radiant {
+
+class DirectIntegrator;
 
 class TileRenderer {
  public:
@@ -38,10 +42,16 @@ class TileRenderer {
   // This round's samples; false when the tile has none pending.
   bool plan_round(const Film& film, const TileRect& tile);
   void trace_and_shade();
+  // The stages of trace_and_shade.
+  void shade();
+  void trace_directions();
+  void trace_shadows();
   void accumulate(Film& film);
 
   const Scene& m_scene;
   const Integrator& m_integrator;
+  // The integrator with a batch interface, or null (then li() per sample).
+  const DirectIntegrator* m_direct;
   std::unique_ptr<Sampler> m_sampler;
   bool m_aov_albedo, m_aov_normal, m_aov_depth;
   uint64_t m_nonfinite = 0;
@@ -50,7 +60,9 @@ class TileRenderer {
   std::vector<std::optional<SurfaceHit>> m_hits;
   std::vector<Rgb> m_values;  // this round's sample of each active pixel
   std::vector<uint8_t> m_blocked;
-  DeferredShadows m_deferred;
+  RayQueues m_queues;
+  std::vector<RayHit> m_direction_hits;
+  std::vector<Rgb> m_direction_sums;  // per sample: its direction technique's sum
 };
 
 }  // namespace radiant

@@ -1,0 +1,75 @@
+// The rays a tile round hands back to the tile renderer instead of tracing
+// them one by one: shadow rays whose outcome needs nothing but an occlusion
+// test, and direction (BSDF) rays whose closest hit decides what they add.
+// The TileRenderer owns one of each for the whole render and traces a
+// round's worth together; the estimators only append to them. Both keep
+// their capacity across rounds, so after the first rounds nothing here
+// allocates.
+#pragma once
+
+#include <radiant/math.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace radiant {
+
+// Shadow rays with the contribution each adds to its pixel sample when the
+// segment is clear.
+struct ShadowQueue {
+  std::vector<Ray> rays;
+  std::vector<Rgb> contributions;
+  std::vector<uint32_t> samples;  // which sample of the round each belongs to
+  uint32_t current = 0;           // the sample being shaded now
+
+  void add(const Ray& ray, Rgb contribution) {
+    rays.push_back(ray);
+    contributions.push_back(contribution);
+    samples.push_back(current);
+  }
+  void clear() {
+    rays.clear();
+    contributions.clear();
+    samples.clear();
+  }
+};
+
+// Direction samples of the direction technique (uniform, cosine, bsdf, the
+// direction half of mis): the ray and what the estimator needs once its
+// closest hit is known (DirectIntegrator::add_direction). `fcos` is
+// f cos / (pdf n), wi_world the direction in world space, pdf its density in
+// solid angle.
+struct DirectionQueue {
+  struct Entry {
+    Rgb fcos;
+    Vec3 wi_world;
+    float pdf;
+    uint32_t sample;
+    bool weighted;  // MIS-weighted against light sampling
+  };
+  std::vector<Ray> rays;
+  std::vector<Entry> entries;
+  // Per sample of the round: whether its estimate has a direction sum (the
+  // direction technique ran, even if it queued nothing).
+  std::vector<uint8_t> has_sum;
+  uint32_t current = 0;
+
+  void add(const Ray& ray, const Entry& entry) {
+    rays.push_back(ray);
+    entries.push_back(entry);
+  }
+  void clear(size_t samples) {
+    rays.clear();
+    entries.clear();
+    has_sum.assign(samples, 0);
+  }
+};
+
+// Both queues of a round.
+struct RayQueues {
+  ShadowQueue shadows;
+  DirectionQueue directions;
+  void begin_sample(uint32_t sample) { shadows.current = directions.current = sample; }
+};
+
+}  // namespace radiant
