@@ -18,6 +18,11 @@ DirectIntegrator::DirectIntegrator(const Scene& scene, const RenderOptions& opti
   if (options.estimator == Estimator::Cv || options.estimator == Estimator::Auto) m_cv.emplace(scene, options);
 }
 
+size_t DirectIntegrator::max_queued_shadow_rays() const {
+  const size_t delta = m_scene.lights.size() - m_extended.size();
+  return delta + m_extended.size() * size_t(std::max(m_options.light_samples, 0)) * 2;
+}
+
 bool DirectIntegrator::needs_mis(const SurfaceHit& hit) const {
   for (int k : m_extended)
     if (!by_control_variate(k, hit)) return true;

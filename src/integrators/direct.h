@@ -15,6 +15,7 @@
 #include "integrators/control_variates.h"
 #include "integrators/ray_queues.h"
 
+#include <algorithm>
 #include <optional>
 
 namespace radiant {
@@ -37,6 +38,12 @@ class DirectIntegrator final : public Integrator {
   // closest hit being `next` (raw; built further only for an emitter).
   void add_direction(const SurfaceHit& hit, const DirectionQueue::Entry& entry, const Ray& ray, const RayHit& next,
                      Rgb& sum) const;
+
+  // At most how many rays one camera sample queues (delta lights, then each
+  // extended light's light samples, twice that under a control variate;
+  // its direction samples), so that the queues can be sized once.
+  size_t max_queued_shadow_rays() const;
+  size_t max_queued_direction_rays() const { return size_t(std::max(m_options.bsdf_samples, 0)); }
 
   // The reflected radiance at a hit (no emission), exposed for tests. With
   // `queues`, rays go there as in li_queued.

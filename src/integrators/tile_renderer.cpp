@@ -19,7 +19,21 @@ TileRenderer::TileRenderer(const Scene& scene, const Integrator& integrator, con
       m_sampler(prototype.clone()),
       m_aov_albedo(film.has_aov("albedo")),
       m_aov_normal(film.has_aov("normal")),
-      m_aov_depth(film.has_aov("depth")) {}
+      m_aov_depth(film.has_aov("depth")) {
+  // The queues at their most for a round, so that no round grows them (up
+  // to a bound on memory; past it they grow in the first rounds).
+  if (!m_direct) return;
+  constexpr size_t kMaxReserved = size_t(1) << 16;
+  const size_t shadows = std::min(kRoundSamples * m_direct->max_queued_shadow_rays(), kMaxReserved);
+  const size_t directions = std::min(kRoundSamples * m_direct->max_queued_direction_rays(), kMaxReserved);
+  m_queues.shadows.rays.reserve(shadows);
+  m_queues.shadows.contributions.reserve(shadows);
+  m_queues.shadows.samples.reserve(shadows);
+  m_queues.directions.rays.reserve(directions);
+  m_queues.directions.entries.reserve(directions);
+  m_direction_hits.reserve(directions);
+  m_blocked.reserve(shadows);
+}
 
 uint64_t TileRenderer::render(Film& film, const TileRect& tile, StopPolicy& stop) {
   uint64_t drawn = 0;
