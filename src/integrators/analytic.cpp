@@ -48,24 +48,33 @@ MaterialKind material_kind(const Bsdf& bsdf) {
 
 Vec3d to_d(Vec3 v) { return Vec3d(v); }
 
+// Whether some vertex lies below the plane through the receiver with this
+// normal (so that clipping against it changes the polygon).
+bool crosses_below(const analytic::Polygon& poly, Vec3d normal) {
+  for (const Vec3d& v : poly.vertices())
+    if (glm::dot(normal, v) < 0.0) return true;
+  return false;
+}
+
 // The reflected radiance from one uniform polygon of radiance L (vertices
 // relative to the receiver) for the material at the receiver: n the shading
-// normal, ng the geometric one, wo the view direction (world, unit).
-Rgb polygon_reflection(std::vector<Vec3d> poly, Rgb L, const Bsdf& bsdf, Vec3d n, Vec3d ng, Vec3d wo) {
-  poly = analytic::clip_polygon(poly, n);
-  if (glm::dot(n, ng) < 1.0 - 1e-9) poly = analytic::clip_polygon(poly, ng);
-  if (poly.size() < 3) return Rgb(0.0f);
-  const double irradiance = analytic::polygon_irradiance(poly, n);  // per unit radiance
+// normal, ng the geometric one, wo the view direction (world, unit). Clips
+// only against the planes the polygon crosses.
+Rgb polygon_reflection(analytic::Polygon poly, Rgb L, const Bsdf& bsdf, Vec3d n, Vec3d ng, Vec3d wo) {
+  if (crosses_below(poly, n)) poly = analytic::clip_polygon(poly, n);
+  if (glm::dot(n, ng) < 1.0 - 1e-9 && crosses_below(poly, ng)) poly = analytic::clip_polygon(poly, ng);
+  if (poly.n < 3) return Rgb(0.0f);
+  const double irradiance = analytic::clipped_polygon_irradiance(poly, n);  // per unit radiance
   if (material_kind(bsdf) == MaterialKind::Lambert) {
     return float(irradiance * std::numbers::inv_pi) * bsdf.diffuse_albedo() * L;
   }
-  const auto& phong = dynamic_cast<const Phong&>(bsdf);
+  const auto& phong = static_cast<const Phong&>(bsdf);
   const int p = int(phong.exponent());
   Rgb out = float(irradiance * std::numbers::inv_pi) * phong.diffuse() * L;
   // The lobe is about the mirror direction of the view; clip to its half-space.
   const Vec3d r = 2.0 * glm::dot(n, wo) * n - wo;
-  const std::vector<Vec3d> lobe = analytic::clip_polygon(poly, r);
-  if (lobe.size() < 3) return out;
+  const analytic::Polygon lobe = crosses_below(poly, r) ? analytic::clip_polygon(poly, r) : poly;
+  if (lobe.n < 3) return out;
   double spec = 0.0;
   switch (phong.variant()) {
     case PhongVariant::Classic: spec = analytic::axial_moment(lobe, r, p); break;

@@ -25,7 +25,9 @@
 
 #include <glm/vec3.hpp>
 
-#include <vector>
+#include <array>
+#include <initializer_list>
+#include <span>
 
 namespace radiant {
 
@@ -39,25 +41,43 @@ using Vec3d = glm::dvec3;
 // formula where the sphere straddles the horizon.
 double sphere_irradiance(double sin_s, double cos_theta);
 
-// Keeps the part of the polygon (vertices relative to the receiver, in
-// order) with dot(plane_normal, p) >= 0 (Sutherland-Hodgman against a plane
-// through the receiver).
-std::vector<Vec3d> clip_polygon(const std::vector<Vec3d>& polygon, Vec3d plane_normal);
+// A convex polygon, vertices relative to the receiver and in order, held on
+// the stack so that a closed form allocates nothing: radiant's emitters are
+// triangles and quads, and each clip against a plane adds at most one vertex
+// to a convex polygon (a quad clipped by three planes has at most 7).
+struct Polygon {
+  static constexpr size_t kCapacity = 16;
+  std::array<Vec3d, kCapacity> v;
+  size_t n = 0;
+  Polygon() = default;
+  Polygon(std::initializer_list<Vec3d> vertices);
+  std::span<const Vec3d> vertices() const { return {v.data(), n}; }
+  operator std::span<const Vec3d>() const { return vertices(); }
+  void push(Vec3d p) { v[n++] = p; }
+};
+
+// Keeps the part of the polygon with dot(plane_normal, p) >= 0
+// (Sutherland-Hodgman against a plane through the receiver); the polygon
+// itself when no vertex is below the plane. At most kCapacity - 1 vertices
+// (std::length_error otherwise).
+Polygon clip_polygon(std::span<const Vec3d> polygon, Vec3d plane_normal);
 
 // Axial moment tau^m(w) = integral over the polygon's solid angle of
 // (w . u)^m du (sr), for a polygon (relative vertices) that lies where
 // w . u >= 0 (clip first). tau^0 is the solid angle; tau^1(n) = E / L
 // (Lambert's formula). Arvo 1995, with the edge integrals' recurrence.
-double axial_moment(const std::vector<Vec3d>& polygon, Vec3d w, int m);
+double axial_moment(std::span<const Vec3d> polygon, Vec3d w, int m);
 
 // Double-axis moment integral of (w . u)^m (v . u) du over the polygon (w, v
 // unit), for the cosine-weighted Phong lobe; the polygon must lie where both
 // w . u >= 0 and v . u >= 0. Arvo 1995.
-double double_axis_moment(const std::vector<Vec3d>& polygon, Vec3d w, Vec3d v, int m);
+double double_axis_moment(std::span<const Vec3d> polygon, Vec3d w, Vec3d v, int m);
 
 // E / L of a polygonal emitter (Lambert's formula after clipping to the
 // tangent plane of n): the irradiance a unit-radiance polygon gives.
-double polygon_irradiance(const std::vector<Vec3d>& polygon, Vec3d n);
+double polygon_irradiance(std::span<const Vec3d> polygon, Vec3d n);
+// The same for a polygon that lies where n . u >= 0 already (no clipping).
+double clipped_polygon_irradiance(std::span<const Vec3d> polygon, Vec3d n);
 
 // The integral of (r . u)^m over the lune {n . u > 0, r . u > 0} where r is
 // the mirror direction at view angle theta (M_m in CLOSED_FORMS.md), and the

@@ -6,6 +6,8 @@
 #include "integrators/analytic.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <vector>
 #include <numbers>
 
 namespace radiant::analytic {
@@ -23,96 +25,102 @@ struct Arc {
   double theta;
 };
 
+// The arcs of a polygon, on the stack (at most one per vertex).
+struct Arcs {
+  std::array<Arc, Polygon::kCapacity> arc;
+  size_t n = 0;
+  const Arc* begin() const { return arc.data(); }
+  const Arc* end() const { return arc.data() + n; }
+};
+
 // The arcs of a polygon as seen from the origin, oriented consistently.
 // Degenerate edges (coincident directions) are dropped: they bound nothing.
-std::vector<Arc> polygon_arcs(const std::vector<Vec3d>& polygon) {
-  std::vector<Vec3d> dirs;
-  dirs.reserve(polygon.size());
+Arcs polygon_arcs(std::span<const Vec3d> polygon) {
+  Polygon dirs;
   for (const Vec3d& p : polygon) {
     const double len = glm::length(p);
-    if (len > 0.0) dirs.push_back(p / len);
+    if (len > 0.0 && dirs.n < Polygon::kCapacity) dirs.push(p / len);
   }
-  std::vector<Arc> arcs;
-  if (dirs.size() < 3) return arcs;
+  Arcs arcs;
+  if (dirs.n < 3) return arcs;
   Vec3d centre(0.0);
-  for (const Vec3d& d : dirs) centre += d;
+  for (const Vec3d& d : dirs.vertices()) centre += d;
   double orientation = 0.0;
-  for (size_t i = 0; i < dirs.size(); ++i) {
-    const Vec3d a = dirs[i], b = dirs[(i + 1) % dirs.size()];
+  for (size_t i = 0; i < dirs.n; ++i) {
+    const Vec3d a = dirs.v[i], b = dirs.v[(i + 1) % dirs.n];
     const Vec3d c = glm::cross(a, b);
     const double s = glm::length(c);
     if (!(s > 1e-15)) continue;
-    Arc arc;
+    Arc& arc = arcs.arc[arcs.n++];
     arc.u = a;
     arc.theta = std::atan2(s, glm::dot(a, b));
     arc.gamma = c / s;
     const Vec3d tangent = b - glm::dot(a, b) * a;
     arc.t = tangent / glm::length(tangent);
     orientation += arc.theta * glm::dot(centre, arc.gamma);
-    arcs.push_back(arc);
   }
   // Lambert's formula for the direction of the polygon's centre must come out
   // positive; flip the arcs' planes otherwise.
   if (orientation < 0.0)
-    for (Arc& a : arcs) a.gamma = -a.gamma;
+    for (size_t i = 0; i < arcs.n; ++i) arcs.arc[i].gamma = -arcs.arc[i].gamma;
   return arcs;
 }
 
 // Solid angle of a convex spherical polygon: a fan of triangles, each by
 // Van Oosterom and Strackee's (1983) formula.
-double solid_angle(const std::vector<Vec3d>& polygon) {
-  std::vector<Vec3d> d;
+double solid_angle(std::span<const Vec3d> polygon) {
+  Polygon d;
   for (const Vec3d& p : polygon) {
     const double len = glm::length(p);
-    if (len > 0.0) d.push_back(p / len);
+    if (len > 0.0 && d.n < Polygon::kCapacity) d.push(p / len);
   }
-  if (d.size() < 3) return 0.0;
+  if (d.n < 3) return 0.0;
   double total = 0.0;
-  for (size_t i = 1; i + 1 < d.size(); ++i) {
-    const double num = glm::dot(d[0], glm::cross(d[i], d[i + 1]));
-    const double den = 1.0 + glm::dot(d[0], d[i]) + glm::dot(d[i], d[i + 1]) + glm::dot(d[i + 1], d[0]);
+  for (size_t i = 1; i + 1 < d.n; ++i) {
+    const double num = glm::dot(d.v[0], glm::cross(d.v[i], d.v[i + 1]));
+    const double den = 1.0 + glm::dot(d.v[0], d.v[i]) + glm::dot(d.v[i], d.v[i + 1]) + glm::dot(d.v[i + 1], d.v[0]);
     total += 2.0 * std::atan2(num, den);
   }
   return std::abs(total);
 }
 
-// Edge integrals T^k = int_0^theta (a cos(phi) + b sin(phi))^k dphi for
-// k = 0..kmax, by the recurrence in CLOSED_FORMS.md.
-std::vector<double> edge_integrals(const Arc& arc, Vec3d w, int kmax) {
-  const double a = glm::dot(w, arc.u), b = glm::dot(w, arc.t);
-  const double st = std::sin(arc.theta), ct = std::cos(arc.theta);
-  const double f_end = a * ct + b * st, g_end = a * st - b * ct, ab2 = a * a + b * b;
-  std::vector<double> T(size_t(kmax) + 1, 0.0);
-  T[0] = arc.theta;
-  if (kmax >= 1) T[1] = a * st + b * (1.0 - ct);
-  double f_pow = f_end, a_pow = a;  // f_end^(k-1), a^(k-1) for k = 2
-  for (int k = 2; k <= kmax; ++k) {
-    T[k] = (g_end * f_pow + a_pow * b + double(k - 1) * ab2 * T[k - 2]) / double(k);
-    f_pow *= f_end;
-    a_pow *= a;
-  }
-  return T;
-}
-
-// The boundary sums S_k = sum_i (v . gamma_i) T_i^k(w), k = 0..kmax.
-std::vector<double> boundary_sums(const std::vector<Arc>& arcs, Vec3d w, Vec3d v, int kmax) {
+// The boundary sums S_k = sum_i (v . gamma_i) T_i^k(w), k = 0..kmax, with
+// the edge integrals T^k = int_0^theta (a cos(phi) + b sin(phi))^k dphi by
+// the recurrence in CLOSED_FORMS.md, accumulated arc by arc.
+std::vector<double> boundary_sums(const Arcs& arcs, Vec3d w, Vec3d v, int kmax) {
   std::vector<double> S(size_t(kmax) + 1, 0.0);
   for (const Arc& arc : arcs) {
     const double c = glm::dot(v, arc.gamma);
-    const std::vector<double> T = edge_integrals(arc, w, kmax);
-    for (int k = 0; k <= kmax; ++k) S[k] += c * T[k];
+    const double a = glm::dot(w, arc.u), b = glm::dot(w, arc.t);
+    const double st = std::sin(arc.theta), ct = std::cos(arc.theta);
+    const double f_end = a * ct + b * st, g_end = a * st - b * ct, ab2 = a * a + b * b;
+    double t_km2 = arc.theta, t_km1 = a * st + b * (1.0 - ct);  // T^0, T^1
+    S[0] += c * t_km2;
+    if (kmax >= 1) S[1] += c * t_km1;
+    double f_pow = f_end, a_pow = a;  // f_end^(k-1), a^(k-1) for k = 2
+    for (int k = 2; k <= kmax; ++k) {
+      const double t_k = (g_end * f_pow + a_pow * b + double(k - 1) * ab2 * t_km2) / double(k);
+      S[size_t(k)] += c * t_k;
+      t_km2 = t_km1;
+      t_km1 = t_k;
+      f_pow *= f_end;
+      a_pow *= a;
+    }
   }
   return S;
 }
 
-// tau^j(w) for j = 0..m, given the boundary sums with v = w.
-std::vector<double> axial_moments(const std::vector<Vec3d>& polygon, const std::vector<Arc>& arcs,
-                                  const std::vector<double>& S, int m) {
-  std::vector<double> tau(size_t(m) + 1, 0.0);
-  tau[0] = solid_angle(polygon);
-  if (m >= 1) tau[1] = 0.5 * S[0];
-  for (int j = 2; j <= m; ++j) tau[j] = (double(j - 1) * tau[j - 2] + S[j - 1]) / double(j + 1);
-  return tau;
+// tau^m(w), given the boundary sums with v = w.
+double axial_moment_from_sums(std::span<const Vec3d> polygon, const std::vector<double>& S, int m) {
+  if (m == 0) return solid_angle(polygon);
+  if (m == 1) return 0.5 * S[0];
+  double tau_m2 = solid_angle(polygon), tau_m1 = 0.5 * S[0];  // tau^(j-2), tau^(j-1)
+  for (int j = 2; j <= m; ++j) {
+    const double tau = (double(j - 1) * tau_m2 + S[size_t(j - 1)]) / double(j + 1);
+    tau_m2 = tau_m1;
+    tau_m1 = tau;
+  }
+  return tau_m1;
 }
 
 }  // namespace
@@ -131,47 +139,67 @@ double sphere_irradiance(double sin_s, double cos_theta) {
   return (cos_theta * std::acos(y) - x * t) * sin_s * sin_s + std::atan(t / x);
 }
 
-std::vector<Vec3d> clip_polygon(const std::vector<Vec3d>& polygon, Vec3d plane_normal) {
-  std::vector<Vec3d> out;
+Polygon::Polygon(std::initializer_list<Vec3d> vertices) {
+  if (vertices.size() > kCapacity) throw std::length_error("analytic::Polygon: too many vertices");
+  for (const Vec3d& p : vertices) push(p);
+}
+
+Polygon clip_polygon(std::span<const Vec3d> polygon, Vec3d plane_normal) {
+  if (polygon.size() >= Polygon::kCapacity) throw std::length_error("analytic::clip_polygon: too many vertices");
+  Polygon out;
   const size_t n = polygon.size();
   for (size_t i = 0; i < n; ++i) {
     const Vec3d a = polygon[i], b = polygon[(i + 1) % n];
     const double da = glm::dot(plane_normal, a), db = glm::dot(plane_normal, b);
-    if (da >= 0.0) out.push_back(a);
+    if (da >= 0.0) out.push(a);
     if ((da >= 0.0) != (db >= 0.0)) {
       const double t = da / (da - db);
-      out.push_back(a + t * (b - a));
+      out.push(a + t * (b - a));
     }
   }
   return out;
 }
 
-double axial_moment(const std::vector<Vec3d>& polygon, Vec3d w, int m) {
+double axial_moment(std::span<const Vec3d> polygon, Vec3d w, int m) {
   if (polygon.size() < 3 || m < 0) return 0.0;
-  const std::vector<Arc> arcs = polygon_arcs(polygon);
-  if (arcs.size() < 3) return 0.0;
+  const Arcs arcs = polygon_arcs(polygon);
+  if (arcs.n < 3) return 0.0;
   if (m == 0) return solid_angle(polygon);
   const std::vector<double> S = boundary_sums(arcs, w, w, m - 1);
-  return std::max(0.0, axial_moments(polygon, arcs, S, m)[m]);
+  return std::max(0.0, axial_moment_from_sums(polygon, S, m));
 }
 
-double double_axis_moment(const std::vector<Vec3d>& polygon, Vec3d w, Vec3d v, int m) {
+double double_axis_moment(std::span<const Vec3d> polygon, Vec3d w, Vec3d v, int m) {
   if (polygon.size() < 3 || m < 0) return 0.0;
-  const std::vector<Arc> arcs = polygon_arcs(polygon);
-  if (arcs.size() < 3) return 0.0;
+  const Arcs arcs = polygon_arcs(polygon);
+  if (arcs.n < 3) return 0.0;
   const std::vector<double> Sv = boundary_sums(arcs, w, v, m);
   if (m == 0) return std::max(0.0, 0.5 * Sv[0]);
   const std::vector<double> Sw = boundary_sums(arcs, w, w, m - 1);
-  const double tau = axial_moments(polygon, arcs, Sw, m - 1)[m - 1];
-  return std::max(0.0, (double(m) * glm::dot(w, v) * tau + Sv[m]) / double(m + 2));
+  const double tau = axial_moment_from_sums(polygon, Sw, m - 1);
+  return std::max(0.0, (double(m) * glm::dot(w, v) * tau + Sv[size_t(m)]) / double(m + 2));
 }
 
-double polygon_irradiance(const std::vector<Vec3d>& polygon, Vec3d n) {
-  const std::vector<Vec3d> clipped = clip_polygon(polygon, n);
-  if (clipped.size() < 3) return 0.0;
+double polygon_irradiance(std::span<const Vec3d> polygon, Vec3d n) {
+  return clipped_polygon_irradiance(clip_polygon(polygon, n), n);
+}
+
+double clipped_polygon_irradiance(std::span<const Vec3d> polygon, Vec3d n) {
+  // Lambert's formula, sum over the edges of theta_i (n . gamma_i) / 2, with
+  // the vertices as they are: the arc's angle and its plane's normal need no
+  // unit vectors (atan2 of |a x b| and a . b). Above n's plane the sum is
+  // positive in one orientation and negative in the other.
+  const size_t count = polygon.size();
+  if (count < 3) return 0.0;
   double sum = 0.0;
-  for (const Arc& arc : polygon_arcs(clipped)) sum += arc.theta * glm::dot(n, arc.gamma);
-  return std::max(0.0, 0.5 * sum);
+  for (size_t i = 0; i < count; ++i) {
+    const Vec3d a = polygon[i], b = polygon[(i + 1) % count];
+    const Vec3d c = glm::cross(a, b);
+    const double s = glm::length(c);
+    if (!(s > 1e-15 * glm::length(a) * glm::length(b))) continue;
+    sum += std::atan2(s, glm::dot(a, b)) * glm::dot(n, c) / s;
+  }
+  return 0.5 * std::abs(sum);
 }
 
 double lune_moment(double cos_theta, int m) {
