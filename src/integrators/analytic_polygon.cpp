@@ -86,21 +86,28 @@ double solid_angle(std::span<const Vec3d> polygon) {
 
 // The boundary sums S_k = sum_i (v . gamma_i) T_i^k(w), k = 0..kmax, with
 // the edge integrals T^k = int_0^theta (a cos(phi) + b sin(phi))^k dphi by
-// the recurrence in CLOSED_FORMS.md, accumulated arc by arc.
-std::vector<double> boundary_sums(const Arcs& arcs, Vec3d w, Vec3d v, int kmax) {
+// the recurrence in CLOSED_FORMS.md, accumulated arc by arc. With `sw`, the
+// sums for v = w as well, up to kmax - 1, from the same edge integrals.
+std::vector<double> boundary_sums(const Arcs& arcs, Vec3d w, Vec3d v, int kmax, std::vector<double>* sw = nullptr) {
   std::vector<double> S(size_t(kmax) + 1, 0.0);
+  if (sw) sw->assign(size_t(std::max(kmax, 1)), 0.0);
   for (const Arc& arc : arcs) {
-    const double c = glm::dot(v, arc.gamma);
+    const double c = glm::dot(v, arc.gamma), cw = glm::dot(w, arc.gamma);
     const double a = glm::dot(w, arc.u), b = glm::dot(w, arc.t);
     const double st = std::sin(arc.theta), ct = std::cos(arc.theta);
     const double f_end = a * ct + b * st, g_end = a * st - b * ct, ab2 = a * a + b * b;
     double t_km2 = arc.theta, t_km1 = a * st + b * (1.0 - ct);  // T^0, T^1
     S[0] += c * t_km2;
     if (kmax >= 1) S[1] += c * t_km1;
+    if (sw) {
+      (*sw)[0] += cw * t_km2;
+      if (kmax >= 2) (*sw)[1] += cw * t_km1;
+    }
     double f_pow = f_end, a_pow = a;  // f_end^(k-1), a^(k-1) for k = 2
     for (int k = 2; k <= kmax; ++k) {
       const double t_k = (g_end * f_pow + a_pow * b + double(k - 1) * ab2 * t_km2) / double(k);
       S[size_t(k)] += c * t_k;
+      if (sw && k < kmax) (*sw)[size_t(k)] += cw * t_k;
       t_km2 = t_km1;
       t_km1 = t_k;
       f_pow *= f_end;
@@ -173,9 +180,9 @@ double double_axis_moment(std::span<const Vec3d> polygon, Vec3d w, Vec3d v, int 
   if (polygon.size() < 3 || m < 0) return 0.0;
   const Arcs arcs = polygon_arcs(polygon);
   if (arcs.n < 3) return 0.0;
-  const std::vector<double> Sv = boundary_sums(arcs, w, v, m);
+  std::vector<double> Sw;  // v = w, up to m - 1: the same edge integrals
+  const std::vector<double> Sv = boundary_sums(arcs, w, v, m, &Sw);
   if (m == 0) return std::max(0.0, 0.5 * Sv[0]);
-  const std::vector<double> Sw = boundary_sums(arcs, w, w, m - 1);
   const double tau = axial_moment_from_sums(polygon, Sw, m - 1);
   return std::max(0.0, (double(m) * glm::dot(w, v) * tau + Sv[size_t(m)]) / double(m + 2));
 }
