@@ -1,6 +1,7 @@
 #include "integrators/pass_plan.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace radiant {
 
@@ -13,6 +14,16 @@ bool tile_pending(const Film& film, const TileRect& r) {
     for (int x = r.x0; x < r.x1; ++x)
       if (film.pixel(x, y).radiance.n < film.pixel(x, y).pass_target) return true;
   return false;
+}
+
+// The factor by which a standard error estimated with nu degrees of freedom
+// is raised to an upper confidence bound of the true one: sqrt(nu /
+// chi2_q(nu)), with the chi-square quantile by Wilson and Hilferty's (1931)
+// cube-root normal approximation, q the normal quantile z's probability.
+double upper_bound_factor(double nu, double z) {
+  const double c = 2.0 / (9.0 * nu);
+  const double cube = std::max(1.0 - c + z * std::sqrt(c), 0.2);
+  return std::sqrt(1.0 / (cube * cube * cube));
 }
 
 // Adaptive sampling (RenderControl::target_error): targets are whole rounds
@@ -33,14 +44,36 @@ bool plan_adaptive_pass(Film& film, const RenderOptions& options, const RenderCo
     }
     return true;
   }
-  if (film.mean_relative_error() <= control.target_error) return false;
+  // Each pixel's error as its upper confidence bound of one normal sigma
+  // (84%; chi-square with the estimate's degrees of freedom: R - 1 with
+  // replicates, n - 1 without), both for its own stop and in the image's
+  // mean. A pixel stops when its error estimate happens to be low; with 7
+  // degrees of freedom (R = 8) the pixels that stopped on the plain estimate
+  // were those whose error was underestimated, and the achieved mean error
+  // was 1.3-1.6x the target. The bound was chosen by measurement
+  // (tests/integrators/target_error_achieved_test.cpp, docs/long_renders.md):
+  // the median (z = 0) left 1.2-1.4x, z = -1.5 went 0.65-0.9x.
+  constexpr double z = -0.7;
+  const auto bound = [&](size_t i) {
+    const double nu = R > 1 ? double(R - 1) : double(film.pixel(i).radiance.n) - 1.0;
+    return film.relative_error(i) * upper_bound_factor(nu, z);
+  };
+  double sum = 0.0;
+  size_t known = 0;
+  for (size_t i = 0; i < count; ++i) {
+    const double e = film.relative_error(i);
+    if (e < 0.0) continue;
+    sum += bound(i);
+    ++known;
+  }
+  if (known == 0 || sum <= control.target_error * double(known)) return false;
   bool any = false;
   for (size_t i = 0; i < count; ++i) {
     PixelState& p = film.pixel(i);
     const uint32_t n = p.radiance.n;
     p.pass_target = n;
     // A pixel whose error is unknown (fewer than 2 samples) is never done.
-    if (n >= cap || film.relative_error(i) <= control.target_error) continue;
+    if (n >= cap || bound(i) <= control.target_error) continue;
     const uint32_t more = std::max({first, n / 4, 1u});
     p.pass_target = std::max(n + 1, round(uint64_t(n) + more));
     any = true;
