@@ -44,15 +44,15 @@ bool plan_adaptive_pass(Film& film, const RenderOptions& options, const RenderCo
     }
     return true;
   }
-  // Each pixel's error as its upper confidence bound of one normal sigma
-  // (84%; chi-square with the estimate's degrees of freedom: R - 1 with
-  // replicates, n - 1 without), both for its own stop and in the image's
-  // mean. A pixel stops when its error estimate happens to be low; with 7
+  // Each pixel's error as an upper confidence bound (the 76% one-sided
+  // bound, z = -0.7; chi-square with the estimate's degrees of freedom:
+  // R - 1 with replicates, n - 1 without; a factor of 1.29 for R = 8), both
+  // for its own stop and in the image's mean. A pixel stops when its error estimate happens to be low; with 7
   // degrees of freedom (R = 8) the pixels that stopped on the plain estimate
   // were those whose error was underestimated, and the achieved mean error
   // was 1.3-1.6x the target. The bound was chosen by measurement
   // (tests/integrators/target_error_achieved_test.cpp, docs/long_renders.md):
-  // the median (z = 0) left 1.2-1.4x, z = -1.5 went 0.65-0.9x.
+  // z = 0 left 1.2-1.4x, z = -1 0.75-0.98x, z = -1.5 0.65-0.9x.
   constexpr double z = -0.7;
   const auto bound = [&](size_t i) {
     const double nu = R > 1 ? double(R - 1) : double(film.pixel(i).radiance.n) - 1.0;
