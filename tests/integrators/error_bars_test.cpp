@@ -150,6 +150,16 @@ TEST(ErrorBars, StderrMatchesTheSpreadAndIntervalsCoverOnThreeScenes) {
   run_error_bars(256, 10, 0.92, 0.97);
 }
 
+// glossy_sphere under sobol is the case nearest the floor (0.9306 under
+// auto, 0.9354 under mis, same 147 pixels and seeds). It is not a wrong
+// stderr: reported/observed is 0.999, and the coverage is 7350 intervals
+// (binomial sd 0.25%), so 93% against 95% is no seed noise either. It is the
+// t interval's assumption that the 8 replicate means are normal: the glossy
+// highlight of a small bright sphere light (mis, heavy-tailed samples)
+// gives skewed means of 32 samples, and the coverage rises with the samples
+// per replicate (measured, 50 seeds unless noted: 0.9275 at 64 spp, 0.9298
+// at 256, 0.9382 at 1024 with 20 seeds). The floor is the 93%; the
+// figures are in docs/estimators.md.
 TEST(ErrorBarsSlow, FiftySeedsOnThreeScenes) { run_error_bars(256, 50, 0.93, 0.97); }
 
 }  // namespace
