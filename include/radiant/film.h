@@ -89,6 +89,9 @@ class Film {
   bool add_sample(size_t i, Rgb value);
   // The sum of replicate r's samples of pixel i (R > 1 only).
   const Vec3d& replicate_sum(size_t i, int r) const { return m_replicate_sums[i * m_replicates + r]; }
+  // Written only to restore a pixel's state (a checkpoint, a tile that
+  // another process rendered: integrators/tile_state.h).
+  Vec3d& replicate_sum(size_t i, int r) { return m_replicate_sums[i * m_replicates + r]; }
 
   // The standard error of pixel i's mean. R = 1: sqrt(sample variance / n).
   // R > 1: with c_r the samples and m_r the mean of replicate r, w_r = c_r / n,

@@ -16,6 +16,8 @@
 
 namespace radiant {
 
+class PassExecutor;  // integrators/pass_executor.h
+
 struct RenderStats {
   double seconds = 0.0;                 // rendering only, not loading
   double mean_relative_stderr = 0.0;    // Film::mean_relative_error() at the end
@@ -60,6 +62,9 @@ struct RenderControl {
   // Called with the fraction done and the samples drawn so far by this
   // render, from worker threads, serialised.
   std::function<void(double, uint64_t)> progress;
+  // Who renders the tiles of each pass (radiant-mpi); null: this process's
+  // threads. The pixels do not depend on it.
+  PassExecutor* executor = nullptr;
 };
 
 struct RenderResult {

@@ -2,6 +2,7 @@
 #include <radiant/render.h>
 
 #include "integrators/classic.h"
+#include "integrators/pass_executor.h"
 #include "integrators/pass_plan.h"
 #include "integrators/stop_policy.h"
 #include "integrators/tile_renderer.h"
@@ -112,23 +113,41 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
   std::unique_ptr<tbb::global_control> limit;
   if (options.threads > 0)
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, options.threads);
-  // One tile renderer per worker thread, for the whole render.
-  tbb::enumerable_thread_specific<std::unique_ptr<TileRenderer>> renderers;
   const RayCounts rays_before = scene.ray_counts();
   StopPolicy stop(control);
   ProgressReport progress(film, options, control, stop);
+  // One tile renderer per worker thread, for the whole render (with an
+  // executor: per slot of its local threads).
+  tbb::enumerable_thread_specific<std::unique_ptr<TileRenderer>> renderers;
+  std::vector<std::unique_ptr<TileRenderer>> slots(control.executor ? size_t(control.executor->local_threads()) : 0);
+  std::atomic<uint64_t> drawn_elsewhere{0};
+  const LocalTiles local{[&](int slot, const TileRect& tile) {
+                           std::unique_ptr<TileRenderer>& renderer = slots.at(size_t(slot));
+                           if (!renderer) renderer = std::make_unique<TileRenderer>(scene, *integrator, *prototype, film);
+                           const uint64_t drawn = renderer->render(film, tile, stop);
+                           progress.add(drawn);
+                           return drawn;
+                         },
+                         [&](uint64_t samples) {
+                           drawn_elsewhere.fetch_add(samples);
+                           progress.add(samples);
+                         }};
 
   RenderEnd end = RenderEnd::Complete;
   for (;;) {
     if (!pass_pending(film) && !plan_next_pass(film, options, control)) break;
     progress.begin_pass(film);
-    const PassTiles pass = pass_tiles(film, workers);
+    const PassTiles pass = pass_tiles(film, control.executor ? control.executor->total_threads() : workers);
     stop.begin_pass(film.min_samples() > 0);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, pass.tiles.size(), 1), [&](const tbb::blocked_range<size_t>& range) {
-      std::unique_ptr<TileRenderer>& renderer = renderers.local();
-      if (!renderer) renderer = std::make_unique<TileRenderer>(scene, *integrator, *prototype, film);
-      for (size_t k = range.begin(); k != range.end(); ++k) progress.add(renderer->render(film, pass.rect(k), stop));
-    });
+    if (control.executor) {
+      control.executor->run_pass(film, pass, stop, local);
+    } else {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, pass.tiles.size(), 1), [&](const tbb::blocked_range<size_t>& range) {
+        std::unique_ptr<TileRenderer>& renderer = renderers.local();
+        if (!renderer) renderer = std::make_unique<TileRenderer>(scene, *integrator, *prototype, film);
+        for (size_t k = range.begin(); k != range.end(); ++k) progress.add(renderer->render(film, pass.rect(k), stop));
+      });
+    }
     const Pause why = stop.pause();
     if (why == Pause::Interrupt || why == Pause::TimeLimit) {
       end = why == Pause::Interrupt ? RenderEnd::Interrupted : RenderEnd::TimeLimit;
@@ -144,7 +163,12 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
   uint64_t nonfinite = 0;
   for (const std::unique_ptr<TileRenderer>& r : renderers)
     if (r) nonfinite += r->nonfinite();
-  RenderStats stats = render_stats(scene, rays_before, progress.drawn(), nonfinite, stop.elapsed(), film);
+  for (const std::unique_ptr<TileRenderer>& r : slots)
+    if (r) nonfinite += r->nonfinite();
+  // This process's rays (the executor adds the others'), every sample drawn.
+  RenderStats stats =
+      render_stats(scene, rays_before, progress.drawn() - drawn_elsewhere.load(), nonfinite, stop.elapsed(), film);
+  stats.camera_samples = stats.camera_rays = progress.drawn();
   return RenderResult{std::move(film), end, stats};
 }
 
