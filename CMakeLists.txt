@@ -70,9 +70,29 @@ if(RADIANT_FUZZ)
   target_compile_options(radiant_lib PRIVATE -fsanitize=fuzzer-no-link)
 endif()
 
-add_executable(radiant src/app/main.cpp src/app/render_command.cpp)
+# The command line, shared by radiant and radiant-mpi.
+add_library(radiant_cli OBJECT src/app/main.cpp src/app/render_command.cpp)
+target_include_directories(radiant_cli PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(radiant_cli PRIVATE radiant_lib CLI11::CLI11)
+add_executable(radiant src/app/radiant.cpp $<TARGET_OBJECTS:radiant_cli>)
 target_include_directories(radiant PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(radiant PRIVATE radiant_lib CLI11::CLI11)
+
+# radiant-mpi: the same command line over the ranks of an MPI job
+# (docs/scale_out.md). A second executable, so that a plain radiant neither
+# links nor loads libmpi. Optional: without MPI the build leaves it out and
+# the MPI tests skip.
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  add_executable(radiant-mpi src/app/mpi_main.cpp src/app/mpi_comm.cpp src/app/mpi_job.cpp src/app/mpi_worker.cpp
+                 $<TARGET_OBJECTS:radiant_cli>)
+  target_include_directories(radiant-mpi PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_link_libraries(radiant-mpi PRIVATE radiant_lib CLI11::CLI11 MPI::MPI_CXX)
+  target_compile_options(radiant-mpi PRIVATE -Wall -Wextra -Wno-unused-parameter)
+else()
+  message(STATUS "MPI not found (apt-get install openmpi-bin libopenmpi-dev): radiant-mpi is not built")
+endif()
 
 option(RADIANT_BUILD_TESTS "Build the test suite" ON)
 if(RADIANT_BUILD_TESTS)
@@ -86,6 +106,11 @@ if(RADIANT_BUILD_TESTS)
       RADIANT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       RADIANT_BINARY="$<TARGET_FILE:radiant>")
   add_dependencies(radiant_tests radiant)
+  if(MPI_CXX_FOUND)
+    target_compile_definitions(radiant_tests PRIVATE RADIANT_MPI_BINARY="$<TARGET_FILE:radiant-mpi>"
+                                                     RADIANT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+    add_dependencies(radiant_tests radiant-mpi)
+  endif()
   # The default suite runs as a few GoogleTest shards (one process each: a
   # process start costs ~0.4 s of loading shared libraries, too much to pay
   # per test). Long statistical runs carry "Slow" in their name and run under

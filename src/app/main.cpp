@@ -26,6 +26,7 @@
 
 #include "app/progress_bar.h"
 #include "app/render_command.h"
+#include "app/render_job.h"
 #include "app/signal_watcher.h"
 #include "io/output_file.h"
 #include "io/scene_inputs.h"
@@ -104,7 +105,7 @@ void check_render_files(const RenderCommand& cmd, const SceneDescription& desc, 
   prepare_outputs(outputs, inputs, true);
 }
 
-int run_render(const std::vector<std::string>& args) {
+int run_render(const std::vector<std::string>& args, RenderJob* job) {
   RenderCommand cmd = parse_render_command(args);
   if (cmd.help) return 0;
   std::string &scene_path = cmd.scene_path, &out_path = cmd.out_path, &preview_path = cmd.preview_path;
@@ -148,6 +149,7 @@ int run_render(const std::vector<std::string>& args) {
   if (!stats_path.empty()) stats_out = resolve_output(stats_path, "--stats-json", true);
   RenderControl control = cmd.control;
   const RenderOptions options = merge_options(cmd, desc, resumed ? &*resumed : nullptr, control);
+  if (job) job->start(scene_path, desc, options, cmd.strict_energy);
   Scene scene = build_scene(desc, {.strict_energy = cmd.strict_energy});
   check_render_files(cmd, desc, resumed ? &*resumed : nullptr);
   // Loading frees as much as it keeps (the OBJ parser's copy of the file);
@@ -193,6 +195,10 @@ int run_render(const std::vector<std::string>& args) {
                       : Film(scene.camera.width(), scene.camera.height(), settings.aovs,
                              effective_replicates(options.sampler, options.replicates));
   resumed.reset();
+  if (job) {
+    job->loaded(film);
+    control.executor = job->executor();
+  }
 
   std::vector<std::string> outputs = {out_path};
   if (!preview_path.empty()) outputs.push_back(preview_path);
@@ -231,6 +237,7 @@ int run_render(const std::vector<std::string>& args) {
     };
   }
   RenderResult result = render_film(scene, options, std::move(film), control);
+  if (job) job->finish(result);
   bar.finish();
 
   if (result.end == RenderEnd::Interrupted) {
@@ -253,8 +260,11 @@ int run_render(const std::vector<std::string>& args) {
   // one only when asked to.
   const bool with_state = can_checkpoint && (settings.keep_state || result.end == RenderEnd::TimeLimit);
   write_images(image_of(result.film, result.end, result.stats, with_state), outputs, options.exposure);
-  if (stats_out)
-    write_text_output(*stats_out, stats_json(scene_path, scene, options, result, load_and_build).dump(2) + "\n");
+  if (stats_out) {
+    nlohmann::json figures = stats_json(scene_path, scene, options, result, load_and_build);
+    if (job) figures["mpi"] = job->stats_json();
+    write_text_output(*stats_out, figures.dump(2) + "\n");
+  }
   const RenderStats& stats = result.stats;
   const uint32_t lo = result.film.min_samples(), hi = result.film.max_samples();
   const std::string spp_text = lo == hi ? std::to_string(lo) : std::to_string(lo) + "-" + std::to_string(hi);
@@ -271,11 +281,11 @@ int run_render(const std::vector<std::string>& args) {
 }
 
 // The first argument names the sub-command; its flags are its own.
-int run(int argc, char** argv) {
+int run(int argc, char** argv, RenderJob* job) {
   if (argc < 2) throw InputError("missing command (see radiant --help)");
   const std::string command = argv[1];
   const std::vector<std::string> rest(argv + 2, argv + argc);
-  if (command == "render") return run_render(rest);
+  if (command == "render") return run_render(rest, job);
   if (command == "--version") {
     std::printf("radiant %s\n", RADIANT_VERSION);
     return 0;
@@ -289,11 +299,8 @@ int run(int argc, char** argv) {
   throw InputError("unknown command '" + command + "' (see radiant --help)");
 }
 
-}  // namespace
-}  // namespace radiant
-
 // Every error is one line on stderr (SPEC.md), whatever the message holds.
-static void report(const char* what, const char* message) {
+void report(const char* what, const char* message) {
   std::string line = message;
   for (char& c : line)
     if (c == '\n' || c == '\r') c = ' ';
@@ -301,17 +308,19 @@ static void report(const char* what, const char* message) {
   std::fprintf(stderr, "radiant: %s: %s\n", what, line.c_str());
 }
 
-int main(int argc, char** argv) {
+}  // namespace
+
+int command_main(int argc, char** argv, RenderJob* job) {
   try {
-    return radiant::run(argc, argv);
-  } catch (const radiant::InputError& e) {
+    return run(argc, argv, job);
+  } catch (const InputError& e) {
     report("error", e.what());
     return 2;
   } catch (const nlohmann::json::exception& e) {
     // A JSON access no getter guarded: still bad input.
     report("error", e.what());
     return 2;
-  } catch (const radiant::RenderError& e) {
+  } catch (const RenderError& e) {
     report("render failed", e.what());
     return 1;
   } catch (const std::exception& e) {
@@ -319,3 +328,5 @@ int main(int argc, char** argv) {
     return 1;
   }
 }
+
+}  // namespace radiant
