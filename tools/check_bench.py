@@ -28,6 +28,7 @@ ROOMS = {
     "peers": "comparisons with other renderers",
     "charts": "the charts, tables and report in docs/",
     "scenes": "generators of bench scenes and their data",
+    "scale": "scale-out over MPI ranks (radiant-mpi, docs/scale_out.md)",
 }
 TOP = {"common.py", "bench_main.cpp", "run_perf.sh", "run_charts.sh"}
 BOOTSTRAP = "sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))"

@@ -30,7 +30,8 @@ for arg in "$@"; do
 done
 
 # --- Dependencies: Debian packages, installed only when missing -------------
-# clang, libclang-rt-14-dev (the sanitizer and libFuzzer runtimes) and llvm
+# openmpi-bin and libopenmpi-dev build radiant-mpi and run its tests
+# (docs/scale_out.md). clang, libclang-rt-14-dev (the sanitizer and libFuzzer runtimes) and llvm
 # (llvm-symbolizer, for readable sanitizer stacks) serve tools/test.sh's
 # sanitizer and fuzzing stage (docs/fuzzing.md).
 packages=(
@@ -38,6 +39,7 @@ packages=(
   libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev
   libglm-dev libtinyobjloader-dev libtbb-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev libcli11-dev
+  openmpi-bin libopenmpi-dev
   clang libclang-rt-14-dev llvm
   python3-matplotlib python3-numpy
 )

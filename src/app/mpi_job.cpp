@@ -18,7 +18,6 @@ namespace {
 using clock = std::chrono::steady_clock;
 double seconds_since(clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); }
 
-
 }  // namespace
 
 // --- The messages ----------------------------------------------------------
@@ -217,7 +216,9 @@ void MpiRenderJob::run_pass(Film& film, const PassTiles& pass, StopPolicy& stop,
 
 // No more tiles: every rank sends its figures, tiles given up on before them.
 void MpiRenderJob::collect_figures() {
-  for (int r = 1; r < m_ranks; ++r) m_outbox.post(r, mpi::kEnd, {});
+  if (!m_end_sent)
+    for (int r = 1; r < m_ranks; ++r) m_outbox.post(r, mpi::kEnd, {});
+  m_end_sent = true;
   int pending = m_ranks - 1;
   while (pending > 0) {
     std::optional<mpi::Message> m = mpi::poll(MPI_ANY_SOURCE);
@@ -237,6 +238,14 @@ void MpiRenderJob::collect_figures() {
 
 void MpiRenderJob::finish(RenderResult& result) {
   if (m_stage != Stage::Loaded) return;
+  if (result.end == RenderEnd::Interrupted) {
+    // The checkpoint first: mpirun, which signalled every rank, kills them
+    // a second later, and a killed rank never answers. The figures are
+    // collected afterwards (end()).
+    for (int r = 1; r < m_ranks; ++r) m_outbox.post(r, mpi::kEnd, {});
+    m_end_sent = true;
+    return;
+  }
   RankFigures& mine = m_figures[0];
   mine.shadow_rays = result.stats.shadow_rays;
   mine.bsdf_rays = result.stats.bsdf_rays;

@@ -86,6 +86,7 @@ class MpiRenderJob final : public RenderJob, public PassExecutor {
   std::vector<int> m_in_flight;     // tiles per rank
   std::map<uint32_t, Outstanding> m_outstanding;
   uint32_t m_next_key = 0;
+  bool m_end_sent = false;
   mpi::Outbox m_outbox;
   std::vector<RankFigures> m_figures;
   double m_merge_seconds = 0.0, m_pack_seconds = 0.0;  // rank 0's main thread
