@@ -134,7 +134,8 @@ TEST_F(Mpi, ARankWithoutTheSceneEndsTheJobWithStatus2AndNothingWritten) {
   ScratchDir here, there;
   here.write("s.json",
              R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fov_y": 40, "resolution": [8, 8]},
-                 "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}],
+                 "materials": {"grey": {"type": "lambert", "albedo": 0.5}},
+                 "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "grey"}],
                  "lights": [{"type": "point", "position": [2, 2, 2], "intensity": 5}]})");
   const Args render = {"render", "s.json", "-o", "out.exr", "--preview", "out.png", "--quiet"};
   Args args = mpirun_args(1, {});
