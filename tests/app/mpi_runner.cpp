@@ -80,23 +80,28 @@ std::vector<std::string> mpirun_args(int ranks, const std::vector<std::string>& 
   return all;
 }
 
-RunResult run_mpirun(const std::vector<std::string>& args) {
-  ScratchDir capture;
-  const pid_t pid = spawn_mpirun(args, capture);
-  int wstatus = 0;
-  waitpid(pid, &wstatus, 0);
+RunResult run_mpirun(const std::vector<std::string>& args, double timeout_seconds) {
+  MpiJob job(args);
   RunResult r;
-  fill(r, wstatus, capture);
+  if (!job.wait(timeout_seconds, r)) {
+    r.status = -1;
+    r.err = "mpirun did not end within " + std::to_string(timeout_seconds) + " s";
+  }
   return r;
 }
 
 MpiJob::MpiJob(const std::vector<std::string>& args) : m_pid(spawn_mpirun(args, m_capture)) {}
 
+// SIGTERM first: mpirun then ends its ranks, which SIGKILL would orphan.
 MpiJob::~MpiJob() {
-  if (!m_reaped) {
-    ::kill(m_pid, SIGKILL);
-    waitpid(m_pid, nullptr, 0);
+  if (m_reaped) return;
+  ::kill(m_pid, SIGTERM);
+  for (int i = 0; i < 100; ++i) {
+    if (waitpid(m_pid, nullptr, WNOHANG) == m_pid) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
+  ::kill(m_pid, SIGKILL);
+  waitpid(m_pid, nullptr, 0);
 }
 
 int MpiJob::rank_pid(int rank, const std::string& marker) const {

@@ -18,8 +18,9 @@ bool mpi_available(std::string* why);
 // oversubscribed, allowed to run as root (CI), unbound.
 std::vector<std::string> mpirun_args(int ranks, const std::vector<std::string>& args);
 
-// mpirun with `args` (no shell) in the foreground.
-RunResult run_mpirun(const std::vector<std::string>& args);
+// mpirun with `args` (no shell) in the foreground; status -1 when it had
+// to be stopped after `timeout_seconds` (a hung job fails, never hangs).
+RunResult run_mpirun(const std::vector<std::string>& args, double timeout_seconds = 120.0);
 
 // mpirun in the background.
 class MpiJob {
@@ -31,8 +32,8 @@ class MpiJob {
   // The pid of the job's rank `rank` (a process whose command line holds
   // `marker`), or -1 when there is none (yet).
   int rank_pid(int rank, const std::string& marker) const;
-  // Waits at most `seconds` for mpirun to exit; false (and mpirun killed)
-  // when it did not.
+  // Waits at most `seconds` for mpirun to exit; false when it did not (the
+  // destructor then stops it).
   bool wait(double seconds, RunResult& result);
 
  private:
