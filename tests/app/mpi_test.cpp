@@ -10,7 +10,11 @@
 
 #include <signal.h>
 
+#include <nlohmann/json.hpp>
+
 #include <chrono>
+#include <fstream>
+#include <sstream>
 #include <cstring>
 #include <thread>
 
@@ -45,6 +49,13 @@ Args all_lights_scene() {
           "independent", "--aov", "albedo,normal,depth,stderr", "--quiet"};
 }
 
+std::string read_image_text(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 // Every float and state channel of the two EXRs, bit for bit.
 ::testing::AssertionResult same_pixels(const std::string& a, const std::string& b) {
   const Image x = read_image(a), y = read_image(b);
@@ -60,17 +71,29 @@ Args all_lights_scene() {
   return ::testing::AssertionSuccess();
 }
 
-// radiant-mpi on 2 and 3 ranks against radiant on one, same flags.
+uint64_t camera_samples(const std::filesystem::path& stats) {
+  return nlohmann::json::parse(read_image_text(stats)).at("camera_samples").get<uint64_t>();
+}
+
+// radiant-mpi on 2 and 3 ranks against radiant on one, same flags: the same
+// pixels, and the same samples drawn (no rank redraws a pixel from scratch,
+// which would give the same bits at a higher cost).
 void expect_ranks_match_one_process(const Args& render) {
   ScratchDir d;
   const std::string one = (d / "one.exr").string();
-  ASSERT_EQ(run_radiant(Args{"render"} + render + Args{"-o", one, "--keep-state", "--threads", "2"}).status, 0);
+  ASSERT_EQ(run_radiant(Args{"render"} + render +
+                        Args{"-o", one, "--keep-state", "--threads", "2", "--stats-json", (d / "one.json").string()})
+                .status,
+            0);
   for (int ranks : {2, 3}) {
     const std::string out = (d / ("ranks" + std::to_string(ranks) + ".exr")).string();
-    const RunResult r = run_mpirun(mpirun_args(
-        ranks, Args{"render"} + render + Args{"-o", out, "--keep-state", "--threads", ranks == 2 ? "2" : "1"}));
+    const RunResult r = run_mpirun(
+        mpirun_args(ranks, Args{"render"} + render +
+                               Args{"-o", out, "--keep-state", "--threads", ranks == 2 ? "2" : "1", "--stats-json",
+                                    (d / "ranks.json").string()}));
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_TRUE(same_pixels(one, out)) << ranks << " ranks";
+    EXPECT_EQ(camera_samples(d / "ranks.json"), camera_samples(d / "one.json")) << ranks << " ranks";
   }
 }
 
