@@ -6,6 +6,7 @@
 
 #include <radiant/film.h>
 #include <radiant/integrator.h>
+#include <radiant/shard.h>
 
 #include <map>
 #include <string>
@@ -21,6 +22,7 @@ struct RenderSettings {
   // What the run was asked to write besides the EXR, kept by a resume.
   bool keep_state = false;   // --keep-state
   std::string preview_path;  // --preview, absolute; empty: none
+  Shard shard;               // --shard K/N; whole: not a shard
   RenderOptions options;     // spp is the cap per pixel
   std::vector<std::string> aovs;
   double target_error = 0.0;
@@ -38,14 +40,29 @@ std::string file_digest(const std::string& path);
 // metadata when it is written with its state).
 std::map<std::string, std::string> settings_metadata(const RenderSettings& settings);
 
+// The header entries of a shard of a width x height image
+// (docs/shards.md): shard "K/N", shard_tiles (how many it holds) and
+// shard_interleave (kShardInterleave).
+std::map<std::string, std::string> shard_metadata(const Shard& shard, int width, int height);
+
 struct Checkpoint {
   RenderSettings settings;
-  Film film;
+  Film film;  // a shard's holds only its tiles (Film::hold_only)
 };
 
 // Reads a checkpoint. Throws InputError naming the file and the header entry
 // or channel when it is not one radiant wrote with its state, or when the
 // scene file is missing or has changed since.
 Checkpoint read_checkpoint(const std::string& path);
+
+// A shard as `radiant merge` reads it: the checkpoint (the scene file need
+// not be there) and the file's header. Throws InputError naming the file
+// and what is wrong: not a shard, damaged (state channels, samples outside
+// its tiles), or unfinished (a checkpoint or an interrupted render).
+struct ShardFile {
+  Checkpoint checkpoint;
+  std::map<std::string, std::string> metadata;
+};
+ShardFile read_shard(const std::string& path);
 
 }  // namespace radiant

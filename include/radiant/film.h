@@ -83,6 +83,17 @@ class Film {
   size_t pixel_count() const { return m_pixels.size(); }
   int replicates() const { return m_replicates; }
 
+  // The pixels this film holds: a shard's tiles (radiant/shard.h, 1 per
+  // held pixel), every pixel until set. The summaries below (sample counts,
+  // errors) look at the held pixels only, and the pass planner plans no
+  // other pixel.
+  void hold_only(std::vector<uint8_t> mask);
+  bool holds(size_t i) const { return m_held.empty() || m_held[i]; }
+  size_t held_count() const;
+  // Pixel i's whole state (statistics, AOV sums, replicate sums) copied from
+  // `other`, a film of the same size and replicates (radiant merge).
+  void copy_pixel(const Film& other, size_t i);
+
   // Adds the pixel's next sample (number pixel(i).radiance.n, so of
   // replicate n % R) to pixel i. A sample that is not finite is counted as 0
   // and never written: the answer is false then.
@@ -103,7 +114,7 @@ class Film {
   // unknown; negative when the mean's luminance is at most 1e-6 (black
   // pixels have no relative error).
   double relative_error(size_t i) const;
-  // Mean of the pixels' relative errors over the pixels that have one (the
+  // Mean of the held pixels' relative errors over the pixels that have one (the
   // stopping rule of --target-error); +infinity when any pixel's error is
   // unknown, 0 when every pixel is black.
   double mean_relative_error() const;
@@ -128,6 +139,7 @@ class Film {
   int m_replicates;
   std::vector<PixelState> m_pixels;
   std::vector<Vec3d> m_replicate_sums;  // pixel i's replicate r at i * R + r (R > 1 only)
+  std::vector<uint8_t> m_held;          // empty: every pixel
 };
 
 }  // namespace radiant

@@ -35,7 +35,7 @@ namespace radiant {
 namespace {
 
 const char* kOtherUsage =
-    "       radiant compare|converge|lobe ...   (see radiant COMMAND --help)\n"
+    "       radiant compare|converge|lobe|merge ...   (see radiant COMMAND --help)\n"
     "       radiant --help | --version\n";
 
 std::string replace_extension(const std::string& path, const std::string& ext) {
@@ -104,6 +104,18 @@ void check_render_files(const RenderCommand& cmd, const SceneDescription& desc, 
   prepare_outputs(outputs, inputs, true);
 }
 
+// A shard (docs/shards.md) is written with its state, so only into an EXR,
+// and it cannot be adaptive: the pass plan of --target-error is made from
+// the whole film, which no shard has.
+void check_shard(const Shard& shard, const RenderControl& control, const std::string& out_path) {
+  if (shard.whole()) return;
+  if (control.target_error > 0.0)
+    throw InputError("--shard: cannot be combined with --target-error (the adaptive pass plan needs the whole film; "
+                     "render shards with a fixed --spp or --time-limit)");
+  if (!keeps_uint_channels(out_path))
+    throw InputError("--shard: -o " + out_path + ": a shard keeps its state, so it must be an EXR");
+}
+
 int run_render(const std::vector<std::string>& args) {
   RenderCommand cmd = parse_render_command(args);
   if (cmd.help) return 0;
@@ -125,7 +137,8 @@ int run_render(const std::vector<std::string>& args) {
         {given.seed, "--seed"},
         {given.shadows, "--no-shadows"}, {given.shading, "--shading"}, {given.selection, "--light-selection"},
         {given.light_samples, "--light-samples"}, {given.bsdf_samples, "--bsdf-samples"},
-        {given.resolution, "--resolution"}, {given.aovs, "--aov"}, {given.min_spp, "--min-spp"}};
+        {given.resolution, "--resolution"}, {given.aovs, "--aov"}, {given.min_spp, "--min-spp"},
+        {given.shard, "--shard"}};
     for (const auto& [set, flag] : fixed)
       if (set) throw InputError(std::string(flag) + ": cannot change when resuming (the checkpoint fixes it)");
     resumed = read_checkpoint(resume_path);
@@ -148,6 +161,8 @@ int run_render(const std::vector<std::string>& args) {
   if (!stats_path.empty()) stats_out = resolve_output(stats_path, "--stats-json", true);
   RenderControl control = cmd.control;
   const RenderOptions options = merge_options(cmd, desc, resumed ? &*resumed : nullptr, control);
+  const Shard shard = resumed ? resumed->settings.shard : cmd.shard;
+  check_shard(shard, control, out_path);
   Scene scene = build_scene(desc, {.strict_energy = cmd.strict_energy});
   check_render_files(cmd, desc, resumed ? &*resumed : nullptr);
   // Loading frees as much as it keeps (the OBJ parser's copy of the file);
@@ -185,6 +200,7 @@ int run_render(const std::vector<std::string>& args) {
     settings.aovs = cmd.aovs;
   }
   settings.keep_state = cmd.keep_state;
+  settings.shard = shard;
   settings.preview_path =
       preview_path.empty() ? "" : std::filesystem::absolute(preview_path).lexically_normal().string();
   settings.target_error = control.target_error;
@@ -192,6 +208,7 @@ int run_render(const std::vector<std::string>& args) {
   Film film = resumed ? std::move(resumed->film)
                       : Film(scene.camera.width(), scene.camera.height(), settings.aovs,
                              effective_replicates(options.sampler, options.replicates));
+  if (!resumed && !shard.whole()) film.hold_only(shard_pixel_mask(film.width(), film.height(), shard));
   resumed.reset();
 
   std::vector<std::string> outputs = {out_path};
@@ -207,6 +224,8 @@ int run_render(const std::vector<std::string>& args) {
     image.metadata["nonfinite_samples"] = std::to_string(totals.nonfinite_samples);
     if (with_state)
       for (auto& [k, v] : settings_metadata(totals)) image.metadata[k] = v;
+    if (!shard.whole())
+      for (auto& [k, v] : shard_metadata(shard, film.width(), film.height())) image.metadata[k] = v;
     return image;
   };
 
@@ -244,14 +263,15 @@ int run_render(const std::vector<std::string>& args) {
       std::fprintf(stderr,
                    "radiant: interrupted by %s: wrote the checkpoint %s (%llu of %llu samples); continue with: radiant render --resume %s\n",
                    name, out_path.c_str(), static_cast<unsigned long long>(result.film.total_samples()),
-                   static_cast<unsigned long long>(uint64_t(scene.camera.width()) * scene.camera.height() * options.spp),
+                   static_cast<unsigned long long>(uint64_t(result.film.held_count()) * options.spp),
                    out_path.c_str());
     }
     return 128 + sig;
   }
-  // A render the clock stopped keeps its state, to be continued; a complete
-  // one only when asked to.
-  const bool with_state = can_checkpoint && (settings.keep_state || result.end == RenderEnd::TimeLimit);
+  // A render the clock stopped keeps its state, to be continued, and so does
+  // a shard, to be merged; a complete one only when asked to.
+  const bool with_state =
+      can_checkpoint && (settings.keep_state || result.end == RenderEnd::TimeLimit || !shard.whole());
   write_images(image_of(result.film, result.end, result.stats, with_state), outputs, options.exposure);
   if (stats_out)
     write_text_output(*stats_out, stats_json(scene_path, scene, options, result, load_and_build).dump(2) + "\n");

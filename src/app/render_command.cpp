@@ -14,7 +14,7 @@ const char* const kRenderUsage =
     "                      [--shading M] [--light-selection all|uniform|power] [--light-samples N]\n"
     "                      [--bsdf-samples N] [--resolution W H] [--aov LIST] [--exposure STOPS]\n"
     "                      [--stats-json FILE|-] [--time-limit S] [--target-error E] [--min-spp N]\n"
-    "                      [--checkpoint S] [--keep-state] [--strict-energy] [--quiet]\n"
+    "                      [--checkpoint S] [--keep-state] [--shard K/N] [--strict-energy] [--quiet]\n"
     "       radiant render --resume OUT.exr [-o OUT] [--spp N] [--time-limit S] [--target-error E] ...";
 
 namespace {
@@ -39,6 +39,9 @@ void declare_control_flags(CommandLine& cli, RenderCommand& cmd) {
       ->default_str("60");
   cli.flag("--keep-state", cmd.keep_state, "A complete EXR keeps its state channels, to be resumed");
   cli.text("--resume", cmd.resume_path, "OUT.exr", "Continues a checkpoint; the scene and sampling come from it");
+  cli.parsed(
+      "--shard", cmd.shard, [](const std::string& v) { return parse_shard(v, "--shard"); }, "K/N",
+      "Renders shard K of N of the 16x16 tiles, with its state, for radiant merge");
 }
 
 // "a|b|c" for --help.
@@ -107,7 +110,7 @@ RenderCommand parse_render_command(const std::vector<std::string>& args) {
   g.shading = cli.given("--shading"), g.selection = cli.given("--light-selection");
   g.light_samples = cli.given("--light-samples"), g.bsdf_samples = cli.given("--bsdf-samples");
   g.exposure = cli.given("--exposure"), g.aovs = cli.given("--aov"), g.resolution = cli.given("--resolution");
-  g.target_error = cli.given("--target-error"), g.min_spp = cli.given("--min-spp");
+  g.target_error = cli.given("--target-error"), g.min_spp = cli.given("--min-spp"), g.shard = cli.given("--shard");
   return cmd;
 }
 

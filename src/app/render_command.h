@@ -7,6 +7,7 @@
 #include <radiant/integrator.h>
 #include <radiant/render.h>
 #include <radiant/scene_file.h>
+#include <radiant/shard.h>
 
 #include <string>
 #include <vector>
@@ -25,12 +26,13 @@ struct RenderCommand {
   struct Given {
     bool spp = false, estimator = false, sampler = false, replicates = false, seed = false, shadows = false, shading = false,
          selection = false, light_samples = false, bsdf_samples = false, exposure = false, aovs = false,
-         resolution = false, target_error = false, min_spp = false;
+         resolution = false, target_error = false, min_spp = false, shard = false;
   } given;
   std::vector<std::string> aovs;
   RenderControl control;  // time limit, target error, min spp
   double checkpoint_seconds = 60.0;
   bool keep_state = false;
+  Shard shard;                 // --shard K/N (docs/shards.md)
   bool strict_energy = false;  // the energy rule as an error (docs/materials.md)
   int seed = 0;                // read as an int, kept as RenderOptions::seed
   bool no_shadows = false;

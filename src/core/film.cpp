@@ -80,10 +80,28 @@ bool Film::has_aov(const std::string& name) const {
   return std::find(m_aovs.begin(), m_aovs.end(), name) != m_aovs.end();
 }
 
+void Film::hold_only(std::vector<uint8_t> mask) {
+  if (mask.size() != m_pixels.size())
+    throw RenderError("film: a mask of " + std::to_string(mask.size()) + " pixels for " +
+                      std::to_string(m_pixels.size()));
+  m_held = std::move(mask);
+}
+
+size_t Film::held_count() const {
+  return m_held.empty() ? m_pixels.size() : size_t(std::count(m_held.begin(), m_held.end(), uint8_t(1)));
+}
+
+void Film::copy_pixel(const Film& other, size_t i) {
+  m_pixels[i] = other.m_pixels[i];
+  for (int r = 0; r < m_replicates && m_replicates > 1; ++r)
+    m_replicate_sums[i * m_replicates + r] = other.m_replicate_sums[i * m_replicates + r];
+}
+
 double Film::mean_relative_error() const {
   double sum = 0.0;
   size_t n = 0;
   for (size_t i = 0; i < m_pixels.size(); ++i) {
+    if (!holds(i)) continue;
     if (!error_known(i)) return std::numeric_limits<double>::infinity();
     const double r = relative_error(i);
     if (r >= 0.0) {
@@ -96,19 +114,22 @@ double Film::mean_relative_error() const {
 
 uint64_t Film::total_samples() const {
   uint64_t n = 0;
-  for (const PixelState& p : m_pixels) n += p.radiance.n;
+  for (size_t i = 0; i < m_pixels.size(); ++i) n += holds(i) ? m_pixels[i].radiance.n : 0;
   return n;
 }
 
+// 0 when the film holds no pixel (a shard without tiles).
 uint32_t Film::min_samples() const {
-  uint32_t n = m_pixels.empty() ? 0 : UINT32_MAX;
-  for (const PixelState& p : m_pixels) n = std::min(n, p.radiance.n);
-  return n;
+  uint32_t n = UINT32_MAX;
+  for (size_t i = 0; i < m_pixels.size(); ++i)
+    if (holds(i)) n = std::min(n, m_pixels[i].radiance.n);
+  return n == UINT32_MAX ? 0 : n;
 }
 
 uint32_t Film::max_samples() const {
   uint32_t n = 0;
-  for (const PixelState& p : m_pixels) n = std::max(n, p.radiance.n);
+  for (size_t i = 0; i < m_pixels.size(); ++i)
+    if (holds(i)) n = std::max(n, m_pixels[i].radiance.n);
   return n;
 }
 

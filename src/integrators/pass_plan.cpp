@@ -28,6 +28,7 @@ bool plan_adaptive_pass(Film& film, const RenderOptions& options, const RenderCo
   const uint32_t first = round(static_cast<uint32_t>(std::max(1, control.min_spp)));
   if (film.min_samples() < first) {
     for (size_t i = 0; i < count; ++i) {
+      if (!film.holds(i)) continue;
       PixelState& p = film.pixel(i);
       p.pass_target = std::max(p.radiance.n, first);
     }
@@ -36,6 +37,7 @@ bool plan_adaptive_pass(Film& film, const RenderOptions& options, const RenderCo
   if (film.mean_relative_error() <= control.target_error) return false;
   bool any = false;
   for (size_t i = 0; i < count; ++i) {
+    if (!film.holds(i)) continue;
     PixelState& p = film.pixel(i);
     const uint32_t n = p.radiance.n;
     p.pass_target = n;
@@ -53,7 +55,8 @@ bool plan_adaptive_pass(Film& film, const RenderOptions& options, const RenderCo
 // Without adaptive sampling the passes bring every pixel to 1, 2, 4, ... 64
 // samples, then by 64 a pass up to 256 and by a quarter beyond (a step of
 // max(64, n / 4)), so that the image is even wherever a time limit, a signal
-// or a checkpoint finds it.
+// or a checkpoint finds it. The levels come from the held pixels only (a
+// shard's, Film::hold_only), and only they are planned.
 bool plan_next_pass(Film& film, const RenderOptions& options, const RenderControl& control) {
   if (control.target_error > 0.0) return plan_adaptive_pass(film, options, control);
   const uint32_t cap = static_cast<uint32_t>(options.spp);
@@ -64,6 +67,7 @@ bool plan_next_pass(Film& film, const RenderOptions& options, const RenderContro
   const uint32_t level = static_cast<uint32_t>(std::min<uint64_t>(cap, next));
   bool any = false;
   for (size_t i = 0; i < film.pixel_count(); ++i) {
+    if (!film.holds(i)) continue;
     PixelState& p = film.pixel(i);
     p.pass_target = std::max(p.radiance.n, level);
     any = any || p.radiance.n < p.pass_target;

@@ -45,7 +45,7 @@ class ProgressReport {
   ProgressReport(const Film& film, const RenderOptions& options, const RenderControl& control, const StopPolicy& stop)
       : m_control(control),
         m_stop(stop),
-        m_planned(uint64_t(film.width()) * film.height() * uint64_t(options.spp)),
+        m_planned(uint64_t(film.held_count()) * uint64_t(options.spp)),
         m_at_start(film.total_samples()) {}
 
   // Adaptive: (target / error)^2, the share of the samples still to come.

@@ -4,6 +4,7 @@
 #include <radiant/hash.h>
 #include <radiant/image_io.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -134,8 +135,37 @@ std::map<std::string, std::string> settings_metadata(const RenderSettings& s) {
   return m;
 }
 
-Checkpoint read_checkpoint(const std::string& path) {
-  const Image image = read_image(path);
+std::map<std::string, std::string> shard_metadata(const Shard& shard, int width, int height) {
+  const std::vector<int> owner = tile_shards(width, height, shard.count);
+  return {{"shard", to_string(shard)},
+          {"shard_tiles", std::to_string(std::count(owner.begin(), owner.end(), shard.index))},
+          {"shard_interleave", kShardInterleave}};
+}
+
+namespace {
+
+// A shard's film holds its tiles only: no other pixel may have a sample.
+void read_shard_keys(const Image& image, const Header& h, Shard& shard, Film& film) {
+  if (!image.metadata.count("shard")) return;
+  shard = h.named("shard", [](const std::string& v) { return parse_shard(v, "shard"); });
+  if (h.text("shard_interleave") != kShardInterleave)
+    h.fail("shard_interleave", "expected '" + std::string(kShardInterleave) + "', got '" + h.text("shard_interleave") + "'");
+  const std::string tiles = shard_metadata(shard, image.width, image.height).at("shard_tiles");
+  if (h.text("shard_tiles") != tiles)
+    h.fail("shard_tiles", "expected " + tiles + " tiles for shard " + to_string(shard) + " of a " +
+                              std::to_string(image.width) + "x" + std::to_string(image.height) + " image, got '" +
+                              h.text("shard_tiles") + "'");
+  std::vector<uint8_t> mask = shard_pixel_mask(image.width, image.height, shard);
+  for (size_t i = 0; i < mask.size(); ++i)
+    if (!mask[i] && (film.pixel(i).radiance.n != 0 || film.pixel(i).pass_target != 0))
+      h.fail("shard", "damaged: pixel (" + std::to_string(i % size_t(image.width)) + ", " +
+                          std::to_string(i / size_t(image.width)) + ") lies outside shard " + to_string(shard) +
+                          "'s tiles but has samples");
+  film.hold_only(std::move(mask));
+}
+
+// Everything read_checkpoint() reads but the scene file's digest.
+Checkpoint read_state(const Image& image, const std::string& path) {
   const Header h(image, path);
   if (h.text("state") != "resumable") h.fail("state", "not 'resumable'");
   RenderSettings s;
@@ -165,6 +195,18 @@ Checkpoint read_checkpoint(const std::string& path) {
   s.min_spp = static_cast<int>(h.integer("min_spp", 1u << 24));
   s.render_seconds = h.number("render_time_total_seconds");
   s.nonfinite_samples = h.integer("nonfinite_samples_total", UINT64_MAX);
+  Film film = Film::from_image(image, s.aovs, path, effective_replicates(o.sampler, o.replicates));
+  read_shard_keys(image, h, s.shard, film);
+  return {std::move(s), std::move(film)};
+}
+
+}  // namespace
+
+Checkpoint read_checkpoint(const std::string& path) {
+  const Image image = read_image(path);
+  Checkpoint c = read_state(image, path);
+  const Header h(image, path);
+  const RenderSettings& s = c.settings;
   std::string digest;
   try {
     digest = file_digest(s.scene_path);
@@ -173,8 +215,19 @@ Checkpoint read_checkpoint(const std::string& path) {
   }
   if (digest != s.scene_digest)
     h.fail("scene_digest", "the scene file " + s.scene_path + " has changed since the checkpoint was written");
-  Film film = Film::from_image(image, s.aovs, path, effective_replicates(o.sampler, o.replicates));
-  return {std::move(s), std::move(film)};
+  return c;
+}
+
+ShardFile read_shard(const std::string& path) {
+  Image image = read_image(path);
+  const Header h(image, path);
+  if (!image.metadata.count("shard"))
+    throw InputError(path + ": header radiant:shard: missing (not a shard written by radiant render --shard)");
+  Checkpoint c = read_state(image, path);
+  const std::string& end = h.text("render_end");
+  if (end != "complete" && end != "time_limit")
+    h.fail("render_end", "the shard is unfinished ('" + end + "'); continue it with radiant render --resume " + path);
+  return {std::move(c), std::move(image.metadata)};
 }
 
 }  // namespace radiant

@@ -8,6 +8,7 @@ namespace radiant {
 int run_compare(const std::vector<std::string>& args);
 int run_converge(const std::vector<std::string>& args);
 int run_lobe(const std::vector<std::string>& args);
+int run_merge(const std::vector<std::string>& args);
 
 namespace {
 const std::map<std::string, CommandFn>& command_table() {
@@ -15,6 +16,7 @@ const std::map<std::string, CommandFn>& command_table() {
       {"compare", &run_compare},
       {"converge", &run_converge},
       {"lobe", &run_lobe},
+      {"merge", &run_merge},
   };
   return table;
 }

@@ -1,4 +1,4 @@
-// Sub-commands beyond `render` (compare, converge, lobe), each in its own
+// Sub-commands beyond `render` (compare, converge, lobe, merge), each in its own
 // file under src/tools/, looked up by name. The HTML report is not one: it
 // is bench/charts/report.py.
 #pragma once
