@@ -8,6 +8,7 @@
 
 #include <radiant/image_io.h>
 #include <radiant/render.h>
+#include <radiant/sampler.h>
 #include <radiant/shard.h>
 
 #include <gtest/gtest.h>
@@ -16,6 +17,7 @@
 #include <cstring>
 #include <fstream>
 #include <set>
+#include <sstream>
 
 namespace radiant::test {
 namespace {
@@ -44,7 +46,9 @@ constexpr const char* kMcScene = R"({
 // The header keys a merge may write differently from one process: time.
 const std::set<std::string> kTimeKeys = {"render_time_seconds", "rays_per_second", "render_time_total_seconds"};
 
-void expect_identical(const std::string& merged_path, const std::string& one_path) {
+// `also`: keys of the runs' history besides time (rays_traced counts each
+// shard's last run, as a resumed render's header does).
+void expect_identical(const std::string& merged_path, const std::string& one_path, const std::set<std::string>& also = {}) {
   const Image a = read_image(merged_path), b = read_image(one_path);
   ASSERT_EQ(a.width, b.width);
   ASSERT_EQ(a.height, b.height);
@@ -58,7 +62,7 @@ void expect_identical(const std::string& merged_path, const std::string& one_pat
   for (const auto& e : a.metadata) keys.insert(e.first);
   for (const auto& e : b.metadata) keys.insert(e.first);
   for (const std::string& k : keys) {
-    if (kTimeKeys.count(k)) continue;
+    if (kTimeKeys.count(k) || also.count(k)) continue;
     EXPECT_EQ(a.metadata.count(k) ? a.metadata.at(k) : "(missing)", b.metadata.count(k) ? b.metadata.at(k) : "(missing)")
         << "header key " << k;
   }
@@ -89,7 +93,8 @@ RunResult render(const std::vector<std::string>& scene_and_flags, const std::vec
 TEST(Shards, ThreeShardsMergedAreBitIdenticalToOneProcess) {
   ScratchDir dir;
   for (const Case& c : cases(dir)) {
-    for (const bool keep : {true, false}) {
+    // Without the state only once: the channels are the same.
+    for (const bool keep : c.name == "mc" ? std::vector<bool>{true, false} : std::vector<bool>{true}) {
       SCOPED_TRACE(c.name + (keep ? " --keep-state" : ""));
       const std::vector<std::string> state = keep ? std::vector<std::string>{"--keep-state"} : std::vector<std::string>{};
       const std::string one = (dir / "one.exr").string();
@@ -131,7 +136,7 @@ TEST(Shards, AShardResumedToMoreSamplesMergesToTheOneProcessRender) {
   const std::string merged = (dir / "merged.exr").string();
   const RunResult m = run_radiant({"merge", parts[0], parts[1], parts[2], "-o", merged, "--quiet"});
   ASSERT_EQ(m.status, 0) << m.err;
-  expect_identical(merged, one);
+  expect_identical(merged, one, {"rays_traced"});
 }
 
 // Exit 2, one line holding `must_name`, and nothing new in the directory.
@@ -209,10 +214,17 @@ TEST(Shards, PartialWritesWhatIsThereAndNamesTheMissingTiles) {
   EXPECT_EQ(merged.metadata.at("missing_shards"), "1/3");
   // The missing tiles are those of shard 1, and black; the others as in one process.
   const std::vector<int> owner = tile_shards(60, 40, 3);
-  std::string tiles;
+  std::set<int> listed;
+  std::istringstream ranges(merged.metadata.at("missing_tiles"));
+  for (std::string range; std::getline(ranges, range, ',');) {
+    const size_t dash = range.find('-');
+    const int lo = std::stoi(range.substr(0, dash)), hi = dash == std::string::npos ? lo : std::stoi(range.substr(dash + 1));
+    for (int t = lo; t <= hi; ++t) listed.insert(t);
+  }
+  std::set<int> lost;
   for (size_t t = 0; t < owner.size(); ++t)
-    if (owner[t] == 1) tiles += (tiles.empty() ? "" : ",") + std::to_string(t);
-  EXPECT_EQ(merged.metadata.at("missing_tiles"), tiles);
+    if (owner[t] == 1) lost.insert(int(t));
+  EXPECT_EQ(listed, lost) << merged.metadata.at("missing_tiles");
   for (int y = 0; y < 40; ++y)
     for (int x = 0; x < 60; ++x) {
       const bool lost = owner[size_t(y / 16) * 4 + size_t(x / 16)] == 1;
@@ -271,7 +283,7 @@ TEST(Shards, TheRenderLoopPlansOnlyTheShardsPixels) {
   const Scene scene = scene_from_json(kMcScene);
   RenderOptions o;
   o.spp = 5;
-  Film film(60, 40, {}, 1);
+  Film film(60, 40, {}, effective_replicates(o.sampler, o.replicates));
   const std::vector<uint8_t> mask = shard_pixel_mask(60, 40, {2, 3});
   film.hold_only(mask);
   const RenderResult r = render_film(scene, o, std::move(film));
