@@ -180,7 +180,17 @@ Image read_image(const std::string& path) {
                    path);
   const size_t nc = spec.nchannels;
   std::vector<float> pixels(size_t(spec.width) * spec.height * nc);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data())) {
+  // A checkpoint's channels are all 32-bit (float and exact unsigned): one
+  // read of the native data serves both, where a read per unsigned channel
+  // would decompress the whole file again for each (a 1080p shard: 20 times).
+  bool native = spec.channelformats.size() == nc;
+  for (size_t c = 0; native && c < nc; ++c)
+    native = spec.channelformats[c] == OIIO::TypeDesc::FLOAT || spec.channelformats[c] == OIIO::TypeDesc::UINT32;
+  // The unsigned channels' bits sit in `pixels` until they are moved out below.
+  if (native) {
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UNKNOWN, pixels.data()))
+      throw InputError(path + ": cannot read the image: " + in->geterror());
+  } else if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data())) {
     throw InputError(path + ": cannot read the image: " + in->geterror());
   }
   std::vector<std::string> names;
@@ -195,7 +205,9 @@ Image read_image(const std::string& path) {
   for (size_t c = nc; c-- > 0;) {
     if (c >= spec.channelformats.size() || spec.channelformats[c].basetype != OIIO::TypeDesc::UINT32) continue;
     std::vector<uint32_t> exact(size_t(spec.width) * spec.height);
-    if (!in->read_image(0, 0, int(c), int(c) + 1, OIIO::TypeDesc::UINT32, exact.data()))
+    if (native)
+      for (size_t i = 0; i < exact.size(); ++i) exact[i] = std::bit_cast<uint32_t>(pixels[i * nc + c]);
+    else if (!in->read_image(0, 0, int(c), int(c) + 1, OIIO::TypeDesc::UINT32, exact.data()))
       throw InputError(path + ": cannot read channel " + names[c] + ": " + in->geterror());
     image.uint_channels.insert(image.uint_channels.begin(), names[c]);
     image.uint_planes.insert(image.uint_planes.begin(), std::move(exact));
