@@ -42,6 +42,71 @@ class SphericalRectangle {
   double m_b0 = 0, m_b1 = 0, m_k = 0, m_solid_angle = 0;
 };
 
+// What a spherical rectangle needs of its planar rectangle corner + s ex + t
+// ey (s, t in [0, 1], ex and ey orthogonal) whatever the viewpoint: the
+// orthonormal frame (x along ex, y along ey, z = x cross y) and the extents
+// (metres), computed once per light.
+struct RectangleFrame {
+  RectangleFrame() = default;
+  RectangleFrame(Vec3 corner, Vec3 ex, Vec3 ey);
+
+  Vec3d corner_d, x_d, y_d, z_d;  // double: the viewpoint's projection
+  Vec3 corner, x, y;              // float: rebuilding sampled points
+  float width = 0, height = 0;    // |ex|, |ey|
+};
+
+// Below this solid angle (sr) SphericalRectangleF samples in double: in float
+// the sampled x loses ~1e-7 / Omega of the rectangle's width (the angle
+// u Omega is added to one of order 1), see docs/lights.md.
+inline constexpr float kMinFloatRectangleSolidAngle = 1e-3f;
+// Above this bound on a float sample's rounding error (a fraction of the
+// rectangle's extents; a first-order bound computed with the sample: the
+// viewpoint nearly in a huge light's plane, near an edge or a corner)
+// SphericalRectangleF samples in double.
+inline constexpr float kFloatSampleTolerance = 1e-4f;
+
+// The spherical rectangle of `frame` seen from `origin`, mostly in float:
+// the same map as SphericalRectangle (Urena, Fajardo and King 2013), with the
+// interior-angle sums replaced by exact identities free of inverse
+// trigonometry and cancellation (docs/lights.md, "Spherical rectangle in
+// float"): the solid angle by Van Oosterom and Strackee's formula on the two
+// triangles (the triple products are exact: h |ex| |ey|), the angle k of the
+// x edge by its cosine and sine as products of the edge-plane normals, the
+// sampled angle k + u Omega by angle addition. The viewpoint is projected
+// onto the frame in double (its height above a light nearly edge-on keeps
+// its relative accuracy); below kMinFloatRectangleSolidAngle the sample is
+// made in double from there.
+class SphericalRectangleF {
+ public:
+  SphericalRectangleF(const RectangleFrame& frame, Vec3 origin);
+
+  // Solid angle (sr); 0 when the origin is in the rectangle's plane.
+  float solid_angle() const { return m_solid_angle; }
+  bool valid() const { return m_solid_angle > 0.0f; }
+  // Whether sample() works in double (the solid angle is below
+  // kMinFloatRectangleSolidAngle).
+  bool samples_in_double() const { return m_solid_angle < kMinFloatRectangleSolidAngle; }
+  // The point of the rectangle (world space) that u maps to, uniformly
+  // distributed in solid angle; valid() must hold. *in_double (if given)
+  // says whether it was made in double: below the solid-angle threshold, or
+  // where the float map's error bound exceeds kFloatSampleTolerance.
+  Vec3 sample(Vec2 u, bool* in_double = nullptr) const;
+
+ private:
+  Vec3 sample_double(Vec2 u) const;
+  // The rectangle's point at offsets dx, dy (clamped) from the corner.
+  Vec3 on_rectangle(float dx, float dy) const;
+
+  const RectangleFrame* m_frame;
+  double m_x0d = 0, m_y0d = 0, m_hd = 0;  // the origin's offsets, double
+  float m_x0 = 0, m_y0 = 0, m_h = 0;      // the same in float; h = -z0 >= 0
+  float m_solid_angle = 0;
+};
+
+// SphericalRectangleF(frame, origin).solid_angle() without the sampling
+// set-up (the pdf of a direction: 1 / solid angle).
+float rectangle_solid_angle(const RectangleFrame& frame, Vec3 origin);
+
 // The spherical triangle with vertices at the unit directions a, b, c (Arvo
 // 1995, "Stratified Sampling of Spherical Triangles"). Its solid angle comes
 // from Van Oosterom and Strackee's formula (1983), accurate for small
