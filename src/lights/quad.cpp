@@ -1,7 +1,6 @@
 #include "lights/quad.h"
 
 #include <radiant/params.h>
-#include <radiant/spherical.h>
 
 #include <radiant/scene_builder.h>
 #include "lights/stand_in.h"
@@ -15,6 +14,7 @@ QuadLight::QuadLight(Vec3 corner, Vec3 edge_u, Vec3 edge_v, Rgb radiance)
   m_normal = c / m_area;
   const float cos_edges = glm::dot(edge_u, edge_v) / (glm::length(edge_u) * glm::length(edge_v));
   m_rectangle = std::abs(cos_edges) < 1e-5f;
+  if (m_rectangle) m_frame = RectangleFrame(corner, edge_u, edge_v);
 }
 
 std::unique_ptr<Light> QuadLight::create(const ParamSet& params, SceneBuilder& builder) {
@@ -46,7 +46,7 @@ bool in_triangle_warp_range(double omega) {
 
 double QuadLight::warp_solid_angle(Vec3 p) const {
   if (m_rectangle) {
-    const double omega = SphericalRectangle(p, m_corner, m_edge_u, m_edge_v).solid_angle();
+    const double omega = rectangle_solid_angle(m_frame, p);
     return omega >= kMinSphericalSolidAngle ? omega : 0.0;
   }
   // Two triangles: each must be within the triangle warp's accurate range.
@@ -67,7 +67,7 @@ std::optional<LightSample> QuadLight::sample_li(const ShadingPoint& sp, Vec2 u, 
 }
 
 std::optional<LightSample> QuadLight::sample_rectangle(const ShadingPoint& sp, Vec2 u, bool* fallback) const {
-  const SphericalRectangle sr(sp.p, m_corner, m_edge_u, m_edge_v);
+  const SphericalRectangleF sr(m_frame, sp.p);
   if (!(sr.solid_angle() >= kMinSphericalSolidAngle)) {
     *fallback = true;
     return std::nullopt;

@@ -4,7 +4,8 @@
 // Strategies (densities per unit solid angle at the receiver):
 //  - Best: uniform over the solid angle the quad subtends, pdf 1 / Omega.
 //    A rectangle uses the spherical-rectangle warp (Urena, Fajardo and King
-//    2013); a parallelogram that is not a rectangle is split into two
+//    2013) in float from a frame cached per light (SphericalRectangleF,
+//    spherical.h; double where float is not accurate); a parallelogram that is not a rectangle is split into two
 //    spherical triangles (Arvo 1995) chosen in proportion to their solid
 //    angles. Where Omega < kMinSphericalSolidAngle (spherical.h) the warps
 //    lose their accuracy and Best falls back to area sampling.
@@ -13,6 +14,7 @@
 #pragma once
 
 #include <radiant/light.h>
+#include <radiant/spherical.h>
 
 namespace radiant {
 
@@ -62,6 +64,7 @@ class QuadLight final : public Light {
   Rgb m_radiance;
   float m_area;
   bool m_rectangle;  // edges orthogonal: the spherical-rectangle warp applies
+  RectangleFrame m_frame;  // the warp's viewpoint-independent part (rectangles)
 };
 
 }  // namespace radiant

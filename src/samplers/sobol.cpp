@@ -83,16 +83,20 @@ uint32_t shuffle_index(uint32_t index, uint32_t seed) {
 }
 
 void SobolSampler::start_pixel_sample(Pixel pixel, uint32_t index, uint32_t dimension) {
+  m_dimension = dimension;
+  // The same sample again (the render loop resumes it after the camera's
+  // dimensions): its keys are those of the previous call.
+  if (m_has_key && pixel == m_pixel && index == m_sample) return;
   if (pixel != m_pixel || !m_has_key) {
     m_pixel_key = hash_values(static_cast<uint32_t>(pixel.x), static_cast<uint32_t>(pixel.y), m_seed, 0x50b0u);
     m_has_key = true;
   }
   m_pixel = pixel;
+  m_sample = index;
   const ReplicateIndex ri = replicate_index(index, m_replicates);
   m_request_base = replicate_key(m_pixel_key, ri.replicate);
   m_index = ri.index;
   m_index_reversed = reverse_bits(ri.index);
-  m_dimension = dimension;
 }
 
 uint64_t SobolSampler::request_key() const {

@@ -58,10 +58,11 @@ class SobolSampler final : public Sampler {
   int m_spp;
   uint32_t m_replicates;
   uint64_t m_seed;
-  uint64_t m_pixel_key = 0;    // hash of (pixel, seed)
+  uint64_t m_pixel_key = 0;    // hash of (pixel, seed), kept while the pixel is
   uint64_t m_request_base = 0;  // the current replicate's key
   bool m_has_key = false;
   Pixel m_pixel{0, 0};
+  uint32_t m_sample = 0;           // the sample's number in its pixel
   uint32_t m_index = 0;            // within the replicate
   uint32_t m_index_reversed = 0;  // reverse_bits(m_index)
   uint32_t m_dimension = 0;

@@ -60,6 +60,9 @@ StratifiedSampler::StratifiedSampler(int spp, uint64_t seed, int replicates)
 }
 
 void StratifiedSampler::start_pixel_sample(Pixel pixel, uint32_t index, uint32_t dimension) {
+  m_dimension = dimension;
+  // The same sample again: its keys are those of the previous call.
+  if (m_has_key && pixel == m_pixel && index == m_sample) return;
   if (pixel != m_pixel || !m_has_key) {
     m_pixel_key = hash_values(static_cast<uint32_t>(pixel.x), static_cast<uint32_t>(pixel.y), m_seed, 0x5a17u);
     m_has_key = true;
@@ -70,7 +73,6 @@ void StratifiedSampler::start_pixel_sample(Pixel pixel, uint32_t index, uint32_t
   m_in_more = replicate_samples(static_cast<uint32_t>(m_spp), ri.replicate, m_replicates) == m_more.n;
   m_sample = index;
   m_index = ri.index;
-  m_dimension = dimension;
 }
 
 uint64_t StratifiedSampler::permutation_key() const {
