@@ -99,7 +99,9 @@ class SphericalRectangleF {
 
   const RectangleFrame* m_frame;
   double m_x0d = 0, m_y0d = 0, m_hd = 0;  // the origin's offsets, double
-  float m_x0 = 0, m_y0 = 0, m_h = 0;      // the same in float; h = -z0 >= 0
+  // The same and the extents in float, in units of m_unit (metres): the
+  // largest of them, so that the float map neither overflows nor underflows.
+  float m_x0 = 0, m_y0 = 0, m_h = 0, m_w = 0, m_l = 0, m_unit = 1;
   float m_solid_angle = 0;
 };
 

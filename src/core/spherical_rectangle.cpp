@@ -21,6 +21,7 @@ template <typename T>
 struct RectangleSetup {
   T x0, x1, y0, y1, h;
   T w, l;  // x1 - x0 and y1 - y0 as given (not as rounded differences)
+  T ra, rd;  // distances to the corners (x0, y0) and (x0, y1)
   T solid_angle;
   T cos_k, sin_k;  // k = 2 pi - g2 - g3, the interior angles on the x0 edge
   T b0, b1;        // the z of the normals of the planes through y0 and y1
@@ -46,24 +47,28 @@ RectangleSetup<T> make_setup(T x0, T y0, T h, T w, T l) {
   r.h = h;
   r.w = w;
   r.l = l;
+  const T h2 = h * h, x0_2 = x0 * x0;
+  r.ra = std::sqrt(x0_2 + y0 * y0 + h2);
+  r.rd = std::sqrt(x0_2 + r.y1 * r.y1 + h2);
   return r;
 }
 
 // Solid angle: the triangles ABC plus ACD of the corners A (x0, y0),
 // B (x1, y0), C (x1, y1), D (x0, y1) by Van Oosterom and Strackee (1983),
 // tan(Omega / 2) = |a.(b x c)| / (|a||b||c| + (a.b)|c| + (b.c)|a| + (c.a)|b|);
-// both triple products are h w l exactly (b - a and c - a are edges).
+// both triple products are h w l exactly (b - a and c - a are edges). The
+// two half angles are added as the argument of (d1 + i t)(d2 + i t): one
+// atan2, in (0, pi) since Omega < 2 pi.
 template <typename T>
 T setup_solid_angle(const RectangleSetup<T>& r) {
-  const T x0 = r.x0, x1 = r.x1, y0 = r.y0, y1 = r.y1, h2 = r.h * r.h;
-  const T ra = std::sqrt(x0 * x0 + y0 * y0 + h2), rb = std::sqrt(x1 * x1 + y0 * y0 + h2);
-  const T rc = std::sqrt(x1 * x1 + y1 * y1 + h2), rd = std::sqrt(x0 * x0 + y1 * y1 + h2);
+  const T x0 = r.x0, x1 = r.x1, y0 = r.y0, y1 = r.y1, h2 = r.h * r.h, ra = r.ra, rd = r.rd;
+  const T rb = std::sqrt(x1 * x1 + y0 * y0 + h2), rc = std::sqrt(x1 * x1 + y1 * y1 + h2);
   const T triple = r.h * r.w * r.l;
   const T ab = x0 * x1 + y0 * y0 + h2, bc = x1 * x1 + y0 * y1 + h2, ca = x0 * x1 + y0 * y1 + h2;
   const T cd = x0 * x1 + y1 * y1 + h2, da = x0 * x0 + y0 * y1 + h2;
   const T d1 = ra * rb * rc + ab * rc + bc * ra + ca * rb;
   const T d2 = ra * rc * rd + ca * rd + cd * ra + da * rc;
-  return std::max(T(0), T(2) * (std::atan2(triple, d1) + std::atan2(triple, d2)));
+  return std::max(T(0), T(2) * std::atan2(triple * (d1 + d2), d1 * d2 - triple * triple));
 }
 
 // What the map needs besides the solid angle. The interior angles g2 (at D)
@@ -74,8 +79,7 @@ T setup_solid_angle(const RectangleSetup<T>& r) {
 // angle addition, each term bounded by a0 a2 a3^2 (no loss of accuracy).
 template <typename T>
 void add_sampling(RectangleSetup<T>& r) {
-  const T x0 = r.x0, y0 = r.y0, y1 = r.y1, h = r.h, h2 = h * h;
-  const T ra = std::sqrt(x0 * x0 + y0 * y0 + h2), rd = std::sqrt(x0 * x0 + y1 * y1 + h2);
+  const T x0 = r.x0, y0 = r.y0, y1 = r.y1, h = r.h, h2 = h * h, ra = r.ra, rd = r.rd;
   const T a0 = std::sqrt(h2 + y0 * y0), a2 = std::sqrt(h2 + y1 * y1), a3_2 = h2 + x0 * x0;
   const T inv = T(1) / (a0 * a2 * a3_2);
   r.cos_k = -(x0 * x0 * y0 * y1 + h2 * ra * rd) * inv;
@@ -143,25 +147,31 @@ SphericalRectangleF::SphericalRectangleF(const RectangleFrame& frame, Vec3 origi
   m_x0d = glm::dot(d, frame.x_d);
   m_y0d = glm::dot(d, frame.y_d);
   m_hd = std::abs(glm::dot(d, frame.z_d));
-  m_x0 = float(m_x0d);
-  m_y0 = float(m_y0d);
-  m_h = float(m_hd);
-  if (!(m_h > 0.0f)) return;  // the viewpoint lies in the rectangle's plane
-  m_solid_angle = setup_solid_angle(make_setup<float>(m_x0, m_y0, m_h, frame.width, frame.height));
+  if (!(m_hd > 0.0)) return;  // the viewpoint lies in the rectangle's plane
+  // The float map works in units of the largest offset or extent, so that
+  // r^3 neither overflows nor underflows whatever the scene's scale.
+  const double unit = std::max({std::abs(m_x0d), std::abs(m_y0d), m_hd, double(frame.width), double(frame.height)});
+  const double inv = 1.0 / unit;
+  m_unit = float(unit);
+  m_x0 = float(m_x0d * inv);
+  m_y0 = float(m_y0d * inv);
+  m_h = float(m_hd * inv);
+  m_w = float(double(frame.width) * inv);
+  m_l = float(double(frame.height) * inv);
+  m_solid_angle = setup_solid_angle(make_setup<float>(m_x0, m_y0, m_h, m_w, m_l));
 }
 
 Vec3 SphericalRectangleF::sample(Vec2 u, bool* in_double) const {
   if (in_double) *in_double = true;
   if (samples_in_double()) return sample_double(u);
-  const RectangleFrame& f = *m_frame;
-  auto r = make_setup<float>(m_x0, m_y0, m_h, f.width, f.height);
+  auto r = make_setup<float>(m_x0, m_y0, m_h, m_w, m_l);
   r.solid_angle = m_solid_angle;
   add_sampling(r);
   float x, y;
   const float bound = sample_local<float>(r, u.x, u.y, &x, &y);
   if (!(bound * 0x1p-24f <= kFloatSampleTolerance)) return sample_double(u);
   if (in_double) *in_double = false;
-  return on_rectangle(x - m_x0, y - m_y0);
+  return on_rectangle((x - m_x0) * m_unit, (y - m_y0) * m_unit);
 }
 
 Vec3 SphericalRectangleF::sample_double(Vec2 u) const {

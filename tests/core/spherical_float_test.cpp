@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 namespace radiant {
@@ -31,7 +33,7 @@ Vec3 tilt(Vec3 v) {
 // The unit square [0,1]^2 at z = 0 (tilted), seen from local (x, y, z), or a
 // w x l rectangle.
 Config local(const char* name, Vec3 o, float w = 1, float l = 1) {
-  return {name, tilt(o), tilt(Vec3(0.0f)), tilt(Vec3(w, 0, 0)), tilt(Vec3(0, l, 0))};
+  return {name, tilt(o), Vec3(0.0f), tilt(Vec3(w, 0, 0)), tilt(Vec3(0, l, 0))};
 }
 
 std::vector<Config> configs() {
@@ -60,6 +62,9 @@ std::vector<Config> configs() {
       // Grazing: far along the plane, low above it.
       local("grazing", Vec3(6.0f, 0.5f, 0.05f)),
       local("grazing-diagonal", Vec3(-4.0f, -3.0f, 0.02f)),
+      // Scene scales far from metres (r^3 beyond float range in metres).
+      local("front-1e15", Vec3(0.3e15f, 0.6e15f, 1e15f), 1e15f, 1e15f),
+      local("front-1e-15", Vec3(0.3e-15f, 0.6e-15f, 1e-15f), 1e-15f, 1e-15f),
   };
 }
 
@@ -127,6 +132,11 @@ TEST(SphericalRectangleF, MatchesTheDoubleReferenceOnHostileConfigurations) {
                                       << e.in_double << " of the samples in double), errors "
                                       << e.solid_angle << " rel, s " << e.s << ", t " << e.t << ", direction "
                                       << e.direction << " rad");
+    // RADIANT_SPHERICAL_TABLE=1 prints the errors (docs/lights.md quotes them).
+    if (std::getenv("RADIANT_SPHERICAL_TABLE")) {
+      std::printf("| %s | %.3g | %.3g | %.2g | %.2g | %.2g | %.2g |\n", c.name, ref.solid_angle(), e.in_double,
+                  e.solid_angle, e.s, e.t, e.direction);
+    }
     EXPECT_LE(e.solid_angle, kSolidAngleTolerance);
     EXPECT_LE(e.s, kExtentTolerance);
     EXPECT_LE(e.t, kExtentTolerance);
@@ -142,7 +152,7 @@ TEST(SphericalRectangleF, SolidAngleIsZeroInThePlaneAndPointsStayOnTheRectangle)
     const RectangleFrame f(c.corner, c.ex, c.ey);
     const SphericalRectangleF fast(f, c.origin);
     EXPECT_EQ(rectangle_solid_angle(f, c.origin), fast.solid_angle()) << c.name;
-    const Vec3 n = glm::normalize(glm::cross(c.ex, c.ey));
+    const Vec3 n(glm::normalize(glm::cross(Vec3d(c.ex), Vec3d(c.ey))));  // double: 1e-15 edges
     for (Vec2 u : square_points()) {
       const Vec3 p = fast.sample(u);
       ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) << c.name;
