@@ -1,7 +1,8 @@
 // Micro-benchmarks of the sampling routines: every warp of
 // include/radiant/sampling.h with its density and its inverse, the
 // solid-angle warps of include/radiant/spherical.h (spherical rectangle and
-// triangle: construction from a viewpoint, sample, invert, solid angle),
+// triangle: construction from a viewpoint, sample, invert, solid angle; the
+// float rectangle SphericalRectangleF from its cached frame),
 // Distribution1D / Distribution2D sampling and densities at the sizes the
 // renderer meets (a light selection of 8, a mesh light of 80 triangles, a
 // 512-bin row, a 512 x 256 environment map), and power_heuristic.
@@ -200,6 +201,19 @@ void register_spherical() {
     auto rect = std::make_shared<SphericalRectangle>(Vec3(0.3f, 0.0f, 0.4f), corner, ex, ey);
     auto p = derived<Vec3>([&](Vec2 u) { return rect->sample(u); });
     return [=](size_t i) { return rect->invert(p[i]); };
+  });
+
+  // The float rectangle (what a quad light uses): the frame is built once,
+  // the solid angle alone (pdf_li), construction and sample per viewpoint
+  // (sample_li), and the share of the float path the viewpoints take.
+  const auto frame = std::make_shared<RectangleFrame>(corner, ex, ey);
+  add("spherical_rectangle_f_solid_angle", [=] {
+    auto o = viewpoints();
+    return [=](size_t i) { return rectangle_solid_angle(*frame, o[i]); };
+  });
+  add("spherical_rectangle_f_construct_sample", [=] {
+    auto o = viewpoints();
+    return [=](size_t i) { return SphericalRectangleF(*frame, o[i]).sample(points()[i]); };
   });
 
   // Triangle: one of the rectangle's halves.
