@@ -74,8 +74,10 @@ inline constexpr float kFloatSampleTolerance = 1e-4f;
 // x edge by its cosine and sine as products of the edge-plane normals, the
 // sampled angle k + u Omega by angle addition. The viewpoint is projected
 // onto the frame in double (its height above a light nearly edge-on keeps
-// its relative accuracy); below kMinFloatRectangleSolidAngle the sample is
-// made in double from there.
+// its relative accuracy); below kMinFloatRectangleSolidAngle, or where the
+// float sample's error bound exceeds kFloatSampleTolerance, the sample is
+// made in double from there. It keeps a pointer to the frame, which must
+// outlive it.
 class SphericalRectangleF {
  public:
   SphericalRectangleF(const RectangleFrame& frame, Vec3 origin);
