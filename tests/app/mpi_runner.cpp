@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -73,6 +74,14 @@ bool mpi_available(std::string* why) {
 std::vector<std::string> mpirun_args(int ranks, const std::vector<std::string>& args) {
   std::vector<std::string> all = {"--oversubscribe", "--allow-run-as-root", "--bind-to", "none",
                                   "-np", std::to_string(ranks)};
+  // Under AddressSanitizer (tools/test.sh's second stage) the ranks keep
+  // every check but leak detection: Open MPI's plugins, unloaded by
+  // MPI_Finalize, leave allocations that LeakSanitizer reports from an
+  // unknown module, which no suppression can match (docs/fuzzing.md).
+  if (const char* asan = std::getenv("ASAN_OPTIONS")) {
+    all.push_back("-x");
+    all.push_back("ASAN_OPTIONS=" + std::string(asan) + ":detect_leaks=0");
+  }
 #ifdef RADIANT_MPI_BINARY
   all.push_back(RADIANT_MPI_BINARY);
 #endif
