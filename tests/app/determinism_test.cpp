@@ -2,6 +2,7 @@
 // threads (SPEC.md), for every sampler: through the library's render() and
 // through the binary's EXR files.
 #include "app/binary_runner.h"
+#include "app/noisy_scene.h"
 #include "support/scene_support.h"
 
 #include <radiant/image_io.h>
@@ -14,24 +15,8 @@
 namespace radiant::test {
 namespace {
 
-// Noise from an area light and a glossy lobe, so that a sample drawn from
-// the wrong place would change the pixels; several tiles (16 px) per axis.
-constexpr const char* kScene = R"({
-  "camera": {"position": [0, 1, 3.2], "look_at": [0, 0.8, 0], "fov_y": 45, "resolution": [40, 34]},
-  "materials": {
-    "white": {"type": "lambert", "albedo": 0.7},
-    "glossy": {"type": "phong", "diffuse": 0.2, "specular": 0.5, "exponent": 30}
-  },
-  "shapes": [
-    {"type": "quad", "corner": [-2, 0, -2], "edge_u": [0, 0, 4], "edge_v": [4, 0, 0], "material": "white"},
-    {"type": "sphere", "center": [-0.4, 0.5, 0], "radius": 0.5, "material": "glossy"},
-    {"type": "sphere", "center": [0.6, 0.35, 0.3], "radius": 0.35, "material": "white"}
-  ],
-  "lights": [
-    {"type": "quad", "corner": [-0.5, 2, -0.5], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "radiance": 5},
-    {"type": "point", "position": [1, 1.5, 1], "intensity": 1}
-  ]
-})";
+// Several tiles (16 px) per axis.
+const std::string kScene = noisy_scene(40, 34);
 
 const SamplerType kSamplers[] = {SamplerType::Independent, SamplerType::Stratified, SamplerType::Sobol};
 

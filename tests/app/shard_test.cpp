@@ -3,6 +3,7 @@
 // channel and the state, also after a shard was resumed to more samples;
 // every bad set of shards is exit 2, one line, nothing written.
 #include "app/binary_runner.h"
+#include "app/noisy_scene.h"
 #include "app/scene_dir.h"
 #include "support/scene_support.h"
 
@@ -24,24 +25,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// An area light, a glossy lobe and Sobol replicates: Monte Carlo noise in
-// every pixel; 4x3 tiles of 16 pixels, the last row and column partial.
-constexpr const char* kMcScene = R"({
-  "camera": {"position": [0, 1, 3.2], "look_at": [0, 0.8, 0], "fov_y": 45, "resolution": [60, 40]},
-  "materials": {
-    "white": {"type": "lambert", "albedo": 0.7},
-    "glossy": {"type": "phong", "diffuse": 0.2, "specular": 0.5, "exponent": 30}
-  },
-  "shapes": [
-    {"type": "quad", "corner": [-2, 0, -2], "edge_u": [0, 0, 4], "edge_v": [4, 0, 0], "material": "white"},
-    {"type": "sphere", "center": [-0.4, 0.5, 0], "radius": 0.5, "material": "glossy"},
-    {"type": "sphere", "center": [0.6, 0.35, 0.3], "radius": 0.35, "material": "white"}
-  ],
-  "lights": [
-    {"type": "quad", "corner": [-0.5, 2, -0.5], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "radiance": 5},
-    {"type": "point", "position": [1, 1.5, 1], "intensity": 1}
-  ]
-})";
+// 4x3 tiles of 16 pixels, the last row and column partial.
+const std::string kMcScene = noisy_scene(60, 40);
 
 // The header keys a merge may write differently from one process: time.
 const std::set<std::string> kTimeKeys = {"render_time_seconds", "rays_per_second", "render_time_total_seconds"};
@@ -178,7 +163,7 @@ TEST(Shards, EveryBadSetOfShardsIsExitTwoNamingTheFileAndWritesNothing) {
   const std::string bad_state = (dir / "bad-state.exr").string();
   write_image(tampered, bad_state);
   // A shard of the scene edited after the others were rendered.
-  dir.write("mc.json", std::string(kMcScene) + " ");
+  dir.write("mc.json", kMcScene + " ");
   const std::string edited = (dir / "edited.exr").string();
   ASSERT_EQ(render(flags, {"--shard", "1/3", "-o", edited}).status, 0);
 
