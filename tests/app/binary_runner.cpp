@@ -15,16 +15,12 @@ extern char** environ;
 
 namespace radiant::test {
 
-namespace {
-
 std::string read_all(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
 }
-
-}  // namespace
 
 std::vector<std::string> RunResult::err_lines() const {
   std::vector<std::string> lines;

@@ -19,6 +19,9 @@ struct RunResult {
 // `cwd` (empty: the current one).
 RunResult run_radiant(const std::vector<std::string>& args, const std::filesystem::path& cwd = {});
 
+// The whole of a file, as bytes (empty when it cannot be read).
+std::string read_all(const std::filesystem::path& p);
+
 // A fresh empty directory under the system temp dir, removed on destruction.
 class ScratchDir {
  public:

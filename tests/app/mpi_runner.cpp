@@ -19,13 +19,6 @@ namespace radiant::test {
 
 namespace {
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 #ifdef RADIANT_MPIEXEC
 pid_t spawn_mpirun(const std::vector<std::string>& args, const ScratchDir& capture) {
   std::vector<std::string> strings = {RADIANT_MPIEXEC};
@@ -54,8 +47,8 @@ pid_t spawn_mpirun(const std::vector<std::string>&, const ScratchDir&) {
 
 void fill(RunResult& r, int wstatus, const ScratchDir& capture) {
   r.status = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
-  r.out = slurp(capture / "stdout");
-  r.err = slurp(capture / "stderr");
+  r.out = read_all(capture / "stdout");
+  r.err = read_all(capture / "stderr");
 }
 
 }  // namespace
@@ -118,9 +111,9 @@ int MpiJob::rank_pid(int rank, const std::string& marker) const {
   for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
     const std::string name = entry.path().filename().string();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::string cmdline = slurp(entry.path() / "cmdline");
+    std::string cmdline = read_all(entry.path() / "cmdline");
     if (cmdline.find(marker) == std::string::npos || cmdline.find("radiant-mpi") == std::string::npos) continue;
-    const std::string env = slurp(entry.path() / "environ");
+    const std::string env = read_all(entry.path() / "environ");
     std::stringstream vars(env);
     std::string var;
     while (std::getline(vars, var, '\0'))
