@@ -18,13 +18,24 @@ Layout layout_of(const Film& film) {
   return {film.has_aov("albedo"), film.has_aov("normal"), film.has_aov("depth"), film.replicates()};
 }
 
-size_t bytes_of(const Layout& l) {
-  const size_t vec = 3 * sizeof(double);
-  size_t n = 2 * vec + 2 * sizeof(uint32_t);
-  if (l.albedo) n += vec;
-  if (l.normal) n += vec;
-  if (l.depth) n += sizeof(double);
-  if (l.replicates > 1) n += size_t(l.replicates) * vec;
+// Every field of pixel i's state that travels, in order: f(field) for each
+// (the one list that packing, unpacking and the size share).
+template <typename FilmT, typename F>
+void for_each_field(FilmT& film, const Layout& l, size_t i, F&& f) {
+  auto& p = film.pixel(i);
+  f(p.radiance.mean);
+  f(p.radiance.m2);
+  f(p.radiance.n);
+  f(p.pass_target);
+  if (l.albedo) f(p.albedo);
+  if (l.normal) f(p.normal);
+  if (l.depth) f(p.depth);
+  for (int r = 0; l.replicates > 1 && r < l.replicates; ++r) f(film.replicate_sum(i, r));
+}
+
+size_t bytes_of(const Film& film, const Layout& l) {
+  size_t n = 0;
+  if (film.pixel_count() > 0) for_each_field(film, l, 0, [&n](const auto& v) { n += sizeof(v); });
   return n;
 }
 
@@ -43,31 +54,23 @@ void get(const uint8_t*& at, T& v) {
 
 }  // namespace
 
-size_t pixel_state_bytes(const Film& film) { return bytes_of(layout_of(film)); }
+size_t pixel_state_bytes(const Film& film) { return bytes_of(film, layout_of(film)); }
 
 void pack_tile_state(const Film& film, const TileRect& tile, std::vector<uint8_t>& out) {
   const Layout l = layout_of(film);
   const size_t start = out.size();
-  out.resize(start + size_t(tile.x1 - tile.x0) * size_t(tile.y1 - tile.y0) * bytes_of(l));
+  out.resize(start + size_t(tile.x1 - tile.x0) * size_t(tile.y1 - tile.y0) * bytes_of(film, l));
   uint8_t* at = out.data() + start;
   for (int y = tile.y0; y < tile.y1; ++y)
     for (int x = tile.x0; x < tile.x1; ++x) {
       const size_t i = size_t(y) * film.width() + x;
-      const PixelState& p = film.pixel(i);
-      put(at, p.radiance.mean);
-      put(at, p.radiance.m2);
-      put(at, p.radiance.n);
-      put(at, p.pass_target);
-      if (l.albedo) put(at, p.albedo);
-      if (l.normal) put(at, p.normal);
-      if (l.depth) put(at, p.depth);
-      for (int r = 0; l.replicates > 1 && r < l.replicates; ++r) put(at, film.replicate_sum(i, r));
+      for_each_field(film, l, i, [&at](const auto& v) { put(at, v); });
     }
 }
 
 size_t unpack_tile_state(Film& film, const TileRect& tile, const uint8_t* data, size_t size) {
   const Layout l = layout_of(film);
-  const size_t need = size_t(tile.x1 - tile.x0) * size_t(tile.y1 - tile.y0) * bytes_of(l);
+  const size_t need = size_t(tile.x1 - tile.x0) * size_t(tile.y1 - tile.y0) * bytes_of(film, l);
   if (size < need)
     throw RenderError("a tile's state has " + std::to_string(size) + " bytes, its " +
                       std::to_string(tile.x1 - tile.x0) + "x" + std::to_string(tile.y1 - tile.y0) + " pixels need " +
@@ -76,15 +79,7 @@ size_t unpack_tile_state(Film& film, const TileRect& tile, const uint8_t* data, 
   for (int y = tile.y0; y < tile.y1; ++y)
     for (int x = tile.x0; x < tile.x1; ++x) {
       const size_t i = size_t(y) * film.width() + x;
-      PixelState& p = film.pixel(i);
-      get(at, p.radiance.mean);
-      get(at, p.radiance.m2);
-      get(at, p.radiance.n);
-      get(at, p.pass_target);
-      if (l.albedo) get(at, p.albedo);
-      if (l.normal) get(at, p.normal);
-      if (l.depth) get(at, p.depth);
-      for (int r = 0; l.replicates > 1 && r < l.replicates; ++r) get(at, film.replicate_sum(i, r));
+      for_each_field(film, l, i, [&at](auto& v) { get(at, v); });
     }
   return need;
 }
