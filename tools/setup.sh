@@ -48,6 +48,9 @@ packages=(
 # ReportSlow.OpensInHeadlessChromium, blender-data holds the real HDR maps of
 # the EnvironmentRealMap tests and scenes/envmaps/sunset.json (both skip or
 # fail with a message naming the file when it is missing).
+# Blender itself is not installed here: only the opt-in Cycles bench
+# (bench/peers/peer_cycles.py, bench/run_perf.sh --with-cycles) uses it, and
+# that script installs Debian's blender package when it is missing.
 test_packages=(
   chromium
   blender-data

@@ -16,8 +16,8 @@ load, light distribution). With --serve it builds the scene once, prints
 PEER_CYCLES_READY and then renders one request per stdin line, "SPP REP",
 until "quit": the driver interleaves these with radiant's renders.
 
-The correspondence with radiant, item by item (bench/peers/peer_cycles.py's
-docstring has the full table and the measurements that check it):
+The correspondence with radiant, item by item (docs/performance.md, "Blender's
+Cycles", has the table and the measurements that check it):
 
 - Axes: radiant is y-up, Blender z-up. A radiant point (x, y, z) becomes the
   Blender point (z, x, y), a proper rotation (a cyclic permutation). It is

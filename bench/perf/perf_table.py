@@ -199,33 +199,47 @@ def peer_embree_section(results):
     return lines, summary
 
 
+CYCLES_TARGETS = {"mis": 2.0, "auto": 3.0}  # issue 12: mis >= 2x Cycles; issue 13: auto >= 3x
+
+
 def peer_cycles_section(results):
     d = load(results, "peer_cycles.json")
     if not d:
-        return [], [("at least 2x faster than Cycles to the same error", "not run (opt-in: --with-cycles)", None)]
+        return [], [(f"{e} at least {x:g}x faster than Cycles to the same error",
+                     "not run (opt-in: --with-cycles)", None) for e, x in CYCLES_TARGETS.items()]
+    estimators = d.get("estimators", ["mis"])
     scenes = sorted({k.split(".")[0] for k in d if "." in k and "speedup_at_relmse" in k})
+    threads = d.get("threads", 0)
     lines = ["### Against Blender Cycles (opt-in)",
              "",
-             "Time to reach a relative MSE against a converged reference, both with direct light only "
-             "(bench/peers/peer_cycles.py).",
+             f"Time to reach a relative MSE against a converged reference, both with direct light only, "
+             f"{threads or 'all'} thread(s) each, interleaved (bench/peers/peer_cycles.py). Speedup = "
+             "Cycles' time / radiant's, in render seconds and in CPU seconds per spp times spp.",
              "",
-             "| scene | target relMSE | radiant spp | Cycles spp | radiant s | Cycles s | Cycles s / radiant s |",
-             "|-------|--------------:|------------:|-----------:|----------:|---------:|---------------------:|"]
-    speedups = []
+             "| scene | estimator | target relMSE | radiant spp | Cycles spp | radiant s | Cycles s "
+             "| speedup (render s) | speedup (CPU s) |",
+             "|-------|-----------|--------------:|------------:|-----------:|----------:|---------:"
+             "|------:|------:|"]
+    speedups = {e: [] for e in estimators}
     for s in scenes:
-        targets = {k.split("speedup_at_relmse_")[1] for k in d if k.startswith(s + ".speedup_at_relmse_")}
-        for k in sorted(targets, key=float, reverse=True):
-            sp = d.get(f"{s}.speedup_at_relmse_{k}")
-            if sp:
-                speedups.append(sp)
-            lines.append(f"| {s} | {k} | {fmt(d.get(f'{s}.radiant_spp_to_relmse_{k}'), '.1f')} | "
-                         f"{fmt(d.get(f'{s}.cycles_spp_to_relmse_{k}'), '.1f')} | "
-                         f"{fmt(d.get(f'{s}.radiant_seconds_to_relmse_{k}'), '.3f')} | "
-                         f"{fmt(d.get(f'{s}.cycles_seconds_to_relmse_{k}'), '.3f')} | {fmt(sp)} |")
+        targets = {k.split("cycles_spp_to_relmse_")[1] for k in d if k.startswith(s + ".cycles_spp_to_relmse_")}
+        for e in estimators:
+            for k in sorted(targets, key=float, reverse=True):
+                g = lambda key: d.get(f"{s}.{key}")  # noqa: E731
+                cpu = g(f"{e}.cpu_speedup_at_relmse_{k}")
+                if cpu:
+                    speedups[e].append(cpu)
+                lines.append(f"| {s} | {e} | {k} | {fmt(g(f'{e}.radiant_spp_to_relmse_{k}'), '.1f')} | "
+                             f"{fmt(g(f'cycles_spp_to_relmse_{k}'), '.1f')} | "
+                             f"{fmt(g(f'{e}.radiant_seconds_to_relmse_{k}'), '.3f')} | "
+                             f"{fmt(g(f'cycles_seconds_to_relmse_{k}'), '.3f')} | "
+                             f"{fmt(g(f'{e}.speedup_at_relmse_{k}'))} | {fmt(cpu)} |")
     lines.append("")
-    summary = [("at least 2x faster than Cycles to the same error",
-                f"{min(speedups):.1f}x .. {max(speedups):.1f}x" if speedups else "n/a",
-                bool(speedups) and min(speedups) >= 2.0)]
+    summary = []
+    for e, x in CYCLES_TARGETS.items():
+        got = speedups.get(e, [])
+        summary.append((f"{e} at least {x:g}x faster than Cycles to the same error (CPU s)",
+                        f"{min(got):.1f}x .. {max(got):.1f}x" if got else "n/a", bool(got) and min(got) >= x))
     return lines, summary
 
 
