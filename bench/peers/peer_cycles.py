@@ -354,7 +354,7 @@ def print_summary(fig, names, estimators, targets):
 
 # ------------------------------------------------------------------ main
 def parse_args():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(description=" ".join(__doc__.split("\n\n")[0].split()))
     ap.add_argument("--json", help="write the figures here")
     ap.add_argument("--radiant", help="radiant binary")
     ap.add_argument("--estimators", default="mis,auto",
