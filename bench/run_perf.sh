@@ -11,9 +11,9 @@
 # when missing: a large package, so it is opt-in). The JSON of every part goes
 # to build/perf/results/, the tables to docs/performance_results.md and into
 # the README (between <!-- perf:begin --> and <!-- perf:end -->, unless
-# --no-readme). About 3 minutes on 2 idle cores, about 8 with Cycles (one
-# thread per renderer; 15-20 under load); --quick is a few minutes with
-# fewer repeats (for checking the pipeline, not for figures).
+# --no-readme). About 3 minutes on 2 idle cores; Cycles adds 24 minutes at
+# load 9-15 on 2 cores (one thread per renderer; less when idle); --quick is
+# a few minutes with fewer repeats (for checking the pipeline, not for figures).
 #
 # Environment: RADIANT_BUILD_DIR (default: build).
 set -euo pipefail
