@@ -155,7 +155,11 @@ bool has_closed_form(const Light& light, const Bsdf& bsdf) {
 }
 
 bool closed_form_matches_sampling(const Light& light, const SurfaceHit& hit) {
-  if (hit.ns == hit.ng) return true;
+  // Normals that differ by round-off only (a flat mesh's interpolated vertex
+  // normals) count as equal, as in polygon_reflection: the sliver between
+  // the two hemispheres then weighs less than 1e-9 of the integral.
+  if (hit.ns == hit.ng || glm::dot(glm::normalize(Vec3d(hit.ns)), glm::normalize(Vec3d(hit.ng))) >= 1.0 - 1e-9)
+    return true;
   switch (light_kind(light)) {
     case LightKind::Polygon: return true;  // clipped to both tangent planes
     case LightKind::Sphere: {

@@ -97,7 +97,8 @@ bool has_closed_form(const Light& light, const Bsdf& bsdf);
 // Monte Carlo estimators do (directions above both the shading and the
 // geometric tangent plane): always for polygons (clipped to both), for a
 // sphere light when it lies wholly above the geometric plane too, for an
-// environment only where ns == ng.
+// environment only where ns == ng (normals equal to round-off, 1e-9 in
+// cos, count as equal).
 bool closed_form_matches_sampling(const Light& light, const SurfaceHit& hit);
 // The unshadowed reflected radiance towards wo_world (world, unit) from one
 // light with has_closed_form(light, *hit.bsdf): integral over the light of

@@ -1,6 +1,7 @@
 #include "integrators/control_variates.h"
 
 #include "integrators/analytic.h"
+#include "integrators/sh_control_variate.h"
 
 #include "bsdfs/lambert.h"
 
@@ -16,10 +17,12 @@ namespace radiant {
 namespace {
 
 // One light sample of the control variate: its unshadowed value F (double,
-// so that the coefficients below cancel to U where everything is visible).
+// so that the coefficients below cancel to U where everything is visible)
+// and the control's value H at it (F itself for an exact closed form).
 struct CvDraw {
   std::optional<LightSample> ls;
   glm::dvec3 f{0.0};
+  glm::dvec3 g{0.0};
   bool valid = false;
 };
 
@@ -29,6 +32,7 @@ ControlVariates::ControlVariates(const Scene& scene, const RenderOptions& option
     : m_scene(scene), m_shadows(options.shadows), m_samples(2 * options.light_samples) {
   const size_t lights = scene.lights.size();
   m_check_hemisphere.assign(lights, 0);
+  for (size_t k = 0; k < lights; ++k) m_sh.push_back(sh_control_variate(*scene.lights[k]));
   // A hit whose normals disagree completely tells which lights' closed
   // forms match the estimators' domain whatever the normals (polygons).
   const SurfaceHit disagreeing{.ng = Vec3(0.0f), .ns = Vec3(0, 0, 1)};
@@ -41,6 +45,7 @@ ControlVariates::ControlVariates(const Scene& scene, const RenderOptions& option
 }
 
 bool ControlVariates::applies(const Light& light, const Bsdf& bsdf, Estimator estimator) {
+  if (sh_control_variate_applies(light, bsdf)) return estimator == Estimator::Cv;  // SH: cv only (measured)
   if (light.is_delta() || !has_closed_form(light, bsdf)) return false;
   if (estimator == Estimator::Auto && light.is_environment()) return dynamic_cast<const Lambert*>(&bsdf) != nullptr;
   return true;
@@ -65,9 +70,10 @@ Rgb ControlVariates::estimate(const SurfaceHit& hit, const Frame& frame, Vec3 wo
 Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& frame, Vec3 wo, Vec3 wo_world,
                                     Sampler& sampler, ShadowQueue* deferred) const {
   const Light& light = *m_scene.lights[size_t(k)];
-  const glm::dvec3 U(unshadowed_reflection(light, hit, wo_world));
-  // Without shadows every V is 1 and X is U exactly.
-  if (!m_shadows) return Rgb(U);
+  const EnvironmentSh* sh = m_sh[size_t(k)];  // an approximate control G, or the closed form
+  const glm::dvec3 U = sh ? sh_unshadowed_reflection(*sh, hit) : glm::dvec3(unshadowed_reflection(light, hit, wo_world));
+  // Without shadows every V is 1 and X is U exactly (for G: still sampled).
+  if (!m_shadows && !sh) return Rgb(U);
 
   // The light samples and their unshadowed values.
   const ShadingPoint sp = hit.shading_point();
@@ -88,28 +94,30 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
     const Rgb f = hit.bsdf->eval(wo, wi) * wi.z;
     if (is_black(f)) continue;
     d.f = glm::dvec3(f * d.ls->li) / double(d.ls->pdf);
+    d.g = sh ? glm::dvec3(f) * sh->radiance(Vec3d(d.ls->wi)) / double(d.ls->pdf) : d.f;
     d.valid = true;
     ++valid;
   }
 
   // X = c_0 + sum_i V_i c_i: with m_j the valid samples other than j,
-  // c_0 = (1/n) sum_{j: m_j = 0} (U - F_j) (beta_j = 1) and
-  // c_i = (1/n) [F_i + sum_{j != i} (U - F_j) / m_j].
-  glm::dvec3 share(0.0);  // sum_j (U - F_j) / m_j over the j with m_j > 0
+  // c_0 = (1/n) sum_{j: m_j = 0} (U - H_j) (beta_j = 1) and
+  // c_i = (1/n) [F_i + sum_{j != i} (U - H_j) / m_j]  (H = F but for SH).
+  glm::dvec3 share(0.0);  // sum_j (U - H_j) / m_j over the j with m_j > 0
   glm::dvec3 constant(0.0);
   for (const CvDraw& d : draws) {
     const int m = valid - (d.valid ? 1 : 0);
-    if (m > 0) share += (U - d.f) / double(m);
-    else constant += U - d.f;
+    if (m > 0) share += (U - d.g) / double(m);
+    else constant += U - d.g;
   }
   Rgb sum(constant / double(n));
   for (const CvDraw& d : draws) {
     if (!d.valid) continue;
     const int m = valid - 1;
-    const glm::dvec3 own = m > 0 ? (U - d.f) / double(m) : glm::dvec3(0.0);
+    const glm::dvec3 own = m > 0 ? (U - d.g) / double(m) : glm::dvec3(0.0);
     const Rgb c((d.f + share - own) / double(n));
     // Its shadow ray: deferred when occlusion alone decides (as in mis).
-    const bool now = deferred && !light.can_occlude_own_samples()
+    const bool now = !m_shadows ? true
+                     : deferred && !light.can_occlude_own_samples()
                          ? visible_now(m_scene, sp, d.ls->wi, d.ls->dist, c, deferred)
                          : light_sample_visible(m_scene, sp, *d.ls, k);
     if (now) sum += c;
@@ -133,6 +141,7 @@ std::string light_estimators(const Scene& scene, const RenderOptions& options) {
       for (const auto& bsdf : scene.bsdfs) any = any || ControlVariates::applies(light, *bsdf, options.estimator);
       const bool lambert_only = options.estimator == Estimator::Auto && light.is_environment();
       method = !any || options.light_samples <= 0 ? "mis"
+               : sh_control_variate(light)        ? "cv (order-2 spherical harmonics) on lambert, else mis"
                : lambert_only                     ? "cv on lambert, else mis"
                                                   : "cv where the material has a closed form, else mis";
     }

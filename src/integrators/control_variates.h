@@ -15,6 +15,8 @@
 #include <radiant/integrator.h>
 #include <radiant/sampling.h>
 
+#include "lights/environment_sh.h"
+
 #include <unordered_map>
 #include <vector>
 
@@ -49,7 +51,8 @@ class ControlVariates {
   // auto: one that pays, docs/estimators.md); row index by BSDF address.
   std::unordered_map<const Bsdf*, size_t> m_row;
   std::vector<char> m_table;
-  std::vector<char> m_check_hemisphere;  // per light: closed_form_matches_sampling needed where ns != ng
+  std::vector<char> m_check_hemisphere;
+  std::vector<const EnvironmentSh*> m_sh;  // per light: its SH control (sh_control_variate.h) or null  // per light: closed_form_matches_sampling needed where ns != ng
 };
 
 }  // namespace radiant

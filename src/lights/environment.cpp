@@ -33,6 +33,8 @@ EnvironmentLight::EnvironmentLight(int width, int height, std::vector<Rgb> texel
   }
   m_mean = Rgb(mean / (4.0 * kPi));
   m_distribution = Distribution2D(weights, m_width, m_height);
+  m_sh = EnvironmentSh::project(m_width, m_height, m_texels);
+  m_sh_usable = std::all_of(weights.begin(), weights.end(), [](float w) { return w > 0.0f; });
 }
 
 std::unique_ptr<Light> EnvironmentLight::create(const ParamSet& params, SceneBuilder& builder) {

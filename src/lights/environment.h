@@ -17,6 +17,8 @@
 #include <radiant/light.h>
 #include <radiant/sampling.h>
 
+#include "lights/environment_sh.h"
+
 #include <vector>
 
 namespace radiant {
@@ -67,6 +69,13 @@ class EnvironmentLight final : public Light {
   // The mean radiance over the sphere of directions.
   Rgb mean_radiance() const { return m_mean; }
 
+  // A map's order-2 spherical-harmonics projection (environment_sh.h),
+  // computed once at construction, for the control variate of diffuse
+  // receivers; null for a constant environment and for a map with a texel of
+  // zero luminance, which the Best strategy never samples (a control
+  // variate's own samples must reach every direction where it is nonzero).
+  const EnvironmentSh* sh_projection() const { return m_sh_usable ? &m_sh : nullptr; }
+
   // SPEC.md's mapping and its inverse.
   static Vec2 direction_to_uv(Vec3 w);
   static Vec3 uv_to_direction(Vec2 uv);
@@ -79,6 +88,8 @@ class EnvironmentLight final : public Light {
   std::vector<Rgb> m_texels;  // empty for a constant environment
   Distribution2D m_distribution;
   Rgb m_mean{0.0f};
+  EnvironmentSh m_sh;
+  bool m_sh_usable = false;
   float m_scene_radius = 1.0f;
 };
 

@@ -1,0 +1,60 @@
+// An environment map's radiance projected onto the real spherical harmonics
+// of order <= 2 (9 coefficients per RGB channel), and the exact irradiance of
+// that projection: Ramamoorthi and Hanrahan 2001, "An Efficient
+// Representation for Irradiance Environment Maps". The control variate for
+// diffuse receivers under a textured environment (docs/estimators.md) uses
+// G(w) = radiance(w) as its stand-in for the map and irradiance(n) as G's
+// exactly known integral against the clamped cosine.
+//
+// Directions are world-space unit vectors (x, y, z); the basis is the usual
+// real one written in those Cartesian coordinates (any orthonormal frame
+// gives an orthonormal basis, and the clamped-cosine convolution is
+// rotation-invariant, so the map's +y "up" needs no special frame):
+//   Y_0  = 1 / (2 sqrt(pi))
+//   Y_1.. = sqrt(3 / (4 pi)) (y, z, x)
+//   Y_4.. = sqrt(15 / (4 pi)) (xy, yz), sqrt(5 / (16 pi)) (3 z^2 - 1),
+//           sqrt(15 / (4 pi)) xz, sqrt(15 / (16 pi)) (x^2 - y^2)
+#pragma once
+
+#include <radiant/math.h>
+
+#include <array>
+#include <numbers>
+#include <span>
+
+namespace radiant {
+
+class EnvironmentSh {
+ public:
+  static constexpr int kCount = 9;  // (order + 1)^2 for order 2
+  using Coefficients = std::array<Vec3d, kCount>;  // per channel (R, G, B)
+
+  EnvironmentSh() = default;
+  explicit EnvironmentSh(const Coefficients& c) : m_c(c) {}
+
+  // The exact L2 projection of a piecewise-constant latitude-longitude map
+  // (width x height texels, row 0 at +y, SPEC.md's mapping as in
+  // environment.h): each texel's integral of every basis function over its
+  // cell is evaluated in closed form, so a constant map projects to exactly
+  // that constant (up to round-off).
+  static EnvironmentSh project(int width, int height, std::span<const Rgb> texels);
+
+  // The 9 basis functions at the unit direction w.
+  static std::array<double, kCount> basis(Vec3d w);
+  // The clamped-cosine convolution coefficients per band (R&H 2001, eq. 8):
+  // int Y_lm(u) max(0, n . u) du = kBand[l] Y_lm(n): pi, 2 pi / 3, pi / 4.
+  static constexpr std::array<double, 3> kBand = {std::numbers::pi, 2.0 * std::numbers::pi / 3.0,
+                                                    std::numbers::pi / 4.0};
+
+  const Coefficients& coefficients() const { return m_c; }
+  // G(w) = sum_i c_i Y_i(w) (W/(m^2 sr) per channel; may be negative).
+  Vec3d radiance(Vec3d w) const;
+  // int G(u) max(0, n . u) du over the sphere (the hemisphere above the unit
+  // normal n; W/m^2 per channel), in closed form.
+  Vec3d irradiance(Vec3d n) const;
+
+ private:
+  Coefficients m_c{};
+};
+
+}  // namespace radiant
