@@ -70,7 +70,7 @@ Rgb ControlVariates::estimate(const SurfaceHit& hit, const Frame& frame, Vec3 wo
 Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& frame, Vec3 wo, Vec3 wo_world,
                                     Sampler& sampler, ShadowQueue* deferred) const {
   const Light& light = *m_scene.lights[size_t(k)];
-  const EnvironmentSh* sh = m_sh[size_t(k)];  // an approximate control G, or the closed form
+  const EnvironmentLight* sh = m_sh[size_t(k)];  // an approximate control G, or the closed form
   const glm::dvec3 U = sh ? sh_unshadowed_reflection(*sh, hit) : glm::dvec3(unshadowed_reflection(light, hit, wo_world));
   // Without shadows every V is 1 and X is U exactly (for G: still sampled).
   if (!m_shadows && !sh) return Rgb(U);
@@ -94,7 +94,7 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
     const Rgb f = hit.bsdf->eval(wo, wi) * wi.z;
     if (is_black(f)) continue;
     d.f = glm::dvec3(f * d.ls->li) / double(d.ls->pdf);
-    d.g = sh ? glm::dvec3(f) * sh->radiance(Vec3d(d.ls->wi)) / double(d.ls->pdf) : d.f;
+    d.g = sh ? glm::dvec3(f) * sh_control_radiance(*sh, hit, d.ls->wi, d.ls->li) / double(d.ls->pdf) : d.f;
     d.valid = true;
     ++valid;
   }

@@ -15,12 +15,12 @@
 #include <radiant/integrator.h>
 #include <radiant/sampling.h>
 
-#include "lights/environment_sh.h"
-
 #include <unordered_map>
 #include <vector>
 
 namespace radiant {
+
+class EnvironmentLight;
 
 class ControlVariates {
  public:
@@ -52,7 +52,7 @@ class ControlVariates {
   std::unordered_map<const Bsdf*, size_t> m_row;
   std::vector<char> m_table;
   std::vector<char> m_check_hemisphere;
-  std::vector<const EnvironmentSh*> m_sh;  // per light: its SH control (sh_control_variate.h) or null  // per light: closed_form_matches_sampling needed where ns != ng
+  std::vector<const EnvironmentLight*> m_sh;  // per light: its SH control (sh_control_variate.h) or null  // per light: closed_form_matches_sampling needed where ns != ng
 };
 
 }  // namespace radiant

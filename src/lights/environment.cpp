@@ -33,8 +33,9 @@ EnvironmentLight::EnvironmentLight(int width, int height, std::vector<Rgb> texel
   }
   m_mean = Rgb(mean / (4.0 * kPi));
   m_distribution = Distribution2D(weights, m_width, m_height);
-  m_sh = EnvironmentSh::project(m_width, m_height, m_texels);
-  m_sh_usable = std::all_of(weights.begin(), weights.end(), [](float w) { return w > 0.0f; });
+  // The control variate's stand-in: the stand-in's thresholds for the sun.
+  m_control = EnvironmentControl(m_width, m_height, m_texels, kBrightRatio, double(radians(kSunAngle)), kMaxSuns);
+  m_control_usable = std::all_of(weights.begin(), weights.end(), [](float w) { return w > 0.0f; });
 }
 
 std::unique_ptr<Light> EnvironmentLight::create(const ParamSet& params, SceneBuilder& builder) {
@@ -110,11 +111,15 @@ Vec3 EnvironmentLight::uv_to_direction(Vec2 uv) {
   return {sin_theta * std::sin(phi), std::cos(theta), -sin_theta * std::cos(phi)};
 }
 
-Rgb EnvironmentLight::texel(Vec2 uv) const {
+Rgb EnvironmentLight::texel(Vec2 uv) const { return m_texels[texel_index(uv)]; }
+
+size_t EnvironmentLight::texel_index(Vec2 uv) const {
   const int x = std::clamp(static_cast<int>(uv.x * m_width), 0, m_width - 1);
   const int y = std::clamp(static_cast<int>(uv.y * m_height), 0, m_height - 1);
-  return m_texels[size_t(y) * m_width + x];
+  return size_t(y) * size_t(m_width) + size_t(x);
 }
+
+size_t EnvironmentLight::texel_index(Vec3 w) const { return texel_index(direction_to_uv(w)); }
 
 Rgb EnvironmentLight::radiance(Vec3 w) const {
   if (is_constant()) return m_constant;

@@ -69,12 +69,15 @@ class EnvironmentLight final : public Light {
   // The mean radiance over the sphere of directions.
   Rgb mean_radiance() const { return m_mean; }
 
-  // A map's order-2 spherical-harmonics projection (environment_sh.h),
-  // computed once at construction, for the control variate of diffuse
-  // receivers; null for a constant environment and for a map with a texel of
-  // zero luminance, which the Best strategy never samples (a control
-  // variate's own samples must reach every direction where it is nonzero).
-  const EnvironmentSh* sh_projection() const { return m_sh_usable ? &m_sh : nullptr; }
+  // A map's stand-in for the control variate of diffuse receivers
+  // (environment_sh.h: its order-2 spherical-harmonics projection, bright
+  // texels apart), computed once at construction; null for a constant
+  // environment and for a map with a texel of zero luminance, which the Best
+  // strategy never samples (a control variate's own samples must reach every
+  // direction where it is nonzero).
+  const EnvironmentControl* control() const { return m_control_usable ? &m_control : nullptr; }
+  // The row-major index of the texel the unit direction w falls in.
+  size_t texel_index(Vec3 w) const;
 
   // SPEC.md's mapping and its inverse.
   static Vec2 direction_to_uv(Vec3 w);
@@ -82,14 +85,15 @@ class EnvironmentLight final : public Light {
 
  private:
   Rgb texel(Vec2 uv) const;
+  size_t texel_index(Vec2 uv) const;
 
   Rgb m_constant{0.0f};
   int m_width = 0, m_height = 0;
   std::vector<Rgb> m_texels;  // empty for a constant environment
   Distribution2D m_distribution;
   Rgb m_mean{0.0f};
-  EnvironmentSh m_sh;
-  bool m_sh_usable = false;
+  EnvironmentControl m_control;
+  bool m_control_usable = false;
   float m_scene_radius = 1.0f;
 };
 

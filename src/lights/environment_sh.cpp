@@ -1,5 +1,6 @@
 #include "lights/environment_sh.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -97,6 +98,85 @@ Vec3d EnvironmentSh::irradiance(Vec3d n) const {
   Vec3d sum(0.0);
   for (int i = 0; i < kCount; ++i) sum += kBand[size_t(band(i))] * y[size_t(i)] * m_c[size_t(i)];
   return sum;
+}
+
+}  // namespace radiant
+
+namespace radiant {
+
+namespace {
+
+Vec3d cell_centre(int x, int y, int width, int height) {
+  const double theta = kPiD * (y + 0.5) / height, phi = 2.0 * kPiD * (x + 0.5) / width;
+  return {std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi)};
+}
+
+}  // namespace
+
+EnvironmentControl::EnvironmentControl(int width, int height, std::span<const Rgb> texels, float bright_ratio,
+                                       double cluster_angle, int max_clusters)
+    : m_cluster_of(texels.size(), -1) {
+  // The mean luminance over the sphere, and the bright texels, brightest first.
+  double mean = 0.0;
+  for (int y = 0; y < height; ++y) {
+    const double solid_angle = theta_integrals(kPiD * y / height, kPiD * (y + 1) / height).one * 2.0 * kPiD / width;
+    for (int x = 0; x < width; ++x) mean += double(luminance(texels[size_t(y) * size_t(width) + size_t(x)])) * solid_angle;
+  }
+  mean /= 4.0 * kPiD;
+  std::vector<size_t> bright;
+  for (size_t i = 0; i < texels.size(); ++i) {
+    const double l = luminance(texels[i]);
+    if (l > 0.0 && l >= double(bright_ratio) * mean) bright.push_back(i);
+  }
+  std::stable_sort(bright.begin(), bright.end(),
+                   [&](size_t a, size_t b) { return luminance(texels[a]) > luminance(texels[b]); });
+
+  // Each joins the first cluster whose axis is within cluster_angle, or
+  // starts one; its cell's first moment and its extent go to the cluster.
+  const double cos_join = std::cos(cluster_angle);
+  const double cell_radius = kPiD / height / 2.0 + kPiD / width;  // >= centre-to-corner angle
+  std::vector<double> radius;
+  for (const size_t i : bright) {
+    const int x = int(i % size_t(width)), y = int(i / size_t(width));
+    const Vec3d centre = cell_centre(x, y, width, height);
+    size_t c = 0;
+    while (c < m_clusters.size() && glm::dot(m_clusters[c].axis, centre) < cos_join) ++c;
+    if (c == m_clusters.size()) {
+      if (int(c) == max_clusters) continue;  // stays in the rest
+      m_clusters.push_back(Cluster{.axis = centre});
+      radius.push_back(0.0);
+    }
+    const ThetaIntegrals t = theta_integrals(kPiD * y / height, kPiD * (y + 1) / height);
+    const PhiIntegrals p = phi_integrals(2.0 * kPiD * x / width, 2.0 * kPiD * (x + 1) / width);
+    const Vec3d first_moment(t.s * p.s, t.c * p.one, -t.s * p.c);  // int_cell w dw
+    for (int k = 0; k < 3; ++k) m_clusters[c].moment[size_t(k)] += double(texels[i][k]) * first_moment;
+    const double angle = std::acos(std::clamp(glm::dot(m_clusters[c].axis, centre), -1.0, 1.0));
+    radius[c] = std::max(radius[c], angle + cell_radius);
+    m_cluster_of[i] = int(c);
+    ++m_bright;
+  }
+  for (size_t c = 0; c < m_clusters.size(); ++c)
+    m_clusters[c].sin_radius = radius[c] >= kPiD / 2.0 ? 1.0 : std::sin(radius[c]);
+
+  // The rest: the map without the clustered texels.
+  std::vector<Rgb> rest(texels.begin(), texels.end());
+  for (size_t i = 0; i < rest.size(); ++i)
+    if (m_cluster_of[i] >= 0) rest[i] = Rgb(0.0f);
+  m_rest = EnvironmentSh::project(width, height, rest);
+}
+
+Vec3d EnvironmentControl::radiance(Vec3d w, Vec3d n, size_t texel, Rgb L) const {
+  Vec3d g = m_rest.radiance(w);
+  const int c = texel < m_cluster_of.size() ? m_cluster_of[texel] : -1;
+  if (c >= 0 && above(m_clusters[size_t(c)], n)) g += Vec3d(L);
+  return g;
+}
+
+Vec3d EnvironmentControl::irradiance(Vec3d n) const {
+  Vec3d e = m_rest.irradiance(n);
+  for (const Cluster& c : m_clusters)
+    if (above(c, n)) e += Vec3d(glm::dot(n, c.moment[0]), glm::dot(n, c.moment[1]), glm::dot(n, c.moment[2]));
+  return e;
 }
 
 }  // namespace radiant

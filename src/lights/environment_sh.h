@@ -21,6 +21,7 @@
 #include <array>
 #include <numbers>
 #include <span>
+#include <vector>
 
 namespace radiant {
 
@@ -55,6 +56,52 @@ class EnvironmentSh {
 
  private:
   Coefficients m_c{};
+};
+
+// The control variate's stand-in for a map, G = G_rest + G_bright: a map's
+// brightest texels (a sun) are what an order-2 projection represents worst,
+// and under luminance importance sampling they are also where G / pdf would
+// matter least, while the projection smears their power over the sky where
+// the density is low (a heavy tail). So the bright texels (luminance at
+// least `bright_ratio` times the map's mean) are taken out, grouped into
+// clusters of texels within `cluster_angle` radians of the cluster's first
+// (brightest) texel, and stand for themselves: for a receiver of normal n,
+//   G(w) = rest(w) + [w in a texel of a cluster wholly above n's horizon] L(w)
+// with rest the SH projection of the map without them. Its clamped-cosine
+// integral is exact: rest's closed form plus n . M_c per cluster wholly
+// above the horizon, M_c = sum over its texels of L int_cell w dw (the
+// cell's first moment, in closed form). A cluster that reaches below the
+// horizon stands for itself nowhere (rest alone); "wholly above" is decided
+// by a cone around the cluster's axis that contains all its cells.
+class EnvironmentControl {
+ public:
+  EnvironmentControl() = default;
+  EnvironmentControl(int width, int height, std::span<const Rgb> texels, float bright_ratio, double cluster_angle,
+                     int max_clusters);
+
+  // G at the unit direction w for the receiver normal n, where `texel` is
+  // the index (row-major) of the map's texel that w falls in and L its
+  // radiance (W/(m^2 sr) per channel).
+  Vec3d radiance(Vec3d w, Vec3d n, size_t texel, Rgb L) const;
+  // int G(u) max(0, n . u) du for the unit normal n (W/m^2 per channel).
+  Vec3d irradiance(Vec3d n) const;
+
+  const EnvironmentSh& rest() const { return m_rest; }
+  size_t cluster_count() const { return m_clusters.size(); }
+  size_t bright_texels() const { return m_bright; }
+
+ private:
+  struct Cluster {
+    Vec3d axis{0.0};
+    double sin_radius = 0.0;  // above n's horizon when n . axis > sin_radius
+    std::array<Vec3d, 3> moment{};  // per channel: sum of L_c int_cell w dw
+  };
+  bool above(const Cluster& c, Vec3d n) const { return glm::dot(n, c.axis) > c.sin_radius; }
+
+  EnvironmentSh m_rest;
+  std::vector<Cluster> m_clusters;
+  std::vector<int> m_cluster_of;  // per texel: its cluster, -1 if none
+  size_t m_bright = 0;
 };
 
 }  // namespace radiant
