@@ -24,7 +24,31 @@ struct CvDraw {
   glm::dvec3 f{0.0};
   glm::dvec3 g{0.0};
   bool valid = false;
+  int cluster = -1;  // SH: the bright cluster it fell in (its own beta), else -1
 };
+
+// The SH control's bright clusters (sh_control_variate.h): per cluster
+// wholly above the horizon, V(axis) (U_c - (1/n) sum_{j in c} F_j), its
+// shadow ray towards the axis deferred like the samples' own.
+Rgb sh_cluster_estimate(const Scene& scene, bool shadows, const EnvironmentLight& env, int k, const SurfaceHit& hit,
+                        std::span<const CvDraw> draws, ShadowQueue* deferred) {
+  std::array<Vec3d, kShClusters> in_cluster{};
+  for (const CvDraw& d : draws)
+    if (d.valid && d.cluster >= 0) in_cluster[size_t(d.cluster)] += d.f;
+  const ShClusterTerms terms = sh_cluster_terms(env, hit, in_cluster, int(draws.size()));
+  const ShadingPoint sp = hit.shading_point();
+  Rgb sum(0.0f);
+  for (int t = 0; t < terms.count; ++t) {
+    const Rgb c(terms.coefficient[size_t(t)]);
+    const Vec3 wi = terms.wi[size_t(t)];
+    LightSample axis{.li = Rgb(1.0f), .wi = wi, .pdf = 1.0f, .dist = kInfinity, .delta = false};
+    const bool visible = !shadows ? true
+                         : deferred ? visible_now(scene, sp, wi, kInfinity, c, deferred)
+                                    : light_sample_visible(scene, sp, axis, k);
+    if (visible) sum += c;
+  }
+  return sum;
+}
 
 }  // namespace
 
@@ -94,9 +118,14 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
     const Rgb f = hit.bsdf->eval(wo, wi) * wi.z;
     if (is_black(f)) continue;
     d.f = glm::dvec3(f * d.ls->li) / double(d.ls->pdf);
-    d.g = sh ? glm::dvec3(f) * sh_control_radiance(*sh, hit, d.ls->wi, d.ls->li) / double(d.ls->pdf) : d.f;
+    d.g = d.f;
     d.valid = true;
-    ++valid;
+    if (sh) {
+      const ShDraw s = sh_draw(*sh, hit, d.ls->wi, f, d.ls->pdf);
+      d.g = s.h;
+      d.cluster = s.cluster;
+    }
+    if (d.cluster < 0) ++valid;  // the samples whose visibility makes beta
   }
 
   // X = c_0 + sum_i V_i c_i: with m_j the valid samples other than j,
@@ -105,7 +134,7 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
   glm::dvec3 share(0.0);  // sum_j (U - H_j) / m_j over the j with m_j > 0
   glm::dvec3 constant(0.0);
   for (const CvDraw& d : draws) {
-    const int m = valid - (d.valid ? 1 : 0);
+    const int m = valid - (d.valid && d.cluster < 0 ? 1 : 0);
     if (m > 0) share += (U - d.g) / double(m);
     else constant += U - d.g;
   }
@@ -114,7 +143,7 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
     if (!d.valid) continue;
     const int m = valid - 1;
     const glm::dvec3 own = m > 0 ? (U - d.g) / double(m) : glm::dvec3(0.0);
-    const Rgb c((d.f + share - own) / double(n));
+    const Rgb c((d.f + (d.cluster < 0 ? share - own : glm::dvec3(0.0))) / double(n));
     // Its shadow ray: deferred when occlusion alone decides (as in mis).
     const bool now = !m_shadows ? true
                      : deferred && !light.can_occlude_own_samples()
@@ -122,6 +151,7 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
                          : light_sample_visible(m_scene, sp, *d.ls, k);
     if (now) sum += c;
   }
+  if (sh) sum += sh_cluster_estimate(m_scene, m_shadows, *sh, k, hit, draws, deferred);
   return sum;
 }
 

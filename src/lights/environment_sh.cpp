@@ -165,18 +165,14 @@ EnvironmentControl::EnvironmentControl(int width, int height, std::span<const Rg
   m_rest = EnvironmentSh::project(width, height, rest);
 }
 
-Vec3d EnvironmentControl::radiance(Vec3d w, Vec3d n, size_t texel, Rgb L) const {
-  Vec3d g = m_rest.radiance(w);
+int EnvironmentControl::cluster_above(size_t texel, Vec3d n) const {
   const int c = texel < m_cluster_of.size() ? m_cluster_of[texel] : -1;
-  if (c >= 0 && above(m_clusters[size_t(c)], n)) g += Vec3d(L);
-  return g;
+  return c >= 0 && above(size_t(c), n) ? c : -1;
 }
 
-Vec3d EnvironmentControl::irradiance(Vec3d n) const {
-  Vec3d e = m_rest.irradiance(n);
-  for (const Cluster& c : m_clusters)
-    if (above(c, n)) e += Vec3d(glm::dot(n, c.moment[0]), glm::dot(n, c.moment[1]), glm::dot(n, c.moment[2]));
-  return e;
+Vec3d EnvironmentControl::irradiance(size_t c, Vec3d n) const {
+  const auto& m = m_clusters[c].moment;
+  return {glm::dot(n, m[0]), glm::dot(n, m[1]), glm::dot(n, m[2])};
 }
 
 }  // namespace radiant

@@ -66,28 +66,32 @@ class EnvironmentSh {
 // least `bright_ratio` times the map's mean) are taken out, grouped into
 // clusters of texels within `cluster_angle` radians of the cluster's first
 // (brightest) texel, and stand for themselves: for a receiver of normal n,
-//   G(w) = rest(w) + [w in a texel of a cluster wholly above n's horizon] L(w)
-// with rest the SH projection of the map without them. Its clamped-cosine
-// integral is exact: rest's closed form plus n . M_c per cluster wholly
-// above the horizon, M_c = sum over its texels of L int_cell w dw (the
-// cell's first moment, in closed form). A cluster that reaches below the
-// horizon stands for itself nowhere (rest alone); "wholly above" is decided
-// by a cone around the cluster's axis that contains all its cells.
+//   G(w) = rest(w) + sum_c [w in a texel of cluster c, c wholly above n's
+//          horizon] L(w)
+// with rest the SH projection of the map without them. Each part's
+// clamped-cosine integral is exact: rest's closed form, and n . M_c for a
+// cluster wholly above the horizon, M_c = sum over its texels of
+// L int_cell w dw (the cell's first moment, in closed form). A cluster that
+// reaches below the horizon stands for itself nowhere (rest alone); "wholly
+// above" is decided by a cone around the cluster's axis that contains all
+// its cells. The parts are separate so that each can have its own beta.
 class EnvironmentControl {
  public:
   EnvironmentControl() = default;
   EnvironmentControl(int width, int height, std::span<const Rgb> texels, float bright_ratio, double cluster_angle,
                      int max_clusters);
 
-  // G at the unit direction w for the receiver normal n, where `texel` is
-  // the index (row-major) of the map's texel that w falls in and L its
-  // radiance (W/(m^2 sr) per channel).
-  Vec3d radiance(Vec3d w, Vec3d n, size_t texel, Rgb L) const;
-  // int G(u) max(0, n . u) du for the unit normal n (W/m^2 per channel).
-  Vec3d irradiance(Vec3d n) const;
-
+  // The rest's projection (rest.radiance(w), rest.irradiance(n)).
   const EnvironmentSh& rest() const { return m_rest; }
+  // The cluster of the texel (row-major index) when it is wholly above the
+  // horizon of the unit normal n, else -1.
+  int cluster_above(size_t texel, Vec3d n) const;
   size_t cluster_count() const { return m_clusters.size(); }
+  // Whether cluster c is wholly above n's horizon, its axis (a unit
+  // direction), and n . M_c (W/m^2 per channel; meaningful when above).
+  bool above(size_t c, Vec3d n) const { return glm::dot(n, m_clusters[c].axis) > m_clusters[c].sin_radius; }
+  Vec3d axis(size_t c) const { return m_clusters[c].axis; }
+  Vec3d irradiance(size_t c, Vec3d n) const;
   size_t bright_texels() const { return m_bright; }
 
  private:
@@ -96,7 +100,6 @@ class EnvironmentControl {
     double sin_radius = 0.0;  // above n's horizon when n . axis > sin_radius
     std::array<Vec3d, 3> moment{};  // per channel: sum of L_c int_cell w dw
   };
-  bool above(const Cluster& c, Vec3d n) const { return glm::dot(n, c.axis) > c.sin_radius; }
 
   EnvironmentSh m_rest;
   std::vector<Cluster> m_clusters;
