@@ -112,7 +112,7 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
                                                    : std::span<CvDraw>(inline_draws).first(static_cast<size_t>(n));
   int valid = 0;
   for (CvDraw& d : draws) {
-    d.ls = light.sample_li(sp, sampler.get_2d(), LightStrategy::Best);
+    d.ls = sh ? sh_sample(*sh, hit, sampler.get_2d()) : light.sample_li(sp, sampler.get_2d(), LightStrategy::Best);
     if (!d.ls || !(d.ls->pdf > 0.0f) || is_black(d.ls->li) || glm::dot(d.ls->wi, sp.ng) <= 0.0f) continue;
     const Vec3 wi = frame.to_local(d.ls->wi);
     const Rgb f = hit.bsdf->eval(wo, wi) * wi.z;

@@ -3,6 +3,10 @@
 #include "bsdfs/lambert.h"
 #include "lights/environment.h"
 
+#include <radiant/sampling.h>
+
+#include <algorithm>
+#include <cmath>
 #include <numbers>
 
 namespace radiant {
@@ -25,6 +29,27 @@ Vec3d shading_normal(const SurfaceHit& hit) { return glm::normalize(Vec3d(hit.ns
 Vec3d sh_unshadowed_reflection(const EnvironmentLight& env, const SurfaceHit& hit) {
   const Vec3d rho_over_pi = Vec3d(hit.bsdf->diffuse_albedo()) * (1.0 / std::numbers::pi);
   return rho_over_pi * env.control()->rest().irradiance(shading_normal(hit));
+}
+
+std::optional<LightSample> sh_sample(const EnvironmentLight& env, const SurfaceHit& hit, Vec2 u) {
+  const ShadingPoint sp = hit.shading_point();
+  LightSample s;
+  if (u.x < 0.5f) {
+    const auto ls = env.sample_li(sp, Vec2(2.0f * u.x, u.y), LightStrategy::Best);
+    if (!ls) return std::nullopt;
+    s = *ls;
+  } else {
+    const Vec3 local = square_to_cosine_hemisphere(Vec2(std::min(2.0f * u.x - 1.0f, kOneMinusEpsilon), u.y));
+    if (!(local.z > 0.0f)) return std::nullopt;
+    s.wi = glm::normalize(Frame::from_normal(sp.n).to_world(local));
+    s.li = env.radiance(s.wi);
+    s.dist = kInfinity;
+  }
+  // The mixture's density in the direction drawn.
+  const float cos_n = std::max(0.0f, glm::dot(s.wi, sp.n));
+  s.pdf = 0.5f * (env.pdf_li(sp, s.wi, LightHit{}, LightStrategy::Best) + cos_n * kInvPi);
+  if (!(s.pdf > 0.0f) || !std::isfinite(s.pdf)) return std::nullopt;
+  return s;
 }
 
 ShDraw sh_draw(const EnvironmentLight& env, const SurfaceHit& hit, Vec3 wi, Rgb f_cos, float pdf) {

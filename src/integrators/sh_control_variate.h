@@ -11,9 +11,9 @@
 // beta_j the leave-one-out visibility of control_variates.h over the samples
 // outside the clusters, V(a_c) the visibility of cluster c's axis: both are
 // independent of sample j, and E[H_j] = U_rest, E[[j in c] F_j] = U_c, so X
-// is unbiased. That needs p_j > 0 wherever G cos != 0 above the normal
-// (EnvironmentLight::control(): a map with no zero-luminance texel) and the
-// shading normal's hemisphere (control_variates.cpp asks
+// is unbiased. That needs p_j > 0 wherever G cos != 0 above the normal (the
+// samples come from a defensive mixture, sh_sample) and the shading
+// normal's hemisphere (control_variates.cpp asks
 // closed_form_matches_sampling, as for a constant environment: only where
 // ns == ng to round-off).
 #pragma once
@@ -21,6 +21,7 @@
 #include <radiant/integrator.h>
 
 #include <array>
+#include <optional>
 
 namespace radiant {
 
@@ -34,6 +35,14 @@ bool sh_control_variate_applies(const Light& light, const Bsdf& bsdf);
 // U_rest at the hit (W/(m^2 sr) per channel): rho / pi times the rest's
 // irradiance about the shading normal.
 Vec3d sh_unshadowed_reflection(const EnvironmentLight& env, const SurfaceHit& hit);
+
+// One sample of the control variate's density: with probability 1/2 the
+// environment's own importance sampling (Best), else cosine-weighted about
+// the shading normal, u.x choosing and then reused; pdf is the mixture's,
+// p = (p_light + max(0, cos) / pi) / 2, which is positive over the whole
+// hemisphere (so E[H] = U holds whatever the map's black texels) and keeps
+// F and H bounded by 2 f L pi where the light density is low.
+std::optional<LightSample> sh_sample(const EnvironmentLight& env, const SurfaceHit& hit, Vec2 u);
 
 // One light sample (world direction wi, f cos, density pdf): H, and the
 // bright cluster wholly above the horizon that wi falls in (-1 if none).

@@ -35,7 +35,7 @@ EnvironmentLight::EnvironmentLight(int width, int height, std::vector<Rgb> texel
   m_distribution = Distribution2D(weights, m_width, m_height);
   // The control variate's stand-in: the stand-in's thresholds for the sun.
   m_control = EnvironmentControl(m_width, m_height, m_texels, kBrightRatio, double(radians(kSunAngle)), kMaxSuns);
-  m_control_usable = std::all_of(weights.begin(), weights.end(), [](float w) { return w > 0.0f; });
+  m_control_usable = true;
 }
 
 std::unique_ptr<Light> EnvironmentLight::create(const ParamSet& params, SceneBuilder& builder) {

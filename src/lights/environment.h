@@ -72,9 +72,7 @@ class EnvironmentLight final : public Light {
   // A map's stand-in for the control variate of diffuse receivers
   // (environment_sh.h: its order-2 spherical-harmonics projection, bright
   // texels apart), computed once at construction; null for a constant
-  // environment and for a map with a texel of zero luminance, which the Best
-  // strategy never samples (a control variate's own samples must reach every
-  // direction where it is nonzero).
+  // environment.
   const EnvironmentControl* control() const { return m_control_usable ? &m_control : nullptr; }
   // The row-major index of the texel the unit direction w falls in.
   size_t texel_index(Vec3 w) const;
