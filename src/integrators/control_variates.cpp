@@ -27,29 +27,6 @@ struct CvDraw {
   int cluster = -1;  // SH: the bright cluster it fell in (its own beta), else -1
 };
 
-// The SH control's bright clusters (sh_control_variate.h): per cluster
-// wholly above the horizon, V(axis) (U_c - (1/n) sum_{j in c} F_j), its
-// shadow ray towards the axis deferred like the samples' own.
-Rgb sh_cluster_estimate(const Scene& scene, bool shadows, const EnvironmentLight& env, int k, const SurfaceHit& hit,
-                        std::span<const CvDraw> draws, Rgb probe, ShadowQueue* deferred) {
-  std::array<Vec3d, kShClusters> in_cluster{};
-  for (const CvDraw& d : draws)
-    if (d.valid && d.cluster >= 0) in_cluster[size_t(d.cluster)] += d.f;
-  const ShClusterTerms terms = sh_cluster_terms(env, hit, in_cluster, int(draws.size()));
-  const ShadingPoint sp = hit.shading_point();
-  Rgb sum(0.0f);
-  for (int t = 0; t <= terms.count; ++t) {
-    const Rgb c = t < terms.count ? Rgb(terms.coefficient[size_t(t)]) : probe;
-    const Vec3 wi = t < terms.count ? terms.wi[size_t(t)] : hit.ns;
-    LightSample axis{.li = Rgb(1.0f), .wi = wi, .pdf = 1.0f, .dist = kInfinity, .delta = false};
-    const bool visible = !shadows ? true
-                         : deferred ? visible_now(scene, sp, wi, kInfinity, c, deferred)
-                                    : light_sample_visible(scene, sp, axis, k);
-    if (visible) sum += c;
-  }
-  return sum;
-}
-
 }  // namespace
 
 ControlVariates::ControlVariates(const Scene& scene, const RenderOptions& options)
@@ -152,7 +129,12 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
                          : light_sample_visible(m_scene, sp, *d.ls, k);
     if (now) sum += c;
   }
-  if (sh) sum += sh_cluster_estimate(m_scene, m_shadows, *sh, k, hit, draws, Rgb(share / double(n)), deferred);
+  if (sh) {
+    std::array<Vec3d, kShClusters> in_cluster{};
+    for (const CvDraw& d : draws)
+      if (d.valid && d.cluster >= 0) in_cluster[size_t(d.cluster)] += d.f;
+    sum += sh_cluster_estimate(m_scene, m_shadows, *sh, k, hit, in_cluster, n, Rgb(share / double(n)), deferred);
+  }
   return sum;
 }
 

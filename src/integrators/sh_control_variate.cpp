@@ -74,4 +74,21 @@ ShClusterTerms sh_cluster_terms(const EnvironmentLight& env, const SurfaceHit& h
   return terms;
 }
 
+Rgb sh_cluster_estimate(const Scene& scene, bool shadows, const EnvironmentLight& env, int k, const SurfaceHit& hit,
+                        const std::array<Vec3d, kShClusters>& in_cluster, int n, Rgb probe, ShadowQueue* deferred) {
+  const ShClusterTerms terms = sh_cluster_terms(env, hit, in_cluster, n);
+  const ShadingPoint sp = hit.shading_point();
+  Rgb sum(0.0f);
+  for (int t = 0; t <= terms.count; ++t) {
+    const Rgb c = t < terms.count ? Rgb(terms.coefficient[size_t(t)]) : probe;
+    const Vec3 wi = t < terms.count ? terms.wi[size_t(t)] : hit.ns;
+    const LightSample ray{.li = Rgb(1.0f), .wi = wi, .pdf = 1.0f, .dist = kInfinity, .delta = false};
+    const bool visible = !shadows ? true
+                         : deferred ? visible_now(scene, sp, wi, kInfinity, c, deferred)
+                                    : light_sample_visible(scene, sp, ray, k);
+    if (visible) sum += c;
+  }
+  return sum;
+}
+
 }  // namespace radiant

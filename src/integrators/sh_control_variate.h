@@ -63,5 +63,10 @@ struct ShClusterTerms {
 };
 ShClusterTerms sh_cluster_terms(const EnvironmentLight& env, const SurfaceHit& hit,
                                 const std::array<Vec3d, kShClusters>& in_cluster, int n);
+// The clusters' terms and the probe's, V(axis) (U_c - (1/n) sum_{j in c} F_j)
+// per cluster and V(ns) probe: their shadow rays traced, or deferred when
+// `deferred` is given (then only what is visible now is returned).
+Rgb sh_cluster_estimate(const Scene& scene, bool shadows, const EnvironmentLight& env, int k, const SurfaceHit& hit,
+                        const std::array<Vec3d, kShClusters>& in_cluster, int n, Rgb probe, ShadowQueue* deferred);
 
 }  // namespace radiant
