@@ -20,6 +20,8 @@
 
 namespace radiant {
 
+class EnvironmentLight;
+
 class ControlVariates {
  public:
   ControlVariates(const Scene& scene, const RenderOptions& options);
@@ -49,7 +51,8 @@ class ControlVariates {
   // auto: one that pays, docs/estimators.md); row index by BSDF address.
   std::unordered_map<const Bsdf*, size_t> m_row;
   std::vector<char> m_table;
-  std::vector<char> m_check_hemisphere;  // per light: closed_form_matches_sampling needed where ns != ng
+  std::vector<char> m_check_hemisphere;
+  std::vector<const EnvironmentLight*> m_sh;  // per light: its SH control (sh_control_variate.h) or null  // per light: closed_form_matches_sampling needed where ns != ng
 };
 
 }  // namespace radiant

@@ -17,6 +17,8 @@
 #include <radiant/light.h>
 #include <radiant/sampling.h>
 
+#include "lights/environment_sh.h"
+
 #include <vector>
 
 namespace radiant {
@@ -67,18 +69,29 @@ class EnvironmentLight final : public Light {
   // The mean radiance over the sphere of directions.
   Rgb mean_radiance() const { return m_mean; }
 
+  // A map's stand-in for the control variate of diffuse receivers
+  // (environment_sh.h: its order-2 spherical-harmonics projection, bright
+  // texels apart), computed once at construction; null for a constant
+  // environment.
+  const EnvironmentControl* control() const { return m_control_usable ? &m_control : nullptr; }
+  // The row-major index of the texel the unit direction w falls in.
+  size_t texel_index(Vec3 w) const;
+
   // SPEC.md's mapping and its inverse.
   static Vec2 direction_to_uv(Vec3 w);
   static Vec3 uv_to_direction(Vec2 uv);
 
  private:
   Rgb texel(Vec2 uv) const;
+  size_t texel_index(Vec2 uv) const;
 
   Rgb m_constant{0.0f};
   int m_width = 0, m_height = 0;
   std::vector<Rgb> m_texels;  // empty for a constant environment
   Distribution2D m_distribution;
   Rgb m_mean{0.0f};
+  EnvironmentControl m_control;
+  bool m_control_usable = false;
   float m_scene_radius = 1.0f;
 };
 
