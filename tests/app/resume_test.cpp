@@ -61,6 +61,27 @@ TEST(Resume, KeepStateAndPreviewAreRememberedAndThePreviewRefreshed) {
   }
 }
 
+TEST(Resume, ABareResumeOfAFinishedKeptRenderKeepsItsState) {
+  // The sequence: a finished --keep-state render resumed with no
+  // flag at all has nothing to draw; it must leave the state in place, so
+  // that a later resume with more samples goes on from it.
+  SceneDir s(kScene, 0.25f);
+  const std::string ck = s / "k.exr";
+  ASSERT_EQ(run_radiant({"render", s.scene, "-o", ck, "--spp", "8", "--keep-state", "--quiet"}).status, 0);
+  const RunResult bare = run_radiant({"render", "--resume", ck, "--quiet"});
+  ASSERT_EQ(bare.status, 0) << bare.err;
+  const Image kept = read_image(ck);
+  ASSERT_EQ(kept.metadata.count("state"), 1u) << "the bare resume stripped the state";
+  EXPECT_EQ(kept.metadata.at("state"), "resumable");
+  EXPECT_EQ(kept.metadata.at("spp"), "8");
+  const RunResult more = run_radiant({"render", "--resume", ck, "--spp", "16", "--quiet"});
+  ASSERT_EQ(more.status, 0) << more.err;
+  const Image resumed = read_image(ck);
+  EXPECT_EQ(resumed.metadata.at("spp"), "16");
+  ASSERT_EQ(resumed.metadata.count("state"), 1u) << "the resume stripped the state";
+  EXPECT_EQ(resumed.metadata.at("state"), "resumable");
+}
+
 TEST(Resume, SppBelowTheSamplesAlreadyDrawnIsBadInput) {
   SceneDir s(kScene, 0.25f);
   const std::string ck = s / "k.exr";
