@@ -29,7 +29,6 @@ class Sampler {
   // The next two coordinates, a 2D point (stratified together where the
   // sampler stratifies).
   virtual Vec2 get_2d() = 0;
-  virtual int samples_per_pixel() const = 0;
   // A fresh copy for another thread.
   virtual std::unique_ptr<Sampler> clone() const = 0;
 };

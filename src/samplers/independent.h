@@ -9,8 +9,8 @@ namespace radiant {
 
 class IndependentSampler final : public Sampler {
  public:
-  IndependentSampler(int spp, uint64_t seed)
-      : m_spp(spp), m_seed(seed), m_seed_term(hash_values(seed) * kHashMultiplier) {}
+  explicit IndependentSampler(uint64_t seed)
+      : m_seed(seed), m_seed_term(hash_values(seed) * kHashMultiplier) {}
 
   // The key is hash_values(pixel.x, pixel.y, index, seed) (hash.h), evaluated
   // from the inside out with the terms of the seed and of the pixel kept
@@ -34,7 +34,6 @@ class IndependentSampler final : public Sampler {
     const float a = get_1d();
     return {a, get_1d()};
   }
-  int samples_per_pixel() const override { return m_spp; }
   std::unique_ptr<Sampler> clone() const override { return std::make_unique<IndependentSampler>(*this); }
 
  private:
@@ -42,7 +41,6 @@ class IndependentSampler final : public Sampler {
 
   static constexpr uint64_t kHashMultiplier = 0xbf58476d1ce4e5b9ULL;  // hash_values' combining factor
 
-  int m_spp;
   uint64_t m_seed;
   uint64_t m_seed_term;                          // hash_values(seed) * kHashMultiplier
   uint64_t m_pixel_x_term = 0, m_pixel_y_term = 0;  // hash_values(pixel.x), hash_values(pixel.y)

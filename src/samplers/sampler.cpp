@@ -16,9 +16,9 @@ int effective_replicates(SamplerType type, int replicates) {
 std::unique_ptr<Sampler> make_sampler(SamplerType type, int spp, uint64_t seed, int replicates) {
   replicates = effective_replicates(type, replicates);
   switch (type) {
-    case SamplerType::Independent: return std::make_unique<IndependentSampler>(spp, seed);
+    case SamplerType::Independent: return std::make_unique<IndependentSampler>(seed);
     case SamplerType::Stratified: return std::make_unique<StratifiedSampler>(spp, seed, replicates);
-    case SamplerType::Sobol: return std::make_unique<SobolSampler>(spp, seed, replicates);
+    case SamplerType::Sobol: return std::make_unique<SobolSampler>(seed, replicates);
   }
   return nullptr;
 }

@@ -43,19 +43,17 @@ uint32_t shuffle_index(uint32_t index, uint32_t seed);
 
 class SobolSampler final : public Sampler {
  public:
-  SobolSampler(int spp, uint64_t seed, int replicates = 1)
-      : m_spp(spp), m_replicates(static_cast<uint32_t>(std::max(1, replicates))), m_seed(seed) {}
+  explicit SobolSampler(uint64_t seed, int replicates = 1)
+      : m_replicates(static_cast<uint32_t>(std::max(1, replicates))), m_seed(seed) {}
 
   void start_pixel_sample(Pixel pixel, uint32_t index, uint32_t dimension) override;
   float get_1d() override;
   Vec2 get_2d() override;
-  int samples_per_pixel() const override { return m_spp; }
   std::unique_ptr<Sampler> clone() const override { return std::make_unique<SobolSampler>(*this); }
 
  private:
   uint64_t request_key() const;
 
-  int m_spp;
   uint32_t m_replicates;
   uint64_t m_seed;
   uint64_t m_pixel_key = 0;    // hash of (pixel, seed), kept while the pixel is

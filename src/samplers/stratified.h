@@ -37,7 +37,6 @@ class StratifiedSampler final : public Sampler {
   void start_pixel_sample(Pixel pixel, uint32_t index, uint32_t dimension) override;
   float get_1d() override;
   Vec2 get_2d() override;
-  int samples_per_pixel() const override { return m_spp; }
   std::unique_ptr<Sampler> clone() const override { return std::make_unique<StratifiedSampler>(*this); }
 
  private:
