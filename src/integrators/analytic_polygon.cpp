@@ -7,7 +7,7 @@
 
 #include <cmath>
 #include <stdexcept>
-#include <vector>
+#include <array>
 #include <numbers>
 
 namespace radiant::analytic {
@@ -84,46 +84,80 @@ double solid_angle(std::span<const Vec3d> polygon) {
   return std::abs(total);
 }
 
-// The boundary sums S_k = sum_i (v . gamma_i) T_i^k(w), k = 0..kmax, with
-// the edge integrals T^k = int_0^theta (a cos(phi) + b sin(phi))^k dphi by
-// the recurrence in CLOSED_FORMS.md, accumulated arc by arc. With `sw`, the
-// sums for v = w as well, up to kmax - 1, from the same edge integrals.
-std::vector<double> boundary_sums(const Arcs& arcs, Vec3d w, Vec3d v, int kmax, std::vector<double>* sw = nullptr) {
-  std::vector<double> S(size_t(kmax) + 1, 0.0);
-  if (sw) sw->assign(size_t(std::max(kmax, 1)), 0.0);
-  for (const Arc& arc : arcs) {
-    const double c = glm::dot(v, arc.gamma), cw = glm::dot(w, arc.gamma);
-    const double a = glm::dot(w, arc.u), b = glm::dot(w, arc.t);
-    const double st = std::sin(arc.theta), ct = std::cos(arc.theta);
-    const double f_end = a * ct + b * st, g_end = a * st - b * ct, ab2 = a * a + b * b;
-    double t_km2 = arc.theta, t_km1 = a * st + b * (1.0 - ct);  // T^0, T^1
-    S[0] += c * t_km2;
-    if (kmax >= 1) S[1] += c * t_km1;
-    if (sw) {
-      (*sw)[0] += cw * t_km2;
-      if (kmax >= 2) (*sw)[1] += cw * t_km1;
-    }
-    double f_pow = f_end, a_pow = a;  // f_end^(k-1), a^(k-1) for k = 2
-    for (int k = 2; k <= kmax; ++k) {
-      const double t_k = (g_end * f_pow + a_pow * b + double(k - 1) * ab2 * t_km2) / double(k);
-      S[size_t(k)] += c * t_k;
-      if (sw && k < kmax) (*sw)[size_t(k)] += cw * t_k;
-      t_km2 = t_km1;
-      t_km1 = t_k;
-      f_pow *= f_end;
-      a_pow *= a;
+// The boundary sums S_k = sum_i (v . gamma_i) T_i^k(w), k = 0, 1, 2, ...,
+// one k per call of next(), with the edge integrals T^k = int_0^theta
+// (a cos(phi) + b sin(phi))^k dphi by the recurrence in CLOSED_FORMS.md; each
+// arc's recurrence state lives on the stack, so that a moment of any order
+// allocates nothing. next() gives the sums for v and for v = w (the same edge
+// integrals), each the arcs' terms added in arc order.
+class BoundarySums {
+ public:
+  struct Sums {
+    double v, w;
+  };
+
+  BoundarySums(const Arcs& arcs, Vec3d w, Vec3d v) : m_n(arcs.n) {
+    for (size_t i = 0; i < m_n; ++i) {
+      const Arc& arc = arcs.arc[i];
+      State& s = m_state[i];
+      s.c = glm::dot(v, arc.gamma);
+      s.cw = glm::dot(w, arc.gamma);
+      s.a = glm::dot(w, arc.u);
+      s.b = glm::dot(w, arc.t);
+      const double st = std::sin(arc.theta), ct = std::cos(arc.theta);
+      s.f_end = s.a * ct + s.b * st;
+      s.g_end = s.a * st - s.b * ct;
+      s.ab2 = s.a * s.a + s.b * s.b;
+      s.t_km2 = arc.theta;                 // T^0
+      s.t_km1 = s.a * st + s.b * (1.0 - ct);  // T^1
+      s.f_pow = s.f_end;                   // f_end^(k-1), a^(k-1) for k = 2
+      s.a_pow = s.a;
     }
   }
-  return S;
-}
 
-// tau^m(w), given the boundary sums with v = w.
-double axial_moment_from_sums(std::span<const Vec3d> polygon, const std::vector<double>& S, int m) {
+  // The index k of the sums the next call returns.
+  int k() const { return m_k; }
+
+  Sums next() {
+    Sums out{0.0, 0.0};
+    for (size_t i = 0; i < m_n; ++i) {
+      State& s = m_state[i];
+      double t;
+      if (m_k == 0) {
+        t = s.t_km2;
+      } else if (m_k == 1) {
+        t = s.t_km1;
+      } else {
+        t = (s.g_end * s.f_pow + s.a_pow * s.b + double(m_k - 1) * s.ab2 * s.t_km2) / double(m_k);
+        s.t_km2 = s.t_km1;
+        s.t_km1 = t;
+        s.f_pow *= s.f_end;
+        s.a_pow *= s.a;
+      }
+      out.v += s.c * t;
+      out.w += s.cw * t;
+    }
+    ++m_k;
+    return out;
+  }
+
+ private:
+  struct State {
+    double c, cw, a, b, f_end, g_end, ab2, t_km2, t_km1, f_pow, a_pow;
+  };
+  std::array<State, Polygon::kCapacity> m_state;
+  size_t m_n;
+  int m_k = 0;
+};
+
+// tau^m(w) from the boundary sums with v = w (the w sums of `sums`, which
+// must stand at k = 0; k = 0..m-1 are consumed): the recurrence
+// tau^j = ((j - 1) tau^(j-2) + S_(j-1)) / (j + 1) from tau^0 and tau^1.
+double axial_moment_from_sums(std::span<const Vec3d> polygon, BoundarySums& sums, int m) {
   if (m == 0) return solid_angle(polygon);
-  if (m == 1) return 0.5 * S[0];
-  double tau_m2 = solid_angle(polygon), tau_m1 = 0.5 * S[0];  // tau^(j-2), tau^(j-1)
+  double tau_m2 = solid_angle(polygon), tau_m1 = 0.5 * sums.next().w;  // tau^(j-2), tau^(j-1)
   for (int j = 2; j <= m; ++j) {
-    const double tau = (double(j - 1) * tau_m2 + S[size_t(j - 1)]) / double(j + 1);
+    const double tau = (double(j - 1) * tau_m2 + sums.next().w) / double(j + 1);
     tau_m2 = tau_m1;
     tau_m1 = tau;
   }
@@ -172,19 +206,22 @@ double axial_moment(std::span<const Vec3d> polygon, Vec3d w, int m) {
   const Arcs arcs = polygon_arcs(polygon);
   if (arcs.n < 3) return 0.0;
   if (m == 0) return solid_angle(polygon);
-  const std::vector<double> S = boundary_sums(arcs, w, w, m - 1);
-  return std::max(0.0, axial_moment_from_sums(polygon, S, m));
+  BoundarySums sums(arcs, w, w);
+  return std::max(0.0, axial_moment_from_sums(polygon, sums, m));
 }
 
 double double_axis_moment(std::span<const Vec3d> polygon, Vec3d w, Vec3d v, int m) {
   if (polygon.size() < 3 || m < 0) return 0.0;
   const Arcs arcs = polygon_arcs(polygon);
   if (arcs.n < 3) return 0.0;
-  std::vector<double> Sw;  // v = w, up to m - 1: the same edge integrals
-  const std::vector<double> Sv = boundary_sums(arcs, w, v, m, &Sw);
-  if (m == 0) return std::max(0.0, 0.5 * Sv[0]);
-  const double tau = axial_moment_from_sums(polygon, Sw, m - 1);
-  return std::max(0.0, (double(m) * glm::dot(w, v) * tau + Sv[size_t(m)]) / double(m + 2));
+  // tau^(m-1)(w) from the sums with v = w (k < m - 1), then S_m for v from
+  // the same edge integrals.
+  BoundarySums sums(arcs, w, v);
+  if (m == 0) return std::max(0.0, 0.5 * sums.next().v);
+  const double tau = axial_moment_from_sums(polygon, sums, m - 1);
+  while (sums.k() < m) sums.next();
+  const double s_m = sums.next().v;
+  return std::max(0.0, (double(m) * glm::dot(w, v) * tau + s_m) / double(m + 2));
 }
 
 double polygon_irradiance(std::span<const Vec3d> polygon, Vec3d n) {
@@ -212,19 +249,22 @@ double clipped_polygon_irradiance(std::span<const Vec3d> polygon, Vec3d n) {
 double lune_moment(double cos_theta, int m) {
   cos_theta = std::clamp(cos_theta, -1.0, 1.0);
   const double theta = std::acos(cos_theta), sin_theta = std::sin(theta);
-  // W_j = int_0^pi sin^j; M_j by the recurrence, from M_0 and M_1.
-  std::vector<double> W(size_t(std::max(m, 1)) + 1), M(size_t(std::max(m, 1)) + 1);
-  W[0] = kPiD;
-  W[1] = 2.0;
-  for (int j = 2; j <= m; ++j) W[j] = double(j - 1) / double(j) * W[j - 2];
-  M[0] = 2.0 * (kPiD - theta);
-  M[1] = kPiD * (1.0 + cos_theta) / 2.0;
+  // W_j = int_0^pi sin^j and M_j by their recurrences from j = 0, 1, two
+  // terms of each kept (nothing allocated).
+  double w_jm2 = kPiD, w_jm1 = 2.0;                                     // W_(j-2), W_(j-1)
+  double m_jm2 = 2.0 * (kPiD - theta), m_jm1 = kPiD * (1.0 + cos_theta) / 2.0;  // M_(j-2), M_(j-1)
+  if (m <= 0) return m_jm2;
   double sin_pow = sin_theta;  // sin^(j-1) for j = 2
   for (int j = 2; j <= m; ++j) {
-    M[j] = (double(j - 1) * M[j - 2] + cos_theta * sin_pow * W[j - 1]) / double(j + 1);
+    const double m_j = (double(j - 1) * m_jm2 + cos_theta * sin_pow * w_jm1) / double(j + 1);
+    const double w_j = double(j - 1) / double(j) * w_jm2;
+    m_jm2 = m_jm1;
+    m_jm1 = m_j;
+    w_jm2 = w_jm1;
+    w_jm1 = w_j;
     sin_pow *= sin_theta;
   }
-  return M[m];
+  return m_jm1;
 }
 
 double normalized_phong_albedo(double cos_theta, int p) {
@@ -232,11 +272,13 @@ double normalized_phong_albedo(double cos_theta, int p) {
   cos_theta = std::clamp(cos_theta, -1.0, 1.0);
   const double sin_theta = std::sqrt(std::max(0.0, 1.0 - cos_theta * cos_theta));
   // Wallis' integrals W_j = int_0^pi sin^j.
-  std::vector<double> Ws(size_t(p) + 1);
-  Ws[0] = kPiD;
-  Ws[1] = 2.0;
-  for (int j = 2; j <= p; ++j) Ws[j] = double(j - 1) / double(j) * Ws[j - 2];
-  return (double(p) * cos_theta * lune_moment(cos_theta, p - 1) + std::pow(sin_theta, p) * Ws[p]) / (2.0 * kPiD);
+  double w_jm2 = kPiD, w_jm1 = 2.0;  // W_(j-2), W_(j-1): W_p by the recurrence, nothing allocated
+  for (int j = 2; j <= p; ++j) {
+    const double w_j = double(j - 1) / double(j) * w_jm2;
+    w_jm2 = w_jm1;
+    w_jm1 = w_j;
+  }
+  return (double(p) * cos_theta * lune_moment(cos_theta, p - 1) + std::pow(sin_theta, p) * w_jm1) / (2.0 * kPiD);
 }
 
 }  // namespace radiant::analytic

@@ -112,9 +112,10 @@ TEST(TileRenderer, AllocatesNothingAfterWarmUp) {
   t_counting = false;
   delete probe;
   ASSERT_EQ(g_allocations.load(), 2);
-  // Not yet auto and cv: the quad's closed form (analytic_polygon.cpp)
-  // builds its clipped polygon in vectors at every hit.
-  for (Estimator e : {Estimator::Mis, Estimator::Bsdf, Estimator::Light, Estimator::Uniform})
+  // auto and cv too: their closed forms keep their polygons on the stack
+  // (analytic::Polygon), their light samples likewise (control_variates.cpp).
+  for (Estimator e : {Estimator::Mis, Estimator::Bsdf, Estimator::Light, Estimator::Uniform, Estimator::Cv,
+                      Estimator::Auto})
     EXPECT_EQ(allocations_after_warm_up(e, SamplerType::Sobol), 0) << to_string(e);
   EXPECT_EQ(allocations_after_warm_up(Estimator::Mis, SamplerType::Independent), 0) << "independent";
   EXPECT_EQ(allocations_after_warm_up(Estimator::Mis, SamplerType::Stratified), 0) << "stratified";
