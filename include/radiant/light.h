@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,12 @@ class Light {
  public:
   virtual ~Light() = default;
   virtual std::optional<LightSample> sample_li(const ShadingPoint& sp, Vec2 u, LightStrategy strategy) const = 0;
+  // Several samples from one receiver: out[j] = sample_li(sp, u[j], strategy)
+  // for every j (out.size() == u.size()), value for value. A light whose
+  // sampling has a set-up per receiver (the quad's spherical rectangle)
+  // overrides it to make that set-up once for all of them.
+  virtual void sample_li_n(const ShadingPoint& sp, std::span<const Vec2> u, LightStrategy strategy,
+                           std::span<std::optional<LightSample>> out) const;
   // Solid-angle density with which sample_li would have produced wi reaching
   // the point `hit` on the light; 0 for delta lights.
   virtual float pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit& hit, LightStrategy strategy) const = 0;

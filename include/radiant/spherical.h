@@ -9,6 +9,8 @@
 
 #include <radiant/math.h>
 
+#include <span>
+
 namespace radiant {
 
 // Solid angle below which the spherical warps are replaced by area sampling
@@ -93,6 +95,9 @@ class SphericalRectangleF {
   // says whether it was made in double: below the solid-angle threshold, or
   // where the float map's error bound exceeds kFloatSampleTolerance.
   Vec3 sample(Vec2 u, bool* in_double = nullptr) const;
+  // out[j] = sample(u[j]) for every j, point for point, with the map's set-up
+  // (the interior angles and edge planes, in float or in double) made once.
+  void sample_n(std::span<const Vec2> u, std::span<Vec3> out) const;
 
  private:
   Vec3 sample_double(Vec2 u) const;

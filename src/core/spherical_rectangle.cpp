@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace radiant {
 
@@ -123,6 +124,15 @@ T sample_local(const RectangleSetup<T>& r, T ux, T uy, T* x_out, T* y_out) {
   return bound == bound && q > T(0) && den > T(0) ? bound : inf;
 }
 
+// The double map's whole set-up for a viewpoint at offsets x0, y0 and height
+// h from a w x l rectangle.
+RectangleSetup<double> double_setup(double x0, double y0, double h, double w, double l) {
+  auto r = make_setup<double>(x0, y0, h, w, l);
+  r.solid_angle = setup_solid_angle(r);
+  add_sampling(r);
+  return r;
+}
+
 }  // namespace
 
 RectangleFrame::RectangleFrame(Vec3 c, Vec3 ex, Vec3 ey) {
@@ -175,13 +185,35 @@ Vec3 SphericalRectangleF::sample(Vec2 u, bool* in_double) const {
 }
 
 Vec3 SphericalRectangleF::sample_double(Vec2 u) const {
-  const RectangleFrame& f = *m_frame;
-  auto r = make_setup<double>(m_x0d, m_y0d, m_hd, double(f.width), double(f.height));
-  r.solid_angle = setup_solid_angle(r);
-  add_sampling(r);
+  const RectangleSetup<double> r = double_setup(m_x0d, m_y0d, m_hd, double(m_frame->width), double(m_frame->height));
   double x, y;
   sample_local<double>(r, double(u.x), double(u.y), &x, &y);
   return on_rectangle(float(x - m_x0d), float(y - m_y0d));
+}
+
+void SphericalRectangleF::sample_n(std::span<const Vec2> u, std::span<Vec3> out) const {
+  // The double map's set-up, made at the first sample that needs it.
+  std::optional<RectangleSetup<double>> in_double;
+  const auto sample_in_double = [&](Vec2 uj) {
+    if (!in_double) in_double = double_setup(m_x0d, m_y0d, m_hd, double(m_frame->width), double(m_frame->height));
+    double x, y;
+    sample_local<double>(*in_double, double(uj.x), double(uj.y), &x, &y);
+    return on_rectangle(float(x - m_x0d), float(y - m_y0d));
+  };
+  if (samples_in_double()) {
+    for (size_t j = 0; j < u.size(); ++j) out[j] = sample_in_double(u[j]);
+    return;
+  }
+  // The float map's set-up once; each sample as in sample().
+  auto r = make_setup<float>(m_x0, m_y0, m_h, m_w, m_l);
+  r.solid_angle = m_solid_angle;
+  add_sampling(r);
+  for (size_t j = 0; j < u.size(); ++j) {
+    float x, y;
+    const float bound = sample_local<float>(r, u[j].x, u[j].y, &x, &y);
+    out[j] = bound * 0x1p-24f <= kFloatSampleTolerance ? on_rectangle((x - m_x0) * m_unit, (y - m_y0) * m_unit)
+                                                        : sample_in_double(u[j]);
+  }
 }
 
 Vec3 SphericalRectangleF::on_rectangle(float dx, float dy) const {

@@ -60,15 +60,14 @@ bool crosses_below(const analytic::Polygon& poly, Vec3d normal) {
 // relative to the receiver) for the material at the receiver: n the shading
 // normal, ng the geometric one, wo the view direction (world, unit). Clips
 // only against the planes the polygon crosses.
-Rgb polygon_reflection(analytic::Polygon poly, Rgb L, const Bsdf& bsdf, Vec3d n, Vec3d ng, Vec3d wo) {
+Rgb polygon_reflection(analytic::Polygon poly, Rgb L, const Bsdf& bsdf, const Phong* phong_or_null, Vec3d n, Vec3d ng,
+                       Vec3d wo) {
   if (crosses_below(poly, n)) poly = analytic::clip_polygon(poly, n);
   if (glm::dot(n, ng) < 1.0 - 1e-9 && crosses_below(poly, ng)) poly = analytic::clip_polygon(poly, ng);
   if (poly.n < 3) return Rgb(0.0f);
   const double irradiance = analytic::clipped_polygon_irradiance(poly, n);  // per unit radiance
-  if (material_kind(bsdf) == MaterialKind::Lambert) {
-    return float(irradiance * std::numbers::inv_pi) * bsdf.diffuse_albedo() * L;
-  }
-  const auto& phong = static_cast<const Phong&>(bsdf);
+  if (!phong_or_null) return float(irradiance * std::numbers::inv_pi) * bsdf.diffuse_albedo() * L;
+  const Phong& phong = *phong_or_null;
   const int p = int(phong.exponent());
   Rgb out = float(irradiance * std::numbers::inv_pi) * phong.diffuse() * L;
   // The lobe is about the mirror direction of the view; clip to its half-space.
@@ -88,9 +87,9 @@ Rgb polygon_reflection(analytic::Polygon poly, Rgb L, const Bsdf& bsdf, Vec3d n,
 }
 
 // The reflected radiance under a constant environment of radiance L.
-Rgb environment_reflection(Rgb L, const Bsdf& bsdf, double cos_view) {
-  if (material_kind(bsdf) == MaterialKind::Lambert) return bsdf.diffuse_albedo() * L;
-  const auto& phong = dynamic_cast<const Phong&>(bsdf);
+Rgb environment_reflection(Rgb L, const Bsdf& bsdf, const Phong* phong_or_null, double cos_view) {
+  if (!phong_or_null) return bsdf.diffuse_albedo() * L;
+  const Phong& phong = *phong_or_null;
   const int p = int(phong.exponent());
   double spec = 0.0;
   const double a = analytic::normalized_phong_albedo(cos_view, p);
@@ -169,42 +168,55 @@ bool closed_form_matches_sampling(const Light& light, const SurfaceHit& hit) {
 }
 
 Rgb unshadowed_reflection(const Light& light, const SurfaceHit& hit, Vec3 wo_world) {
+  return ClosedForm(light, *hit.bsdf).unshadowed(hit, wo_world);
+}
+
+ClosedForm::ClosedForm(const Light& light, const Bsdf& bsdf) : m_light(&light), m_bsdf(&bsdf) {
+  if (!has_closed_form(light, bsdf)) return;
+  if (material_kind(bsdf) == MaterialKind::Phong) m_phong = &static_cast<const Phong&>(bsdf);
+  if (dynamic_cast<const SphereLight*>(&light)) m_kind = Kind::Sphere;
+  else if (dynamic_cast<const QuadLight*>(&light)) m_kind = Kind::Quad;
+  else if (dynamic_cast<const MeshLight*>(&light)) m_kind = Kind::Mesh;
+  else m_kind = Kind::ConstantEnvironment;  // the only other light kind with a closed form
+}
+
+Rgb ClosedForm::unshadowed(const SurfaceHit& hit, Vec3 wo_world) const {
   const double cos_view = glm::dot(hit.ns, wo_world);
   if (!(cos_view > 0.0)) return Rgb(0.0f);
   const Vec3d x = to_d(hit.p), n = glm::normalize(to_d(hit.ns)), ng = glm::normalize(to_d(hit.ng)),
               wo = glm::normalize(to_d(wo_world));
-  const Bsdf& bsdf = *hit.bsdf;
-  switch (light_kind(light)) {
-    case LightKind::Delta:
-    case LightKind::Unsupported: return Rgb(0.0f);
-    case LightKind::Sphere: {
-      const auto& s = dynamic_cast<const SphereLight&>(light);
+  const Bsdf& bsdf = *m_bsdf;
+  switch (m_kind) {
+    case Kind::None: return Rgb(0.0f);
+    case Kind::Sphere: {
+      const auto& s = static_cast<const SphereLight&>(*m_light);
       const Vec3d to_c = to_d(s.center()) - x;
       const double d = glm::length(to_c), R = double(s.radius());
       if (!(d > R)) return Rgb(0.0f);
       const double e = analytic::sphere_irradiance(R / d, glm::dot(n, to_c) / d);
       return float(e * std::numbers::inv_pi) * bsdf.diffuse_albedo() * Rgb(s.radiance());
     }
-    case LightKind::Polygon: {
-      if (const auto* q = dynamic_cast<const QuadLight*>(&light)) {
-        const Vec3d c = to_d(q->corner()) - x, eu = to_d(q->edge_u()), ev = to_d(q->edge_v());
-        // One-sided: only the side its normal faces is lit.
-        if (!(glm::dot(-c, to_d(q->normal())) > 0.0)) return Rgb(0.0f);
-        return polygon_reflection({c, c + eu, c + eu + ev, c + ev}, Rgb(q->radiance()), bsdf, n, ng, wo);
-      }
+    case Kind::Quad: {
+      const auto& q = static_cast<const QuadLight&>(*m_light);
+      const Vec3d c = to_d(q.corner()) - x, eu = to_d(q.edge_u()), ev = to_d(q.edge_v());
+      // One-sided: only the side its normal faces is lit.
+      if (!(glm::dot(-c, to_d(q.normal())) > 0.0)) return Rgb(0.0f);
+      return polygon_reflection({c, c + eu, c + eu + ev, c + ev}, Rgb(q.radiance()), bsdf, m_phong, n, ng, wo);
+    }
+    case Kind::Mesh: {
       Rgb sum(0.0f);
-      const auto& ml = dynamic_cast<const MeshLight&>(light);
+      const auto& ml = static_cast<const MeshLight&>(*m_light);
       const TriangleMesh& mesh = ml.mesh();
       for (size_t i = 0; i < mesh.triangle_count(); ++i) {
         const Vec3d a = to_d(mesh.vertex(i, 0)) - x, b = to_d(mesh.vertex(i, 1)) - x, c = to_d(mesh.vertex(i, 2)) - x;
         if (!(glm::dot(-a, glm::cross(b - a, c - a)) > 0.0)) continue;
-        sum += polygon_reflection({a, b, c}, Rgb(ml.triangle_radiance(int(i))), bsdf, n, ng, wo);
+        sum += polygon_reflection({a, b, c}, Rgb(ml.triangle_radiance(int(i))), bsdf, m_phong, n, ng, wo);
       }
       return sum;
     }
-    case LightKind::ConstantEnvironment: {
-      const auto& env = dynamic_cast<const EnvironmentLight&>(light);
-      return environment_reflection(Rgb(env.constant_radiance()), bsdf, cos_view);
+    case Kind::ConstantEnvironment: {
+      const auto& env = static_cast<const EnvironmentLight&>(*m_light);
+      return environment_reflection(Rgb(env.constant_radiance()), bsdf, m_phong, cos_view);
     }
   }
   return Rgb(0.0f);

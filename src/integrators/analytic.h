@@ -31,6 +31,8 @@
 
 namespace radiant {
 
+class Phong;
+
 namespace analytic {
 
 using Vec3d = glm::dvec3;
@@ -103,6 +105,26 @@ bool closed_form_matches_sampling(const Light& light, const SurfaceHit& hit);
 // light with has_closed_form(light, *hit.bsdf): integral over the light of
 // f(wo, wi) L(wi) cos(theta_i) dwi with no visibility (W/(m^2 sr)).
 Rgb unshadowed_reflection(const Light& light, const SurfaceHit& hit, Vec3 wo_world);
+
+// One light's closed form for one material, its concrete types recognised
+// once (at construction) rather than at every hit: what a renderer that
+// evaluates the pair at many hits keeps (the control variates' table).
+class ClosedForm {
+ public:
+  ClosedForm(const Light& light, const Bsdf& bsdf);
+  // has_closed_form(light, bsdf).
+  bool exists() const { return m_kind != Kind::None; }
+  // unshadowed_reflection(light, hit, wo_world) for a hit whose material is
+  // this pair's (0 where none exists).
+  Rgb unshadowed(const SurfaceHit& hit, Vec3 wo_world) const;
+
+ private:
+  enum class Kind { None, Sphere, Quad, Mesh, ConstantEnvironment };
+  Kind m_kind = Kind::None;
+  const Light* m_light;
+  const Bsdf* m_bsdf;
+  const Phong* m_phong = nullptr;  // the material when it is Phong, null for Lambert
+};
 
 class AnalyticIntegrator final : public Integrator {
  public:

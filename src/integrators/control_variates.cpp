@@ -18,9 +18,41 @@ namespace {
 // One light sample of the control variate: its unshadowed value F (double,
 // so that the coefficients below cancel to U where everything is visible).
 struct CvDraw {
-  std::optional<LightSample> ls;
   glm::dvec3 f{0.0};
   bool valid = false;
+};
+
+// A hit's n light samples: their square points, the light's samples and
+// their values, on the stack for up to kInline (so that a hit allocates
+// nothing), on the heap past that.
+class CvDraws {
+ public:
+  static constexpr size_t kInline = 16;
+  explicit CvDraws(size_t n) {
+    if (n > kInline) {
+      m_u_heap.resize(n);
+      m_ls_heap.resize(n);
+      m_draws_heap.resize(n);
+    }
+    u = n > kInline ? std::span<Vec2>(m_u_heap) : std::span<Vec2>(m_u).first(n);
+    ls = n > kInline ? std::span<std::optional<LightSample>>(m_ls_heap)
+                     : std::span<std::optional<LightSample>>(m_ls).first(n);
+    draws = n > kInline ? std::span<CvDraw>(m_draws_heap) : std::span<CvDraw>(m_draws).first(n);
+  }
+  CvDraws(const CvDraws&) = delete;
+  CvDraws& operator=(const CvDraws&) = delete;
+
+  std::span<Vec2> u;
+  std::span<std::optional<LightSample>> ls;
+  std::span<CvDraw> draws;
+
+ private:
+  std::array<Vec2, kInline> m_u;
+  std::array<std::optional<LightSample>, kInline> m_ls;
+  std::array<CvDraw, kInline> m_draws;
+  std::vector<Vec2> m_u_heap;
+  std::vector<std::optional<LightSample>> m_ls_heap;
+  std::vector<CvDraw> m_draws_heap;
 };
 
 }  // namespace
@@ -35,8 +67,10 @@ ControlVariates::ControlVariates(const Scene& scene, const RenderOptions& option
   for (size_t k = 0; k < lights; ++k) m_check_hemisphere[k] = !closed_form_matches_sampling(*scene.lights[k], disagreeing);
   for (size_t b = 0; b < scene.bsdfs.size(); ++b) {
     m_row[scene.bsdfs[b].get()] = b;
-    for (size_t k = 0; k < lights; ++k)
+    for (size_t k = 0; k < lights; ++k) {
       m_table.push_back(applies(*scene.lights[k], *scene.bsdfs[b], options.estimator) ? 1 : 0);
+      m_forms.emplace_back(*scene.lights[k], *scene.bsdfs[b]);
+    }
   }
 }
 
@@ -65,30 +99,29 @@ Rgb ControlVariates::estimate(const SurfaceHit& hit, const Frame& frame, Vec3 wo
 Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& frame, Vec3 wo, Vec3 wo_world,
                                     Sampler& sampler, ShadowQueue* deferred) const {
   const Light& light = *m_scene.lights[size_t(k)];
-  const glm::dvec3 U(unshadowed_reflection(light, hit, wo_world));
+  const ClosedForm& form = m_forms[m_row.at(hit.bsdf) * m_scene.lights.size() + size_t(k)];
+  const glm::dvec3 U(form.unshadowed(hit, wo_world));
   // Without shadows every V is 1 and X is U exactly.
   if (!m_shadows) return Rgb(U);
 
   // The light samples and their unshadowed values.
   const ShadingPoint sp = hit.shading_point();
   const int n = m_samples;
-  // On the stack for the usual counts (2 x --light-samples), so that a hit
-  // allocates nothing; the heap only past kInlineDraws.
-  constexpr int kInlineDraws = 8;
-  std::array<CvDraw, kInlineDraws> inline_draws;
-  std::vector<CvDraw> heap_draws;
-  if (n > kInlineDraws) heap_draws.resize(static_cast<size_t>(n));
-  const std::span<CvDraw> draws = n > kInlineDraws ? std::span<CvDraw>(heap_draws)
-                                                   : std::span<CvDraw>(inline_draws).first(static_cast<size_t>(n));
+  // The sampler's points first (one 2D request each, in order), then the
+  // light's samples from one set-up for the receiver.
+  CvDraws buffers(static_cast<size_t>(n));
+  const std::span<CvDraw> draws = buffers.draws;
+  for (Vec2& u : buffers.u) u = sampler.get_2d();
+  light.sample_li_n(sp, buffers.u, LightStrategy::Best, buffers.ls);
   int valid = 0;
-  for (CvDraw& d : draws) {
-    d.ls = light.sample_li(sp, sampler.get_2d(), LightStrategy::Best);
-    if (!d.ls || !(d.ls->pdf > 0.0f) || is_black(d.ls->li) || glm::dot(d.ls->wi, sp.ng) <= 0.0f) continue;
-    const Vec3 wi = frame.to_local(d.ls->wi);
+  for (size_t j = 0; j < draws.size(); ++j) {
+    const std::optional<LightSample>& ls = buffers.ls[j];
+    if (!ls || !(ls->pdf > 0.0f) || is_black(ls->li) || glm::dot(ls->wi, sp.ng) <= 0.0f) continue;
+    const Vec3 wi = frame.to_local(ls->wi);
     const Rgb f = hit.bsdf->eval(wo, wi) * wi.z;
     if (is_black(f)) continue;
-    d.f = glm::dvec3(f * d.ls->li) / double(d.ls->pdf);
-    d.valid = true;
+    draws[j].f = glm::dvec3(f * ls->li) / double(ls->pdf);
+    draws[j].valid = true;
     ++valid;
   }
 
@@ -103,15 +136,17 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
     else constant += U - d.f;
   }
   Rgb sum(constant / double(n));
-  for (const CvDraw& d : draws) {
+  for (size_t j = 0; j < draws.size(); ++j) {
+    const CvDraw& d = draws[j];
     if (!d.valid) continue;
+    const LightSample& ls = *buffers.ls[j];
     const int m = valid - 1;
     const glm::dvec3 own = m > 0 ? (U - d.f) / double(m) : glm::dvec3(0.0);
     const Rgb c((d.f + share - own) / double(n));
     // Its shadow ray: deferred when occlusion alone decides (as in mis).
     const bool now = deferred && !light.can_occlude_own_samples()
-                         ? visible_now(m_scene, sp, d.ls->wi, d.ls->dist, c, deferred)
-                         : light_sample_visible(m_scene, sp, *d.ls, k);
+                         ? visible_now(m_scene, sp, ls.wi, ls.dist, c, deferred)
+                         : light_sample_visible(m_scene, sp, ls, k);
     if (now) sum += c;
   }
   return sum;

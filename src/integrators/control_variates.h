@@ -15,6 +15,8 @@
 #include <radiant/integrator.h>
 #include <radiant/sampling.h>
 
+#include "integrators/analytic.h"
+
 #include <unordered_map>
 #include <vector>
 
@@ -49,6 +51,7 @@ class ControlVariates {
   // auto: one that pays, docs/estimators.md); row index by BSDF address.
   std::unordered_map<const Bsdf*, size_t> m_row;
   std::vector<char> m_table;
+  std::vector<ClosedForm> m_forms;  // per (material, light), the same rows: U without a type test per hit
   std::vector<char> m_check_hemisphere;  // per light: closed_form_matches_sampling needed where ns != ng
 };
 

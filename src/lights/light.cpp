@@ -4,6 +4,11 @@ namespace radiant {
 
 StandIn Light::stand_in() const { return {}; }
 
+void Light::sample_li_n(const ShadingPoint& sp, std::span<const Vec2> u, LightStrategy strategy,
+                        std::span<std::optional<LightSample>> out) const {
+  for (size_t j = 0; j < u.size(); ++j) out[j] = sample_li(sp, u[j], strategy);
+}
+
 std::optional<LightSample> sample_from_area(const ShadingPoint& sp, Vec3 point, Vec3 n, Rgb li, float pdf_area) {
   const Vec3 d = point - sp.p;
   const float dist = glm::length(d);

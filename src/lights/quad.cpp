@@ -5,6 +5,8 @@
 #include <radiant/scene_builder.h>
 #include "lights/stand_in.h"
 
+#include <array>
+
 namespace radiant {
 
 QuadLight::QuadLight(Vec3 corner, Vec3 edge_u, Vec3 edge_v, Rgb radiance)
@@ -76,8 +78,6 @@ std::optional<LightSample> QuadLight::sample_rectangle(const ShadingPoint& sp, V
 }
 
 std::optional<LightSample> QuadLight::sample_triangles(const ShadingPoint& sp, Vec2 u, bool* fallback) const {
-  // Pick a triangle by its share of the solid angle, reuse u.x within it,
-  // and intersect the sampled direction with the quad's plane.
   const Vec3 far = m_corner + m_edge_u + m_edge_v;
   const SphericalTriangle first = SphericalTriangle::from_points(sp.p, m_corner, m_corner + m_edge_u, far);
   const SphericalTriangle second = SphericalTriangle::from_points(sp.p, m_corner, far, m_corner + m_edge_v);
@@ -85,6 +85,13 @@ std::optional<LightSample> QuadLight::sample_triangles(const ShadingPoint& sp, V
     *fallback = true;
     return std::nullopt;
   }
+  return sample_in_triangles(sp, first, second, u);
+}
+
+std::optional<LightSample> QuadLight::sample_in_triangles(const ShadingPoint& sp, const SphericalTriangle& first,
+                                                          const SphericalTriangle& second, Vec2 u) const {
+  // Pick a triangle by its share of the solid angle, reuse u.x within it,
+  // and intersect the sampled direction with the quad's plane.
   const double omega = first.solid_angle() + second.solid_angle();
   const double split = first.solid_angle() / omega;
   Vec3 w;
@@ -96,6 +103,39 @@ std::optional<LightSample> QuadLight::sample_triangles(const ShadingPoint& sp, V
   const float denom = glm::dot(w, m_normal);
   if (!(denom < 0.0f)) return std::nullopt;
   return to_sample(sp, sp.p + (glm::dot(m_corner - sp.p, m_normal) / denom) * w, omega);
+}
+
+void QuadLight::sample_li_n(const ShadingPoint& sp, std::span<const Vec2> u, LightStrategy strategy,
+                            std::span<std::optional<LightSample>> out) const {
+  const size_t n = u.size();
+  if (!faces(sp.p)) {
+    for (size_t j = 0; j < n; ++j) out[j] = std::nullopt;
+    return;
+  }
+  // Best: the solid-angle warp set up once for the receiver, as sample_li
+  // would for each sample (the same points, the same fallback to area).
+  if (strategy == LightStrategy::Best && m_rectangle) {
+    const SphericalRectangleF sr(m_frame, sp.p);
+    if (sr.solid_angle() >= kMinSphericalSolidAngle) {
+      constexpr size_t kChunk = 16;  // points on the stack, a chunk at a time
+      std::array<Vec3, kChunk> points;
+      for (size_t begin = 0; begin < n; begin += kChunk) {
+        const size_t count = std::min(kChunk, n - begin);
+        sr.sample_n(u.subspan(begin, count), std::span<Vec3>(points).first(count));
+        for (size_t i = 0; i < count; ++i) out[begin + i] = to_sample(sp, points[i], sr.solid_angle());
+      }
+      return;
+    }
+  } else if (strategy == LightStrategy::Best) {
+    const Vec3 far = m_corner + m_edge_u + m_edge_v;
+    const SphericalTriangle first = SphericalTriangle::from_points(sp.p, m_corner, m_corner + m_edge_u, far);
+    const SphericalTriangle second = SphericalTriangle::from_points(sp.p, m_corner, far, m_corner + m_edge_v);
+    if (in_triangle_warp_range(first.solid_angle()) && in_triangle_warp_range(second.solid_angle())) {
+      for (size_t j = 0; j < n; ++j) out[j] = sample_in_triangles(sp, first, second, u[j]);
+      return;
+    }
+  }
+  for (size_t j = 0; j < n; ++j) out[j] = sample_area(sp, u[j]);
 }
 
 std::optional<LightSample> QuadLight::to_sample(const ShadingPoint& sp, Vec3 point, double omega) const {

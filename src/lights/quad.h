@@ -29,6 +29,10 @@ class QuadLight final : public Light {
   static std::unique_ptr<Light> create(const ParamSet& params, SceneBuilder& builder);
 
   std::optional<LightSample> sample_li(const ShadingPoint& sp, Vec2 u, LightStrategy strategy) const override;
+  // The same samples as sample_li, the spherical rectangle (or the two
+  // spherical triangles) built once for the receiver.
+  void sample_li_n(const ShadingPoint& sp, std::span<const Vec2> u, LightStrategy strategy,
+                   std::span<std::optional<LightSample>> out) const override;
   float pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit& hit, LightStrategy strategy) const override;
   // L seen from the side of normal(), 0 from behind.
   Rgb le(Vec3 wi, const LightHit& hit) const override;
@@ -57,6 +61,8 @@ class QuadLight final : public Light {
   // their accurate range (then nothing is sampled).
   std::optional<LightSample> sample_rectangle(const ShadingPoint& sp, Vec2 u, bool* fallback) const;
   std::optional<LightSample> sample_triangles(const ShadingPoint& sp, Vec2 u, bool* fallback) const;
+  std::optional<LightSample> sample_in_triangles(const ShadingPoint& sp, const SphericalTriangle& first,
+                                                 const SphericalTriangle& second, Vec2 u) const;
   std::optional<LightSample> to_sample(const ShadingPoint& sp, Vec3 point, double omega) const;
   float area_pdf(Vec3 wi, const LightHit& hit) const;
 

@@ -169,6 +169,40 @@ TEST(QuadLight, FromSceneSeenFromTheFrontOnly) {
   EXPECT_NEAR(test::render_pixel(scene_looking("[0, 0, -3]"), options).mean, 0.0, 1e-6);
 }
 
+TEST(QuadLight, SampleLiNIsSampleLiValueForValue) {
+  // Every case of sample_li_n (the warp set up once per receiver): float and
+  // double spherical rectangles, the two triangles, the fallback to area,
+  // a receiver behind the light; value for value against sample_li.
+  std::vector<Case> all = cases();
+  all.push_back(square_above("double map", 60.0f));  // Omega ~ 3e-4 < kMinFloatRectangleSolidAngle
+  all.push_back({"behind", Vec3(-0.5f, -1, -0.5f), Vec3(1, 0, 0), Vec3(0, 0, 1), kUp});
+  constexpr size_t kCount = 37;  // more than one chunk of points
+  std::vector<Vec2> u(kCount);
+  for (size_t i = 0; i < kCount; ++i) {
+    const uint64_t k = hash_values(uint64_t(i), 91u);
+    u[i] = Vec2(float(k & 0xffffff) * 0x1p-24f, float((k >> 24) & 0xffffff) * 0x1p-24f);
+  }
+  u[0] = Vec2(0.0f);
+  u[1] = Vec2(kOneMinusEpsilon);
+  for (const Case& c : all) {
+    const QuadLight light(c.corner, c.eu, c.ev, Rgb(2.0f));
+    for (LightStrategy strategy : {LightStrategy::Best, LightStrategy::Area}) {
+      std::vector<std::optional<LightSample>> batch(kCount);
+      light.sample_li_n(c.sp, u, strategy, batch);
+      for (size_t i = 0; i < kCount; ++i) {
+        SCOPED_TRACE(std::string(c.name) + " strategy " + std::to_string(int(strategy)) + " u " + std::to_string(i));
+        const auto one = light.sample_li(c.sp, u[i], strategy);
+        ASSERT_EQ(one.has_value(), batch[i].has_value());
+        if (!one) continue;
+        EXPECT_EQ(one->wi, batch[i]->wi);
+        EXPECT_EQ(one->pdf, batch[i]->pdf);
+        EXPECT_EQ(one->dist, batch[i]->dist);
+        EXPECT_EQ(one->li, batch[i]->li);
+      }
+    }
+  }
+}
+
 TEST(QuadLight, BadInput) {
   try {
     test::scene_from_json(R"({"camera": {}, "lights": [{"type": "quad", "corner": [0, 0, 0],
