@@ -36,6 +36,11 @@ class Bsdf {
   // Splits eval into the diffuse and the specular part, for shading modes
   // that treat them differently (toon). Default: all diffuse.
   virtual Rgb eval_specular(Vec3 wo, Vec3 wi) const { return Rgb(0.0f); }
+  // When f is one constant for every pair of directions above the surface
+  // (wo.z > 0 and wi.z > 0) and 0 for the others, that constant, the very
+  // value eval returns (Lambert: albedo / pi); nothing otherwise. A caller
+  // that knows it needs only the cosines, not the shading frame.
+  virtual std::optional<Rgb> constant_value() const { return std::nullopt; }
 
  protected:
   // The sample for a drawn direction wi, its value and density taken from

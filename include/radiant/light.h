@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,14 @@ class Light {
  public:
   virtual ~Light() = default;
   virtual std::optional<LightSample> sample_li(const ShadingPoint& sp, Vec2 u, LightStrategy strategy) const = 0;
+  // sample_li for a batch of receivers with the same u (the tile
+  // renderer's delta lights: one call per light for a round of hits):
+  // out[i] is what sample_li(points[i], u, strategy) returns, or a sample
+  // with li = 0 where it returns nothing. out is as long as points. The
+  // default loops over sample_li; the delta lights override it with a loop
+  // the compiler sees through (no virtual call per receiver).
+  virtual void sample_li_batch(std::span<const ShadingPoint> points, Vec2 u, LightStrategy strategy,
+                               std::span<LightSample> out) const;
   // Solid-angle density with which sample_li would have produced wi reaching
   // the point `hit` on the light; 0 for delta lights.
   virtual float pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit& hit, LightStrategy strategy) const = 0;

@@ -11,7 +11,7 @@ std::unique_ptr<Bsdf> Lambert::create(const ParamSet& params) {
 
 Rgb Lambert::eval(Vec3 wo, Vec3 wi) const {
   if (!same_hemisphere_above(wo, wi)) return Rgb(0.0f);
-  return m_albedo * kInvPi;
+  return m_albedo * kInvPi;  // constant_value()
 }
 
 std::optional<BsdfSample> Lambert::sample(Vec3 wo, float, Vec2 u) const {

@@ -17,6 +17,7 @@ class Lambert final : public Bsdf {
   std::optional<BsdfSample> sample(Vec3 wo, float u_lobe, Vec2 u) const override;
   float pdf(Vec3 wo, Vec3 wi) const override;
   Rgb diffuse_albedo() const override { return m_albedo; }
+  std::optional<Rgb> constant_value() const override { return m_albedo * kInvPi; }
   std::string name() const override { return "lambert"; }
 
  private:

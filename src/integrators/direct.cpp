@@ -19,8 +19,7 @@ DirectIntegrator::DirectIntegrator(const Scene& scene, const RenderOptions& opti
 }
 
 size_t DirectIntegrator::max_queued_shadow_rays() const {
-  const size_t delta = m_scene.lights.size() - m_extended.size();
-  return delta + m_extended.size() * size_t(std::max(m_options.light_samples, 0)) * 2;
+  return m_extended.size() * size_t(std::max(m_options.light_samples, 0)) * 2;
 }
 
 bool DirectIntegrator::needs_mis(const SurfaceHit& hit) const {
@@ -39,19 +38,25 @@ Rgb DirectIntegrator::li(const Ray& ray, const std::optional<SurfaceHit>& hit, S
   return reflected(*hit, -ray.d, sampler);
 }
 
-Rgb DirectIntegrator::li_queued(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler& sampler,
-                                RayQueues& queues) const {
-  if (!hit || !hit->bsdf) return emitted_radiance(m_scene, ray, hit);
-  return reflected(*hit, -ray.d, sampler, &queues);
-}
-
 Rgb DirectIntegrator::reflected(const SurfaceHit& hit, Vec3 wo_world, Sampler& sampler, RayQueues* queues) const {
   ShadowQueue* deferred = queues ? &queues->shadows : nullptr;
-  DirectionQueue* directions = queues ? &queues->directions : nullptr;
   const Frame frame = Frame::from_normal_tangent(hit.ns, hit.dpdu);
-  const Vec3 wo = frame.to_local(wo_world);
-  Rgb sum =
+  const Rgb sum =
       delta_lights_radiance(m_scene, hit.shading_point(), frame, wo_world, *hit.bsdf, m_options.shadows, deferred);
+  return add_extended(hit, frame, wo_world, sampler, queues, sum);
+}
+
+Rgb DirectIntegrator::extended_queued(const Ray& ray, const SurfaceHit& hit, Sampler& sampler, RayQueues& queues,
+                                      Rgb delta) const {
+  if (m_extended.empty()) return delta;
+  return add_extended(hit, Frame::from_normal_tangent(hit.ns, hit.dpdu), -ray.d, sampler, &queues, delta);
+}
+
+Rgb DirectIntegrator::add_extended(const SurfaceHit& hit, const Frame& frame, Vec3 wo_world, Sampler& sampler,
+                                   RayQueues* queues, Rgb sum) const {
+  ShadowQueue* deferred = queues ? &queues->shadows : nullptr;
+  DirectionQueue* directions = queues ? &queues->directions : nullptr;
+  const Vec3 wo = frame.to_local(wo_world);
   if (m_extended.empty() || wo.z <= 0.0f) return sum;
   switch (m_options.estimator) {
     case Estimator::Uniform:

@@ -25,34 +25,44 @@ class DirectIntegrator final : public Integrator {
   DirectIntegrator(const Scene& scene, const RenderOptions& options);
   Rgb li(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler& sampler) const override;
 
-  // The tile renderer's entry points (not virtual). li_queued is li() with
-  // the round's queues: shadow rays that need no more than an occlusion
-  // test go to queues.shadows, and (with shadows on) direction samples to
+  // The tile renderer's entry points (not virtual). extended_queued is li()
+  // at a hit whose delta lights were shaded already, with the round's
+  // queues: shadow rays that need no more than an occlusion test go to
+  // queues.shadows, and (with shadows on) direction samples to
   // queues.directions, marking the sample's direction sum. The tile renderer
-  // traces both; li() is then the returned value plus the direction sum
-  // (add_direction for each queued direction, in queue order), plus the
-  // contributions of the unblocked shadow rays, added in that order, which
-  // is li()'s own order of summation.
-  Rgb li_queued(const Ray& ray, const std::optional<SurfaceHit>& hit, Sampler& sampler, RayQueues& queues) const;
+  // traces both; li() is then the delta lights' sum plus the returned
+  // extended part, plus the direction sum (add_direction for each queued
+  // direction, in queue order), plus the contributions of the unblocked
+  // shadow rays (the delta lights' first), added in that order, which is
+  // li()'s own order of summation.
+  Rgb extended_queued(const Ray& ray, const SurfaceHit& hit, Sampler& sampler, RayQueues& queues, Rgb delta) const;
   // Adds to `sum` what a queued direction sample from `hit` sees, its ray's
   // closest hit being `next` (raw; built further only for an emitter).
   void add_direction(const SurfaceHit& hit, const DirectionQueue::Entry& entry, const Ray& ray, const RayHit& next,
                      Rgb& sum) const;
 
-  // At most how many rays one camera sample queues (delta lights, then each
-  // extended light's light samples, twice that under a control variate;
-  // its direction samples), so that the queues can be sized once.
+  bool has_extended_lights() const { return !m_extended.empty(); }
+  bool shadows() const { return m_options.shadows; }
+
+  // At most how many rays one camera sample queues (each extended light's
+  // light samples, twice that under a control variate; its direction
+  // samples), so that the queues can be sized once; the delta lights' rays
+  // (one per delta light) come on top.
   size_t max_queued_shadow_rays() const;
   size_t max_queued_direction_rays() const { return size_t(std::max(m_options.bsdf_samples, 0)); }
 
   // The reflected radiance at a hit (no emission), exposed for tests. With
-  // `queues`, rays go there as in li_queued.
+  // `queues`, rays go there as in extended_queued, the delta lights' first.
   Rgb reflected(const SurfaceHit& hit, Vec3 wo_world, Sampler& sampler, RayQueues* queues = nullptr) const;
 
  private:
   // Probability of choosing extended light k in one light sample (1 with
   // LightSelection::All).
   float selection_probability(int k) const;
+  // Adds the extended lights' estimate at the hit to `sum` (its delta
+  // lights' radiance) and returns it.
+  Rgb add_extended(const SurfaceHit& hit, const Frame& frame, Vec3 wo_world, Sampler& sampler, RayQueues* queues,
+                   Rgb sum) const;
   Rgb sample_lights(const SurfaceHit& hit, const Frame& frame, Vec3 wo, Sampler& sampler, bool weighted,
                     ShadowQueue* deferred) const;
   // With `queue` (and shadows on) the directions' rays go there and the

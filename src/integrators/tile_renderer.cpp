@@ -24,7 +24,13 @@ TileRenderer::TileRenderer(const Scene& scene, const Integrator& integrator, con
   // to a bound on memory; past it they grow in the first rounds).
   if (!m_direct) return;
   constexpr size_t kMaxReserved = size_t(1) << 16;
-  const size_t shadows = std::min(kRoundSamples * m_direct->max_queued_shadow_rays(), kMaxReserved);
+  const size_t delta_lights = size_t(std::count_if(scene.lights.begin(), scene.lights.end(),
+                                                   [](const auto& light) { return light->is_delta(); }));
+  m_delta.reserve(kRoundSamples);
+  m_delta_shadows.rays.reserve(kRoundSamples * delta_lights);
+  m_delta_shadows.contributions.reserve(kRoundSamples * delta_lights);
+  m_delta_shadows.samples.reserve(kRoundSamples * delta_lights);
+  const size_t shadows = std::min(kRoundSamples * (m_direct->max_queued_shadow_rays() + delta_lights), kMaxReserved);
   const size_t directions = std::min(kRoundSamples * m_direct->max_queued_direction_rays(), kMaxReserved);
   m_queues.shadows.rays.reserve(shadows);
   m_queues.shadows.contributions.reserve(shadows);
@@ -83,20 +89,36 @@ void TileRenderer::trace_and_shade() {
   trace_shadows();
 }
 
-// Shading, resuming each pixel's sample after its two camera dimensions;
-// the rays that can wait go to the round's queues.
+// Shading: the delta lights for all hits at once, then each sample's
+// extended lights, resuming its sample after the two camera dimensions; the
+// rays that can wait go to the round's queues.
 void TileRenderer::shade() {
   const size_t count = m_active.size();
   m_values.resize(count);
   m_queues.shadows.clear();
   m_queues.directions.clear(count);
-  for (size_t i = 0; i < count; ++i) {
-    m_sampler->start_pixel_sample(m_active[i].pixel, m_active[i].index, 2);
-    if (m_direct) {
-      m_queues.begin_sample(static_cast<uint32_t>(i));
-      m_values[i] = m_direct->li_queued(m_rays[i], m_hits[i], *m_sampler, m_queues);
-    } else {
+  if (!m_direct) {
+    for (size_t i = 0; i < count; ++i) {
+      m_sampler->start_pixel_sample(m_active[i].pixel, m_active[i].index, 2);
       m_values[i] = m_integrator.li(m_rays[i], m_hits[i], *m_sampler);
+    }
+    return;
+  }
+  m_delta.clear();
+  m_delta_shadows.clear();
+  for (size_t i = 0; i < count; ++i) {
+    m_values[i] = Rgb(0.0f);
+    if (m_hits[i] && m_hits[i]->bsdf) m_delta.add(*m_hits[i], -m_rays[i].d, static_cast<uint32_t>(i));
+  }
+  m_delta.shade(m_scene, m_direct->shadows(), m_delta_shadows, m_values);
+  const bool extended = m_direct->has_extended_lights();
+  for (size_t i = 0; i < count; ++i) {
+    if (!m_hits[i] || !m_hits[i]->bsdf) {
+      m_values[i] = emitted_radiance(m_scene, m_rays[i], m_hits[i]);
+    } else if (extended) {
+      m_sampler->start_pixel_sample(m_active[i].pixel, m_active[i].index, 2);
+      m_queues.begin_sample(static_cast<uint32_t>(i));
+      m_values[i] = m_direct->extended_queued(m_rays[i], *m_hits[i], *m_sampler, m_queues, m_values[i]);
     }
   }
 }
@@ -118,14 +140,17 @@ void TileRenderer::trace_directions() {
     if (q.has_sum[i]) m_values[i] += m_direction_sums[i];
 }
 
-// The round's shadow rays, coherent (one light, neighbouring pixels), as
-// 16-wide packets; unblocked ones add their light.
+// The round's shadow rays as 16-wide packets, coherent (one light,
+// neighbouring pixels); unblocked ones add their light: each sample's delta
+// lights' in light order, then its extended lights' in queue order, the
+// order in which li() adds them.
 void TileRenderer::trace_shadows() {
-  const ShadowQueue& q = m_queues.shadows;
-  m_blocked.resize(q.rays.size());
-  m_scene.occluded(q.rays, m_blocked);
-  for (size_t j = 0; j < q.rays.size(); ++j)
-    if (!m_blocked[j]) m_values[q.samples[j]] += q.contributions[j];
+  for (const ShadowQueue* q : {&m_delta_shadows, &m_queues.shadows}) {
+    m_blocked.resize(q->rays.size());
+    m_scene.occluded(q->rays, m_blocked);
+    for (size_t j = 0; j < q->rays.size(); ++j)
+      if (!m_blocked[j]) m_values[q->samples[j]] += q->contributions[j];
+  }
 }
 
 // The samples into the pixels' statistics, each pixel's in the order of

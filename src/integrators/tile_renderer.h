@@ -1,11 +1,13 @@
 // The tile renderer: draws the samples a pass asks of one tile, in rounds of
 // about a tile's worth of pixel samples: camera rays -> closest hits (built
-// in place) -> shading, which queues the rays it can -> the round's
-// direction (BSDF) rays in one batch -> its shadow rays as 16-wide packets
-// -> the film. It owns its ray, hit and queue buffers, so one per worker
+// in place) -> the delta lights for all hits (one call per light) ->
+// shading of the extended lights, which queues the rays it can -> the
+// round's direction (BSDF) rays in one batch -> its shadow rays as 16-wide
+// packets -> the film. It owns its ray, hit and queue buffers, so one per worker
 // thread serves every tile without allocating after the first rounds.
 #pragma once
 
+#include "integrators/delta_lights.h"
 #include "integrators/pass_plan.h"
 #include "integrators/ray_queues.h"
 #include "integrators/stop_policy.h"
@@ -61,6 +63,8 @@ class TileRenderer {
   std::vector<Rgb> m_values;  // this round's sample of each active pixel
   std::vector<uint8_t> m_blocked;
   RayQueues m_queues;
+  DeltaLightBatch m_delta;
+  ShadowQueue m_delta_shadows;  // the delta lights' rays, light by light
   std::vector<RayHit> m_direction_hits;
   std::vector<Rgb> m_direction_sums;  // per sample: its direction technique's sum
 };

@@ -10,7 +10,7 @@ std::unique_ptr<Light> DirectionalLight::create(const ParamSet& params) {
   return std::make_unique<DirectionalLight>(direction, irradiance);
 }
 
-std::optional<LightSample> DirectionalLight::sample_li(const ShadingPoint&, Vec2, LightStrategy) const {
+inline LightSample DirectionalLight::sample_at(Vec3) const {
   LightSample s;
   s.wi = -m_direction;
   s.li = m_irradiance;
@@ -18,6 +18,15 @@ std::optional<LightSample> DirectionalLight::sample_li(const ShadingPoint&, Vec2
   s.dist = kInfinity;
   s.delta = true;
   return s;
+}
+
+std::optional<LightSample> DirectionalLight::sample_li(const ShadingPoint& sp, Vec2, LightStrategy) const {
+  return sample_at(sp.p);
+}
+
+void DirectionalLight::sample_li_batch(std::span<const ShadingPoint> points, Vec2, LightStrategy,
+                                       std::span<LightSample> out) const {
+  for (size_t i = 0; i < points.size(); ++i) out[i] = sample_at(points[i].p);
 }
 
 }  // namespace radiant

@@ -14,6 +14,8 @@ class DirectionalLight final : public Light {
   static std::unique_ptr<Light> create(const ParamSet& params);
 
   std::optional<LightSample> sample_li(const ShadingPoint& sp, Vec2 u, LightStrategy strategy) const override;
+  void sample_li_batch(std::span<const ShadingPoint> points, Vec2 u, LightStrategy strategy,
+                       std::span<LightSample> out) const override;
   float pdf_li(const ShadingPoint&, Vec3, const LightHit&, LightStrategy) const override { return 0.0f; }
   bool is_delta() const override { return true; }
   // E times the scene's cross-section pi R^2.
@@ -25,6 +27,8 @@ class DirectionalLight final : public Light {
   Rgb irradiance() const { return m_irradiance; }
 
  private:
+  // What sample_li returns at p (li = 0 for nothing), shared with the batch.
+  LightSample sample_at(Vec3 p) const;
   Vec3 m_direction;
   Rgb m_irradiance;
   float m_scene_radius = 1.0f;

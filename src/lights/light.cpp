@@ -4,6 +4,14 @@ namespace radiant {
 
 StandIn Light::stand_in() const { return {}; }
 
+void Light::sample_li_batch(std::span<const ShadingPoint> points, Vec2 u, LightStrategy strategy,
+                            std::span<LightSample> out) const {
+  for (size_t i = 0; i < points.size(); ++i) {
+    const auto s = sample_li(points[i], u, strategy);
+    out[i] = s ? *s : LightSample{};
+  }
+}
+
 std::optional<LightSample> sample_from_area(const ShadingPoint& sp, Vec3 point, Vec3 n, Rgb li, float pdf_area) {
   const Vec3 d = point - sp.p;
   const float dist = glm::length(d);

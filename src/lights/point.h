@@ -16,6 +16,8 @@ class PointLight final : public Light {
   static std::unique_ptr<Light> create(const ParamSet& params);
 
   std::optional<LightSample> sample_li(const ShadingPoint& sp, Vec2 u, LightStrategy strategy) const override;
+  void sample_li_batch(std::span<const ShadingPoint> points, Vec2 u, LightStrategy strategy,
+                       std::span<LightSample> out) const override;
   float pdf_li(const ShadingPoint&, Vec3, const LightHit&, LightStrategy) const override { return 0.0f; }
   bool is_delta() const override { return true; }
   float power() const override { return 4.0f * kPi * luminance(m_intensity); }
@@ -26,6 +28,8 @@ class PointLight final : public Light {
   bool inverse_square() const { return m_inverse_square; }
 
  private:
+  // What sample_li returns at p (li = 0 for nothing), shared with the batch.
+  LightSample sample_at(Vec3 p) const;
   Vec3 m_position;
   Rgb m_intensity;
   bool m_inverse_square;

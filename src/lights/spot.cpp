@@ -39,12 +39,13 @@ float SpotLight::power() const {
   return kTwoPi * luminance(m_intensity) * ((1.0f - m_cos_inner) + 0.5f * (m_cos_inner - m_cos_outer));
 }
 
-std::optional<LightSample> SpotLight::sample_li(const ShadingPoint& sp, Vec2, LightStrategy) const {
-  const Vec3 d = m_position - sp.p;
-  const float r2 = glm::dot(d, d);
-  if (!(r2 > 0.0f)) return std::nullopt;
-  const float r = std::sqrt(r2);
+// A point at the light itself receives nothing (li = 0).
+inline LightSample SpotLight::sample_at(Vec3 p) const {
   LightSample s;
+  const Vec3 d = m_position - p;
+  const float r2 = glm::dot(d, d);
+  if (!(r2 > 0.0f)) return s;
+  const float r = std::sqrt(r2);
   s.wi = d / r;
   const Rgb i = m_intensity * falloff(-s.wi);
   s.li = m_inverse_square ? i / r2 : i;
@@ -52,6 +53,17 @@ std::optional<LightSample> SpotLight::sample_li(const ShadingPoint& sp, Vec2, Li
   s.dist = r;
   s.delta = true;
   return s;
+}
+
+std::optional<LightSample> SpotLight::sample_li(const ShadingPoint& sp, Vec2, LightStrategy) const {
+  const LightSample s = sample_at(sp.p);
+  if (!(s.pdf > 0.0f)) return std::nullopt;
+  return s;
+}
+
+void SpotLight::sample_li_batch(std::span<const ShadingPoint> points, Vec2, LightStrategy,
+                                std::span<LightSample> out) const {
+  for (size_t i = 0; i < points.size(); ++i) out[i] = sample_at(points[i].p);
 }
 
 }  // namespace radiant

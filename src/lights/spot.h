@@ -16,6 +16,8 @@ class SpotLight final : public Light {
   static std::unique_ptr<Light> create(const ParamSet& params);
 
   std::optional<LightSample> sample_li(const ShadingPoint& sp, Vec2 u, LightStrategy strategy) const override;
+  void sample_li_batch(std::span<const ShadingPoint> points, Vec2 u, LightStrategy strategy,
+                       std::span<LightSample> out) const override;
   float pdf_li(const ShadingPoint&, Vec3, const LightHit&, LightStrategy) const override { return 0.0f; }
   bool is_delta() const override { return true; }
   // 2 pi I [(1 - cos_inner) + (cos_inner - cos_outer) / 2] (CLOSED_FORMS.md).
@@ -29,6 +31,8 @@ class SpotLight final : public Light {
   bool inverse_square() const { return m_inverse_square; }
 
  private:
+  // What sample_li returns at p (li = 0 for nothing), shared with the batch.
+  LightSample sample_at(Vec3 p) const;
   Vec3 m_position, m_direction;
   Rgb m_intensity;
   float m_cos_outer, m_cos_inner;
