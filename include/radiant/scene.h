@@ -128,6 +128,7 @@ class Scene {
   // The ray occluded() traces: from sp offset off the surface towards the
   // point sp.p + dist wi, ending just short of it (tfar = 0 when nothing is
   // left to test); for dist = infinity, the ray along wi.
+  // Inline: the delta lights' batch builds one per hit.
   Ray shadow_ray(const ShadingPoint& sp, Vec3 wi, float dist) const;
   // Ray leaving sp along wi with its origin offset off the surface.
   Ray spawn_ray(const ShadingPoint& sp, Vec3 wi) const;
@@ -144,5 +145,33 @@ class Scene {
   std::unique_ptr<EmbreeScene> m_accel;
   std::vector<int> m_environment_lights;
 };
+
+inline Ray Scene::spawn_ray(const ShadingPoint& sp, Vec3 wi) const {
+  Ray r;
+  r.o = offset_ray_origin(sp.p, sp.ng, glm::dot(wi, sp.ng) >= 0.0f ? 1.0f : -1.0f);
+  r.d = wi;
+  return r;
+}
+
+inline Ray Scene::shadow_ray(const ShadingPoint& sp, Vec3 wi, float dist) const {
+  Ray r = spawn_ray(sp, wi);
+  if (std::isinf(dist)) return r;
+  // Aim from the offset origin at the sampled point itself: a ray along wi
+  // from the offset origin would run parallel to the segment, off it by the
+  // offset, and meet a planar light's own surface before the point when it
+  // grazes the light. Stop short of the point so that surface does not
+  // shadow it: by a relative margin, and by more than the point's own
+  // round-off far from the origin.
+  const Vec3 target = sp.p + dist * wi;
+  const Vec3 to_point = target - r.o;
+  const float length = glm::length(to_point);
+  if (!(length > 0.0f)) {
+    r.tfar = 0.0f;
+    return r;
+  }
+  r.d = to_point / length;
+  r.tfar = std::max(length * (1.0f - 1e-4f) - std::max(1e-5f, kRelativeRayOffset * max_abs_component(target)), 0.0f);
+  return r;
+}
 
 }  // namespace radiant

@@ -165,38 +165,10 @@ RayCounts Scene::ray_counts() const { return m_accel->ray_counts(); }
 
 double Scene::build_seconds() const { return m_accel->build_seconds(); }
 
-Ray Scene::spawn_ray(const ShadingPoint& sp, Vec3 wi) const {
-  Ray r;
-  r.o = offset_ray_origin(sp.p, sp.ng, glm::dot(wi, sp.ng) >= 0.0f ? 1.0f : -1.0f);
-  r.d = wi;
-  return r;
-}
-
 bool Scene::occluded(const ShadingPoint& sp, Vec3 wi, float dist) const {
   const Ray r = shadow_ray(sp, wi, dist);
   if (!(r.tfar > r.tnear)) return false;
   return m_accel->occluded(r);
-}
-
-Ray Scene::shadow_ray(const ShadingPoint& sp, Vec3 wi, float dist) const {
-  Ray r = spawn_ray(sp, wi);
-  if (std::isinf(dist)) return r;
-  // Aim from the offset origin at the sampled point itself: a ray along wi
-  // from the offset origin would run parallel to the segment, off it by the
-  // offset, and meet a planar light's own surface before the point when it
-  // grazes the light. Stop short of the point so that surface does not
-  // shadow it: by a relative margin, and by more than the point's own
-  // round-off far from the origin.
-  const Vec3 target = sp.p + dist * wi;
-  const Vec3 to_point = target - r.o;
-  const float length = glm::length(to_point);
-  if (!(length > 0.0f)) {
-    r.tfar = 0.0f;
-    return r;
-  }
-  r.d = to_point / length;
-  r.tfar = std::max(length * (1.0f - 1e-4f) - std::max(1e-5f, kRelativeRayOffset * max_abs_component(target)), 0.0f);
-  return r;
 }
 
 }  // namespace radiant

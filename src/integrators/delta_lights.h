@@ -35,19 +35,26 @@ class DeltaLightBatch {
   void shade(const Scene& scene, bool shadows, ShadowQueue& deferred, std::span<Rgb> sums);
 
  private:
+  // What f cos needs at a receiver: wo in the shading frame (only wo.z,
+  // dot(wo, ns), when the material is constant) and, for the other
+  // materials, the material and the index of the receiver's frame.
   struct Receiver {
-    const Bsdf* bsdf;
-    std::optional<Rgb> constant;  // bsdf->constant_value()
-    Frame frame;                  // only frame.n (= ns) when constant
-    Vec3 wo;                      // in the frame; only wo.z when constant
+    Vec3 wo;
     uint32_t sample;
+    const Bsdf* bsdf;  // null when constant
+    Rgb constant;      // bsdf->constant_value()
+    uint32_t frame;    // into m_frames, when bsdf is not null
   };
-  // f cos at receiver r for light direction wi_world (0 below its horizon).
-  static Rgb reflectance(const Receiver& r, Vec3 wi_world, float& cos_wi);
+  // f at receiver j for light direction wi_world, and the cosine.
+  Rgb reflectance(size_t j, Vec3 wi_world, float& cos_wi) const;
 
   std::vector<ShadingPoint> m_points;  // as Light::sample_li_batch takes them
   std::vector<Receiver> m_receivers;
+  std::vector<Frame> m_frames;
   std::vector<LightSample> m_samples;
+  // The last material's constant_value (neighbouring hits mostly share one).
+  const Bsdf* m_last_bsdf = nullptr;
+  std::optional<Rgb> m_last_constant;
 };
 
 }  // namespace radiant
