@@ -17,8 +17,10 @@ time of each and its speed relative to the first commit.
 Scenes: scenes/default.json (Cornell-like, quad + point + spot light,
 16 spp), scenes/bench/quad_occlusion.json at 256x256 (64 spp),
 scenes/bench/embree_cornell.json (Embree's Cornell box with a point light,
-16 spp), and the generated 1M-triangle mesh under the HDR sky (16 spp;
-bench/scenes/make_mesh.py, made when missing).
+16 spp), the generated 1M-triangle mesh under the HDR sky (16 spp;
+bench/scenes/make_mesh.py, made when missing) and the point-light box
+(250k triangles, 512x512, 16 spp; bench/scenes/make_box.py, made when
+missing), the delta-light path of the render core (issue 12).
 """
 import argparse
 import json
@@ -67,12 +69,16 @@ def main():
     mesh = subprocess.run(["/usr/bin/python3", bench_path("scenes", "make_mesh.py"), "--triangles", "1000000",
                            "--out", os.path.join(ROOT, "build", "perf", "meshes")],
                           capture_output=True, text=True, check=True).stdout.split()[1]
+    box = subprocess.run(["/usr/bin/python3", bench_path("scenes", "make_box.py"),
+                          "--out", os.path.join(ROOT, "build", "perf", "box")],
+                         capture_output=True, text=True, check=True).stdout.split()[0]
     scenes = [
         ("cornell", os.path.join(ROOT, "scenes/default.json"), ["--spp", "16"]),
         ("quad_occlusion", os.path.join(ROOT, "scenes/bench/quad_occlusion.json"),
          ["--spp", "64", "--resolution", "256", "256"]),
         ("embree_cornell", os.path.join(ROOT, "scenes/bench/embree_cornell.json"), ["--spp", "16"]),
         ("mesh_1m", mesh, ["--spp", "16"]),
+        ("point_light_box", box, ["--spp", "16"]),
     ]
     versions = []
     for spec in args.commits:
