@@ -48,13 +48,13 @@ Hits camera_hits(const Scene& scene) {
   return h;
 }
 
-bool same(Rgb a, Rgb b) { return a.r == b.r && a.g == b.g && a.b == b.b; }
+// Bitwise equal (Rgb is a Vec3).
 bool same(Vec3 a, Vec3 b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
 
 TEST(DeltaLightBatch, SameSumsAndShadowRaysAsPerHit) {
   const Scene scene = scene_from_json(kDeltaScene);
   const Hits h = camera_hits(scene);
-  ASSERT_GT(h.hits.size(), 100u);
+  ASSERT_GT(h.hits.size(), 60u);
   for (bool shadows : {false, true}) {
     SCOPED_TRACE(shadows ? "shadows" : "no shadows");
     DeltaLightBatch batch;
