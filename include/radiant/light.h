@@ -69,6 +69,14 @@ class Light {
   // overrides it to make that set-up once for all of them.
   virtual void sample_li_n(const ShadingPoint& sp, std::span<const Vec2> u, LightStrategy strategy,
                            std::span<std::optional<LightSample>> out) const;
+  // sample_li for a batch of receivers with the same u (the tile
+  // renderer's delta lights: one call per light for a round of hits):
+  // out[i] is what sample_li(points[i], u, strategy) returns, or a sample
+  // with li = 0 where it returns nothing. out is as long as points. The
+  // default loops over sample_li; the delta lights override it with a loop
+  // the compiler sees through (no virtual call per receiver).
+  virtual void sample_li_batch(std::span<const ShadingPoint> points, Vec2 u, LightStrategy strategy,
+                               std::span<LightSample> out) const;
   // Solid-angle density with which sample_li would have produced wi reaching
   // the point `hit` on the light; 0 for delta lights.
   virtual float pdf_li(const ShadingPoint& sp, Vec3 wi, const LightHit& hit, LightStrategy strategy) const = 0;
