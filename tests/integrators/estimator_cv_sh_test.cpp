@@ -10,6 +10,10 @@
 #include <gtest/gtest.h>
 
 #include "integrators/estimator_support.h"
+#include "integrators/sh_control_variate.h"
+#include "lights/environment.h"
+#include "lights/light_test_support.h"
+#include "support/stats.h"
 
 #include <cmath>
 #include <filesystem>
@@ -109,6 +113,60 @@ TEST(EstimatorCvSh, ConstantMapUnoccludedHasNoVarianceAndEqualsTheAnalyticResult
     const Estimate light = render_estimate(scene, estimator_options(Estimator::Light, 64, s, 2));
     EXPECT_GT(light.stderr_, 1e-3 * analytic) << to_string(s);
   }
+}
+
+// sh_sample's directions against the mixture density the header states,
+// p = (p_map + max(0, cos) / pi) / 2, written out here from the map's own
+// pdf_li (itself chi-square tested in environment_test.cpp), on a smooth
+// sky with a bright region over a tilted receiver; the pdf each sample
+// reports must be that density too. The same samples under a 70/30 mixture
+// must be rejected (the test's power).
+TEST(EstimatorCvSh, Chi2SamplesFollowTheMixtureDensity) {
+  const int w = 32, h = 16;
+  std::vector<Rgb> texels(size_t(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Vec3 d = EnvironmentLight::uv_to_direction({(x + 0.5f) / w, (y + 0.5f) / h});
+      const float sun = std::exp(6.0f * (glm::dot(d, glm::normalize(Vec3(1, 1, 0.3f))) - 1.0f));
+      texels[size_t(y) * w + x] = Rgb(0.05f + 3.0f * sun, 0.1f + 2.0f * sun, 0.2f + std::max(0.0f, d.y));
+    }
+  const EnvironmentLight env(w, h, texels);
+  SurfaceHit hit;
+  hit.ns = hit.ng = glm::normalize(Vec3(0.3f, 1.0f, -0.2f));
+  const ShadingPoint sp = hit.shading_point();
+  const auto mixture = [&](double weight_map) {
+    return [&env, sp, weight_map](Vec3 wi) {
+      const double map = env.pdf_li(sp, wi, LightHit{}, LightStrategy::Best);
+      return weight_map * map + (1.0 - weight_map) * std::max(0.0, double(glm::dot(wi, sp.n))) / M_PI;
+    };
+  };
+  // The histogram is taken in the map's own (u, v), linearly onto the
+  // sphere (latlong_map), where the density is bounded at the poles.
+  const DirectionMap latlong = latlong_map();
+  int checked = 0;
+  double worst = 0.0;
+  const auto sample = [&](Vec2 u, float) -> std::optional<Vec3> {
+    const auto s = sh_sample(env, hit, u);
+    if (!s) return std::nullopt;
+    worst = std::max(worst, std::abs(double(s->pdf) / mixture(0.5)(s->wi) - 1.0));
+    ++checked;
+    return latlong.forward(s->wi);
+  };
+  const auto mapped_pdf = [&](double weight_map) {
+    return [&latlong, density = mixture(weight_map)](Vec3 w2) {
+      const auto m = latlong.inverse(w2);
+      return m ? density(m->wi) * m->jacobian : 0.0;
+    };
+  };
+  Chi2Options options;
+  options.sub = 16;
+  options.tests = 2;
+  const Chi2Result right = chi2_test(sample, mapped_pdf(0.5), options);
+  EXPECT_TRUE(right.passed) << right.report;
+  EXPECT_GT(checked, options.sample_count / 2);
+  EXPECT_LT(worst, 1e-4) << "a sample's pdf is not the mixture's density";
+  const Chi2Result wrong = chi2_test(sample, mapped_pdf(0.7), options);
+  EXPECT_FALSE(wrong.passed) << "cannot tell a 70/30 mixture from 50/50";
 }
 
 TEST(EstimatorCvSh, AutoLeavesTexturedMapsToMisAndTheHeaderSaysSo) {
