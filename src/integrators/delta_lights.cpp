@@ -1,5 +1,7 @@
 #include "integrators/delta_lights.h"
 
+#include <radiant/integrator.h>
+
 namespace radiant {
 
 void DeltaLightBatch::reserve(size_t receivers) {
@@ -63,16 +65,8 @@ void DeltaLightBatch::shade(const Scene& scene, bool shadows, ShadowQueue& defer
         const Rgb f = reflectance(j, ls.wi, cos_wi);
         if (!is_black(f)) {
           const Rgb contribution = f * ls.li * cos_wi;
-          now = contribution;
-          if (shadows) {
-            const Ray ray = scene.shadow_ray(sp, ls.wi, ls.dist);
-            // No segment left to test counts as visible (visible_now).
-            if (ray.tfar > ray.tnear) {
-              deferred.current = m_receivers[j].sample;
-              deferred.add(ray, contribution);
-              now = Rgb(0.0f);
-            }
-          }
+          deferred.current = m_receivers[j].sample;
+          if (!shadows || visible_now(scene, sp, ls.wi, ls.dist, contribution, &deferred)) now = contribution;
         }
       }
       sums[m_receivers[j].sample] += now;
