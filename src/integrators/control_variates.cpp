@@ -7,6 +7,7 @@
 
 #include <glm/vec3.hpp>
 
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <span>
@@ -31,7 +32,7 @@ struct CvDraw {
 // nothing), on the heap past that.
 class CvDraws {
  public:
-  static constexpr size_t kInline = 16;
+  static constexpr size_t kInline = 32;
   explicit CvDraws(size_t n) {
     if (n > kInline) {
       m_u_heap.resize(n);
@@ -62,7 +63,7 @@ class CvDraws {
 }  // namespace
 
 ControlVariates::ControlVariates(const Scene& scene, const RenderOptions& options)
-    : m_scene(scene), m_shadows(options.shadows), m_samples(2 * options.light_samples) {
+    : m_scene(scene), m_shadows(options.shadows), m_samples(control_variate_samples(options)) {
   const size_t lights = scene.lights.size();
   m_check_hemisphere.assign(lights, 0);
   for (size_t k = 0; k < lights; ++k) m_sh.push_back(sh_control_variate(*scene.lights[k]));
@@ -77,6 +78,11 @@ ControlVariates::ControlVariates(const Scene& scene, const RenderOptions& option
       m_forms.emplace_back(*scene.lights[k], *scene.bsdfs[b]);
     }
   }
+}
+
+int control_variate_samples(const RenderOptions& options) {
+  const int per_light_sample = options.estimator == Estimator::Auto ? kAutoSamplesPerLightSample : 2;
+  return per_light_sample * std::max(options.light_samples, 0);
 }
 
 bool ControlVariates::applies(const Light& light, const Bsdf& bsdf, Estimator estimator) {
@@ -193,10 +199,11 @@ std::string light_estimators(const Scene& scene, const RenderOptions& options) {
       bool any = false;
       for (const auto& bsdf : scene.bsdfs) any = any || ControlVariates::applies(light, *bsdf, options.estimator);
       const bool lambert_only = options.estimator == Estimator::Auto && light.is_environment();
+      const std::string n = "n = " + std::to_string(control_variate_samples(options));
       method = !any || options.light_samples <= 0 ? "mis"
-               : sh_control_variate(light)        ? "cv (order-2 spherical harmonics) on lambert, else mis"
-               : lambert_only                     ? "cv on lambert, else mis"
-                                                  : "cv where the material has a closed form, else mis";
+               : sh_control_variate(light)        ? "cv (order-2 spherical harmonics, " + n + ") on lambert, else mis"
+               : lambert_only                     ? "cv (" + n + ") on lambert, else mis"
+                                                  : "cv (" + n + ") where the material has a closed form, else mis";
     }
     out += (out.empty() ? "" : "; ") + ("lights[" + std::to_string(k) + "] " + light.name() + ": " + method);
   }

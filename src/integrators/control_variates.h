@@ -1,7 +1,7 @@
 // Closed-form control variates for the extended lights (`--estimator cv` and
 // the per-light choice of `--estimator auto`). For a light whose unshadowed
-// integral U at the hit has a closed form (analytic.h), n = 2 light_samples
-// light samples give unshadowed values F_j = f L cos / pdf and visibilities
+// integral U at the hit has a closed form (analytic.h), n light samples
+// (control_variate_samples below) give unshadowed values F_j = f L cos / pdf and visibilities
 // V_j, and the shadowed integral is estimated by
 //   X = (1/n) sum_j [ beta_j U + (F_j V_j - beta_j F_j) ],
 //   beta_j = mean of V_i over the other valid samples i != j (1 if none).
@@ -23,6 +23,15 @@
 namespace radiant {
 
 class EnvironmentLight;
+
+// n, the light samples per covered light and camera sample: 2 x
+// light_samples under cv, kAutoSamplesPerLightSample x light_samples under
+// auto (docs/estimators.md, "Efficiency against mis": the error left is
+// penumbra visibility, which falls almost as 1/n, while the per-hit costs are
+// paid once); 0 turns the control variates off. A function of the options
+// alone, so a resumed render re-derives it from the checkpoint's header.
+inline constexpr int kAutoSamplesPerLightSample = 8;
+int control_variate_samples(const RenderOptions& options);
 
 class ControlVariates {
  public:

@@ -173,7 +173,7 @@ TEST(EstimatorCvSh, AutoLeavesTexturedMapsToMisAndTheHeaderSaysSo) {
   const Scene scene = scene_from_json(scene_json(sky_map(), kUp, kOpen));
   RenderOptions o = estimator_options(Estimator::Cv, 1);
   EXPECT_EQ(render(scene, o, {}).metadata.at("light_estimators"),
-            "lights[0] environment: cv (order-2 spherical harmonics) on lambert, else mis");
+            "lights[0] environment: cv (order-2 spherical harmonics, n = 2) on lambert, else mis");
   o.estimator = Estimator::Auto;
   EXPECT_EQ(render(scene, o, {}).metadata.at("light_estimators"), "lights[0] environment: mis");
   const Estimate a = render_estimate(scene, estimator_options(Estimator::Auto, 64, SamplerType::Sobol, 2));
