@@ -15,6 +15,7 @@ inside Blender's Python."""
 import json
 import os
 import re
+import resource
 import shutil
 import subprocess
 import sys
@@ -60,6 +61,15 @@ def run(args, quiet=True):
     if not quiet:
         print(p.stdout, end="")
     return p.stdout
+
+
+def radiant_cpu_seconds(args):
+    """Runs radiant with `args`; returns the child's CPU seconds (user + sys),
+    which other jobs' load on a shared machine moves much less than wall time."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    run(args)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 def render(scene, out, *flags):

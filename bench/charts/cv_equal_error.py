@@ -2,15 +2,16 @@
 """Time to equal relative MSE for mis, cv and auto (docs/estimators.md).
 
 For each scene: a converged reference (a high-spp render with another seed),
-then renders at a sweep of spp for each estimator, each timed by radiant
-itself (rendering only) and compared with the reference (`radiant compare`,
-overall rel_mse). The error against time is fitted as a power law per
+then renders at a sweep of spp for each estimator, each timed as the child's
+CPU seconds (user + sys) minus those of a 1-spp run of the same estimator
+(so that scene loading and other jobs' load stay out), and compared with the
+reference (`radiant compare`, overall rel_mse). The error against time is fitted as a power law per
 estimator; the time each one needs for the relMSE that mis reaches at
 TARGET_SPP gives the ratios quoted in docs/estimators.md. Writes
 docs/charts/cv_equal_error.png and docs/charts/cv_equal_error.json.
 
 RADIANT_CV_SCENES=quad_occlusion,... limits the scenes; RADIANT_CV_THREADS
-(default 2) sets --threads.
+(default 1) sets --threads (CPU time counts every thread).
 """
 import json
 import math
@@ -23,14 +24,15 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
-from common import CHARTS, ROOT, compare, render, work_dir
+from common import CHARTS, ROOT, compare, radiant_cpu_seconds, work_dir
 
-# scene file, reference estimator, reference spp, extra flags
+# scene file, reference (estimator, spp, light samples), extra flags; the
+# same references as bench/charts/cv_samples.py
 SCENES = {
-    "quad_occlusion": ("scenes/bench/quad_occlusion.json", "cv", 4096, []),
-    "default": ("scenes/default.json", "cv", 1024, ["--resolution", "128", "128"]),
-    "hdr_environment": ("scenes/bench/hdr_environment.json", "mis", 2048, []),
-    "mixed_lights": ("scenes/bench/mixed_lights.json", "mis", 2048, []),
+    "quad_occlusion": ("scenes/bench/quad_occlusion.json", ("cv", 4096, 16), []),
+    "default": ("scenes/default.json", ("cv", 1024, 16), ["--resolution", "128", "128"]),
+    "hdr_environment": ("scenes/bench/hdr_environment.json", ("mis", 2048, 4), []),
+    "mixed_lights": ("scenes/bench/mixed_lights.json", ("auto", 512, 16), []),
 }
 ESTIMATORS = ["mis", "cv", "auto"]
 SPP = [16, 32, 64, 128]
@@ -51,28 +53,30 @@ def fit(times, errors):
 
 def main():
     out = work_dir()
-    threads = os.environ.get("RADIANT_CV_THREADS", "2")
+    threads = os.environ.get("RADIANT_CV_THREADS", "1")
     only = os.environ.get("RADIANT_CV_SCENES")
     path_json = os.path.join(CHARTS, "cv_equal_error.json")
     results = {}
     if only and os.path.exists(path_json):
         with open(path_json) as f:
             results = json.load(f)
-    for name, (scene, ref_est, ref_spp, flags) in SCENES.items():
+    for name, (scene, (ref_est, ref_spp, ref_ls), flags) in SCENES.items():
         if only and name not in only.split(","):
             continue
         scene = os.path.join(ROOT, scene)
         ref = os.path.join(out, f"cv_reference_{name}.exr")
         if not os.path.exists(ref):
-            t = render(scene, ref, "--spp", ref_spp, "--estimator", ref_est, "--seed", "4321", "--threads", threads,
-                       *flags)
-            print(f"{name}: reference {ref_est} {ref_spp} spp in {t:.1f} s")
+            t = radiant_cpu_seconds(["render", scene, "-o", ref, "--quiet", "--spp", ref_spp, "--estimator", ref_est,
+                                     "--light-samples", ref_ls, "--seed", "4321", "--threads", "2", *flags])
+            print(f"{name}: reference {ref_est} {ref_spp} spp, {ref_ls} light samples, in {t:.1f} CPU s")
         curves = {}
         for est in ESTIMATORS:
             times, errors = [], []
+            args = ["--estimator", est, "--seed", "7", "--threads", threads, "--quiet", *flags]
+            one = radiant_cpu_seconds(["render", scene, "-o", os.path.join(out, "cv_one.exr"), "--spp", 1, *args])
             for spp in SPP:
                 img = os.path.join(out, f"cv_{name}_{est}_{spp}.exr")
-                t = render(scene, img, "--spp", spp, "--estimator", est, "--seed", "7", "--threads", threads, *flags)
+                t = radiant_cpu_seconds(["render", scene, "-o", img, "--spp", spp, *args]) - one
                 e = compare(img, ref)["errors"]["overall"]["rel_mse"]
                 times.append(t)
                 errors.append(e)
@@ -86,7 +90,8 @@ def main():
             c["seconds_to_target"] = math.exp((math.log(target) - icpt) / slope)
         for est, c in curves.items():
             c["speedup_over_mis"] = curves["mis"]["seconds_to_target"] / c["seconds_to_target"]
-        results[name] = {"target_rel_mse": target, "reference": f"{ref_est} {ref_spp} spp", "curves": curves}
+        results[name] = {"target_rel_mse": target, "reference": f"{ref_est} {ref_spp} spp --light-samples {ref_ls}",
+                         "threads": int(threads), "load_average": os.getloadavg(), "curves": curves}
         print(f"{name}: target relMSE {target:.3e}; " +
               ", ".join(f"{e} {c['speedup_over_mis']:.2f}x" for e, c in curves.items()))
     with open(path_json, "w") as f:
@@ -98,7 +103,7 @@ def main():
                       label=f"{est} ({c['speedup_over_mis']:.2f}x)")
         ax.axhline(r["target_rel_mse"], color="k", alpha=0.3, lw=1)
         ax.set_title(name, fontsize=9)
-        ax.set_xlabel("render time (s, rendering only)")
+        ax.set_xlabel("CPU time (s, minus a 1-spp run)")
         ax.set_ylabel("relMSE against the reference")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)

@@ -12,19 +12,17 @@ equal relMSE. Only CPU time enters, so other jobs' load on a shared machine
 moves the figures much less than wall time would.
 
     /usr/bin/python3 bench/charts/cv_samples.py [--scenes quad_occlusion,...]
-        [--config 'label=flags' ...] [--rounds 3] [--json out.json]
+        [--config 'label=[bin=PATH] flags' ...] [--rounds 3] [--json out.json]
 
 Writes the figures as JSON (default: $RADIANT_BENCH_OUT/cv_samples.json).
 """
 import argparse
 import os
-import resource
 import shlex
-import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # bench/: common.py
-from common import ROOT, compare, radiant_binary, work_dir, write_json
+from common import ROOT, compare, radiant_binary, radiant_cpu_seconds, work_dir, write_json
 
 # scene file, spp list, reference flags (seed 4321), extra flags for every render
 SCENES = {
@@ -45,14 +43,12 @@ CONFIGS = [
 ]
 
 
-def cpu_seconds(args):
-    """Runs radiant with `args`; returns the child's user + sys CPU seconds."""
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    p = subprocess.run([radiant_binary()] + [str(a) for a in args], capture_output=True, text=True)
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    if p.returncode != 0:
-        sys.exit(f"cv_samples: {' '.join(map(str, args))} failed ({p.returncode}):\n{p.stderr}")
-    return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+def binary_and_flags(flags):
+    """A configuration's flags may start with `bin=PATH` to use another build."""
+    if flags.startswith("bin="):
+        binary, _, rest = flags.partition(" ")
+        return binary[4:], rest
+    return None, flags
 
 
 def main():
@@ -64,21 +60,24 @@ def main():
     a = ap.parse_args()
     configs = [tuple(c.split("=", 1)) for c in a.config] if a.config else CONFIGS
     out = work_dir("cv_samples")
+    default_binary = radiant_binary()
     results = {}
     for name in a.scenes.split(","):
         path, spps, ref_flags, extra = SCENES[name]
         scene = os.path.join(ROOT, path)
         ref = os.path.join(out, f"reference_{name}.exr")
         if not os.path.exists(ref):
-            t = cpu_seconds(["render", scene, "-o", ref, "--quiet", "--seed", "4321", "--threads", "2",
+            t = radiant_cpu_seconds(["render", scene, "-o", ref, "--quiet", "--seed", "4321", "--threads", "2",
                              *ref_flags, *extra])
             print(f"{name}: reference {' '.join(ref_flags)} in {t:.1f} CPU s", flush=True)
         best = {}  # (label, spp) -> least CPU s over the rounds
         for _ in range(a.rounds):
             for label, flags in configs:  # interleaved: each round runs every configuration once
+                binary, flags = binary_and_flags(flags)
+                os.environ["RADIANT"] = binary or default_binary
                 for spp in [1] + spps:
                     img = os.path.join(out, f"{name}_{label.replace(' ', '_')}_{spp}.exr")
-                    t = cpu_seconds(["render", scene, "-o", img, "--quiet", "--threads", "1", "--seed", "7",
+                    t = radiant_cpu_seconds(["render", scene, "-o", img, "--quiet", "--threads", "1", "--seed", "7",
                                      "--spp", spp, *shlex.split(flags), *extra])
                     best[(label, spp)] = min(t, best.get((label, spp), t))
         rows = {}
