@@ -73,7 +73,7 @@ void declare_render_flags(CommandLine& cli, RenderCommand& cmd, const RenderOpti
   cli.parsed("--light-selection", f.light_selection, parse_light_selection, joined(light_selection_names()),
              "Which extended lights each hit samples")
       ->default_str(to_string(d.light_selection));
-  cli.integer("--light-samples", f.light_samples, 0, 4096, "Light samples per hit (per light with all; a control-variate light takes 2x under cv, 8x under auto)")
+  cli.integer("--light-samples", f.light_samples, 0, 4096, "Light samples per hit (per light with all; 2x for a light on its control variate)")
       ->default_str(std::to_string(d.light_samples));
   cli.integer("--bsdf-samples", f.bsdf_samples, 0, 4096, "BSDF samples per hit")
       ->default_str(std::to_string(d.bsdf_samples));

@@ -81,8 +81,7 @@ ControlVariates::ControlVariates(const Scene& scene, const RenderOptions& option
 }
 
 int control_variate_samples(const RenderOptions& options) {
-  const int per_light_sample = options.estimator == Estimator::Auto ? kAutoSamplesPerLightSample : 2;
-  return per_light_sample * std::max(options.light_samples, 0);
+  return kSamplesPerLightSample * std::max(options.light_samples, 0);
 }
 
 bool ControlVariates::applies(const Light& light, const Bsdf& bsdf, Estimator estimator) {

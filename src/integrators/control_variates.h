@@ -24,13 +24,15 @@ namespace radiant {
 
 class EnvironmentLight;
 
-// n, the light samples per covered light and camera sample: 2 x
-// light_samples under cv, kAutoSamplesPerLightSample x light_samples under
-// auto (docs/estimators.md, "Efficiency against mis": the error left is
-// penumbra visibility, which falls almost as 1/n, while the per-hit costs are
-// paid once); 0 turns the control variates off. A function of the options
-// alone, so a resumed render re-derives it from the checkpoint's header.
-inline constexpr int kAutoSamplesPerLightSample = 8;
+// n, the light samples per covered light and camera sample, under cv and
+// auto alike: 2 x light_samples; 0 turns the control variates off. Measured
+// (docs/estimators.md, "How many samples per hit"): a larger n under auto
+// (4 or 8 x) paid only where penumbra visibility is most of the error
+// (quad_occlusion, 2.2x and 3.0x mis against 1.2x) and lost elsewhere (the
+// default scene 1.34x and 1.05x against 1.45x, mixed_lights 0.61x and 0.41x
+// against 0.76x), so n stays. A function of the options alone, so a resumed
+// render re-derives it from the checkpoint's header.
+inline constexpr int kSamplesPerLightSample = 2;
 int control_variate_samples(const RenderOptions& options);
 
 class ControlVariates {

@@ -271,13 +271,15 @@ TEST(EstimatorCv, FullyLitPixelHasNoVarianceAndEqualsTheAnalyticEstimator) {
   EXPECT_GT(a.stderr_, 0.0);
 }
 
-// auto's rule for the control variate's samples: n = 8 x light_samples per
-// covered light (cv: 2 x), mis's lights keep light_samples. On a penumbra
-// pixel under a quad light, where only the control variate samples, auto at
-// light_samples k is cv at 4k sample for sample (the two differ only for
-// environments), and not cv at k; under a sphere light on Phong (no closed
-// form) auto is mis at the same light_samples. The header states n.
-TEST(EstimatorCv, AutoTakesEightControlVariateSamplesPerLightSample) {
+// The rule for the control variate's samples: n = 2 x light_samples per
+// covered light and camera sample under auto as under cv (measured: a larger
+// n under auto lost on two of three scenes, docs/estimators.md), while mis's
+// lights keep light_samples. On a penumbra pixel under a quad light, where
+// only the control variate samples, auto at light_samples k is cv at k sample
+// for sample (the two differ only for environments) and not auto at 2k; under
+// a sphere light on Phong (no closed form) auto is mis at the same
+// light_samples. The header states n.
+TEST(EstimatorCv, AutoTakesTwoControlVariateSamplesPerLightSample) {
   const Scene quad = scene_from_json(scene_json(lambert(), quad_light(), kPenumbra.x0));
   struct Pixel {
     double mean, stderr_;
@@ -289,21 +291,22 @@ TEST(EstimatorCv, AutoTakesEightControlVariateSamplesPerLightSample) {
     const Image image = render(scene, o, {"stderr"});
     return Pixel{image.at(0, 0, 0), image.at(image.channel("stderr.R"), 0, 0), image.metadata.at("light_estimators")};
   };
-  for (int k : {1, 2}) {
+  for (int k : {1, 3}) {
     SCOPED_TRACE("light_samples " + std::to_string(k));
-    const Pixel a = pixel(quad, Estimator::Auto, k), c4 = pixel(quad, Estimator::Cv, 4 * k);
+    const Pixel a = pixel(quad, Estimator::Auto, k), c = pixel(quad, Estimator::Cv, k);
     ASSERT_GT(a.stderr_, 0.0) << "not a penumbra pixel";
-    EXPECT_EQ(a.mean, c4.mean);
-    EXPECT_EQ(a.stderr_, c4.stderr_);
-    EXPECT_NE(a.mean, pixel(quad, Estimator::Cv, k).mean);
-    const std::string n = "n = " + std::to_string(8 * k);
+    EXPECT_EQ(a.mean, c.mean);
+    EXPECT_EQ(a.stderr_, c.stderr_);
+    EXPECT_NE(a.mean, pixel(quad, Estimator::Auto, 2 * k).mean);
+    const std::string n = "n = " + std::to_string(2 * k);
     EXPECT_EQ(a.header, "lights[0] quad: cv (" + n + ") where the material has a closed form, else mis");
-    EXPECT_EQ(c4.header, a.header);
+    EXPECT_EQ(c.header, a.header);
   }
   const Scene sphere = scene_from_json(scene_json(phong(), sphere_light(), kPenumbra.x0));
   const Pixel a = pixel(sphere, Estimator::Auto, 1), m = pixel(sphere, Estimator::Mis, 1);
   EXPECT_EQ(a.mean, m.mean) << "mis's lights under auto keep light_samples";
   EXPECT_EQ(a.stderr_, m.stderr_);
+  EXPECT_EQ(a.header, "lights[0] sphere: cv (n = 2) where the material has a closed form, else mis");
 }
 
 TEST(EstimatorCv, AutoIsTheDefaultAndTheHeaderNamesEachLightsMethod) {
@@ -317,8 +320,8 @@ TEST(EstimatorCv, AutoIsTheDefaultAndTheHeaderNamesEachLightsMethod) {
   const Image image = render(scene, o, {});
   EXPECT_EQ(image.metadata.at("estimator"), "auto");
   EXPECT_EQ(image.metadata.at("light_estimators"),
-            "lights[0] quad: cv (n = 8) where the material has a closed form, else mis; lights[1] point: exact; "
-            "lights[2] environment: cv (n = 8) on lambert, else mis");
+            "lights[0] quad: cv (n = 2) where the material has a closed form, else mis; lights[1] point: exact; "
+            "lights[2] environment: cv (n = 2) on lambert, else mis");
   o.estimator = Estimator::Cv;
   EXPECT_EQ(render(scene, o, {}).metadata.at("light_estimators"),
             "lights[0] quad: cv (n = 2) where the material has a closed form, else mis; lights[1] point: exact; "

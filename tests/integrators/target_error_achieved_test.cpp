@@ -55,11 +55,6 @@ struct Outcome {
 
 Outcome adaptive(const Scene& scene, SamplerType sampler, double target, int min_spp, uint64_t seed, const Film& ref) {
   RenderOptions o;
-  // cv (n = 2 light samples per camera sample): the estimator the figures
-  // below were measured with, auto's before its n went to 8. At n = 8 the
-  // pixels are better than the target at --min-spp 16 already (achieved
-  // 0.76-0.80 of it): the floor, not the stopping rule, decides there.
-  o.estimator = Estimator::Cv;
   o.sampler = sampler;
   o.spp = 1 << 16;
   o.seed = seed;
@@ -80,7 +75,6 @@ Outcome adaptive(const Scene& scene, SamplerType sampler, double target, int min
 TEST(TargetError, AchievedErrorLandsNearTheTarget) {
   const Scene scene = scene_from_json(kScene);
   RenderOptions ro;
-  ro.estimator = Estimator::Cv;  // as measured (below); auto's n = 8 reference moves stratified seed 13 to 0.79
   ro.sampler = SamplerType::Sobol;
   ro.spp = 8192;
   ro.seed = 999;
