@@ -4,7 +4,8 @@
 For each scene: a converged reference (a high-spp render with another seed),
 then renders at a sweep of spp for each estimator, each timed as the child's
 CPU seconds (user + sys) minus those of a 1-spp run of the same estimator
-(so that scene loading and other jobs' load stay out), and compared with the
+(so that scene loading and other jobs' load stay out; each the least of
+RADIANT_CV_ROUNDS runs, default 3), and compared with the
 reference (`radiant compare`, overall rel_mse). The error against time is fitted as a power law per
 estimator; the time each one needs for the relMSE that mis reaches at
 TARGET_SPP gives the ratios quoted in docs/estimators.md. Writes
@@ -37,6 +38,7 @@ SCENES = {
 ESTIMATORS = ["mis", "cv", "auto"]
 SPP = [16, 32, 64, 128]
 TARGET_SPP = 64
+ROUNDS = int(os.environ.get("RADIANT_CV_ROUNDS", "3"))
 COLOUR = {"mis": "tab:red", "cv": "tab:purple", "auto": "tab:olive"}
 
 
@@ -49,6 +51,11 @@ def fit(times, errors):
     sxx = sum((x - mx) ** 2 for x in xs)
     slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx
     return slope, my - slope * mx
+
+
+def best_of(args):
+    """The least CPU seconds of ROUNDS runs (timing noise only ever adds)."""
+    return min(radiant_cpu_seconds(args) for _ in range(ROUNDS))
 
 
 def main():
@@ -73,10 +80,10 @@ def main():
         for est in ESTIMATORS:
             times, errors = [], []
             args = ["--estimator", est, "--seed", "7", "--threads", threads, "--quiet", *flags]
-            one = radiant_cpu_seconds(["render", scene, "-o", os.path.join(out, "cv_one.exr"), "--spp", 1, *args])
+            one = best_of(["render", scene, "-o", os.path.join(out, "cv_one.exr"), "--spp", 1, *args])
             for spp in SPP:
                 img = os.path.join(out, f"cv_{name}_{est}_{spp}.exr")
-                t = radiant_cpu_seconds(["render", scene, "-o", img, "--spp", spp, *args]) - one
+                t = best_of(["render", scene, "-o", img, "--spp", spp, *args]) - one
                 e = compare(img, ref)["errors"]["overall"]["rel_mse"]
                 times.append(t)
                 errors.append(e)
