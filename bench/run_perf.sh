@@ -3,8 +3,9 @@
 #
 #   bench/run_perf.sh [--with-cycles] [--quick] [--no-readme]
 #
-# Builds radiant (Release), generates the 1M-triangle mesh scene, then runs
-# the ceiling bench (raw Embree against radiant on the same ray mix), the
+# Builds radiant (Release), generates the 1M-triangle mesh scene and the
+# point-light box, then runs the ceiling bench (raw Embree against radiant on
+# the same ray mix; the box also with all threads), the
 # micro-benchmarks, the end-to-end and scaling benches, the comparison with
 # Embree's tutorial path tracer (installs embree-tools when missing) and,
 # with --with-cycles, the comparison with Blender's Cycles (installs blender
@@ -66,9 +67,17 @@ quick_flag=()
 echo "== the 1M-triangle scene"
 mesh_json="$($py "$root/bench/scenes/make_mesh.py" --triangles 1000000 --out "$build_dir/perf/meshes" | tail -1 | awk '{print $2}')"
 
-echo "== ceiling (raw Embree on radiant's ray mix)"
-RADIANT_CEILING_SCENES="$mesh_json" "$build_dir/radiant_bench" --benchmark_filter='^BM_Ceiling' \
+echo "== the point-light box (250k triangles)"
+box_json="$($py "$root/bench/scenes/make_box.py" --out "$build_dir/perf/box" | tail -1 | awk '{print $1}')"
+
+echo "== ceiling (raw Embree on radiant's ray mix), one thread"
+RADIANT_CEILING_SCENES="$mesh_json,$box_json" "$build_dir/radiant_bench" --benchmark_filter='^BM_Ceiling' \
   --benchmark_out="$out/ceiling.json" --benchmark_out_format=json
+
+echo "== ceiling of the point-light box, all threads"
+RADIANT_CEILING_STANDARD=0 RADIANT_CEILING_SCENES="$box_json" RADIANT_CEILING_THREADS="$(nproc)" \
+  "$build_dir/radiant_bench" --benchmark_filter='^BM_Ceiling' \
+  --benchmark_out="$out/ceiling_all_threads.json" --benchmark_out_format=json
 
 echo "== micro-benchmarks"
 micro_min_time=()

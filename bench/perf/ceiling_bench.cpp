@@ -4,9 +4,9 @@
 // For each scene the bench first builds the ray mix of a `mis` render
 // (light_selection all): in 16x16 tiles and spp passes, the camera rays of the
 // tile; at each surface hit one shadow ray per delta light facing the point,
-// one shadow ray to a sample of each extended light and one BSDF ray
-// (cosine-distributed, a closest-hit query); like the renderer, no shadow ray
-// for a light sample that carries no light. The rays are generated before any
+// one shadow ray to a sample of each extended light and, when the scene has
+// an extended light, one BSDF ray (cosine-distributed, a closest-hit query);
+// like the renderer, no shadow ray for a light sample that carries no light. The rays are generated before any
 // clock starts ("trivial shading": nothing is evaluated at the hits), then the
 // same batches are traced with each of Embree's interfaces (TraceMode:
 // rtcIntersect1/rtcOccluded1, 8- and 16-wide packets, 1M streams). The best
@@ -15,7 +15,9 @@
 // is over CPU seconds (cpu_now), so other load on the machine does not lower it.
 //   radiant_bench --benchmark_filter=Ceiling
 // Extra scenes (e.g. the generated 1M-triangle mesh): RADIANT_CEILING_SCENES
-// = "path.json[,path.json...]"; RADIANT_CEILING_THREADS = N (default 1).
+// = "path.json[,path.json...]"; RADIANT_CEILING_THREADS = N (default 1);
+// RADIANT_CEILING_STANDARD=0 leaves the standard scenes out (only the extra
+// ones: bench/run_perf.sh's all-thread run of the point-light box).
 #include <radiant/hash.h>
 #include <radiant/render.h>
 #include <radiant/sampling.h>
@@ -52,6 +54,10 @@ std::vector<Batch> make_ray_mix(const Scene& scene) {
   const int w = scene.camera.width(), h = scene.camera.height();
   std::vector<Batch> batches;
   std::vector<RayHit> raw;
+  // A render samples the BSDF only for extended lights: a scene lit by delta
+  // lights alone (the point-light box) traces camera and shadow rays only.
+  bool extended = false;
+  for (const auto& light : scene.lights) extended = extended || !light->is_delta();
   for (int y0 = 0; y0 < h; y0 += kTile)
     for (int x0 = 0; x0 < w; x0 += kTile)
       for (int s = 0; s < kSpp; ++s) {
@@ -74,6 +80,7 @@ std::vector<Batch> make_ray_mix(const Scene& scene) {
             if (!ls || !(ls->pdf > 0.0f) || is_black(ls->li) || glm::dot(ls->wi, sp.ng) <= 0.0f) continue;
             b.shadow.push_back(scene.shadow_ray(sp, ls->wi, ls->dist));
           }
+          if (!extended) continue;
           const Frame frame = Frame::from_normal(sp.n);
           const Vec3 wi = frame.to_world(square_to_cosine_hemisphere(Vec2(unit(r, 2), unit(r, 3))));
           if (glm::dot(wi, sp.ng) > 0.0f) b.bsdf.push_back(scene.spawn_ray(sp, wi));
@@ -195,8 +202,11 @@ struct BareScene {
 
 std::vector<std::string> ceiling_scenes() {
   const std::string root = std::string(RADIANT_SOURCE_DIR) + "/scenes/";
-  std::vector<std::string> scenes = {root + "default.json", root + "bench/quad_occlusion.json",
-                                     root + "bench/hdr_environment.json", root + "bench/glossy_phong.json"};
+  std::vector<std::string> scenes;
+  const char* standard = std::getenv("RADIANT_CEILING_STANDARD");
+  if (!standard || std::strcmp(standard, "0") != 0)
+    scenes = {root + "default.json", root + "bench/quad_occlusion.json", root + "bench/hdr_environment.json",
+              root + "bench/glossy_phong.json"};
   if (const char* extra = std::getenv("RADIANT_CEILING_SCENES")) {
     std::stringstream ss(extra);
     std::string item;

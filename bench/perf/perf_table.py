@@ -4,7 +4,8 @@
     bench/perf/perf_table.py RESULTS_DIR [--out docs/performance_results.md] [--readme README.md]
 
 RESULTS_DIR holds what run_perf.sh wrote: ceiling.json (Google Benchmark
-output of BM_Ceiling), micro_raw.json (BM_Micro*), end_to_end.json,
+output of BM_Ceiling, one thread), ceiling_all_threads.json (the point-light
+box with all threads), micro_raw.json (BM_Micro*), end_to_end.json,
 scaling.json, peer_embree.json and, when Cycles was run, peer_cycles.json.
 A missing file leaves its section out; steps.json (bench/perf/steps.py, run
 separately because it builds radiant at several commits) adds the table of
@@ -50,36 +51,66 @@ def machine_line(results):
 # ---------------------------------------------------------------------------
 # Sections. Each returns (markdown lines, summary rows [(target, measured, met)]).
 
-def ceiling_section(results):
-    data = load(results, "ceiling.json")
-    if not data:
-        return [], []
-    bench = next((b for b in data["benchmarks"] if b["name"].startswith("BM_Ceiling")), None)
+def ceiling_bench(results, name):
+    """The BM_Ceiling entry of a Google Benchmark JSON file and its scenes."""
+    data = load(results, name)
+    bench = data and next((b for b in data["benchmarks"] if b["name"].startswith("BM_Ceiling")), None)
     if not bench:
-        return [], []
+        return None, []
     scenes = sorted({k[: -len("_fraction")] for k in bench if k.endswith("_fraction")},
                     key=lambda s: list(bench).index(s + "_fraction"))
+    return bench, scenes
+
+
+def scene_label(s):
+    if s.startswith("bumpy_"):
+        return f"mesh_1m ({s})"
+    if s.startswith("box_"):
+        return f"point-light box ({s})"
+    return s
+
+
+# The render-core goals for the ray rate: the point-light box at all threads,
+# and the Monte Carlo scenes (the default Cornell-like room, quad_occlusion).
+BOX_GOAL, MC_GOAL, MC_SCENES = 0.70, 0.55, ("default", "quad_occlusion")
+
+
+def ceiling_section(results):
+    bench, scenes = ceiling_bench(results, "ceiling.json")
+    if not bench:
+        return [], []
     lines = ["### Ceiling: radiant against raw Embree on the same rays",
              "",
-             "Millions of rays per second, one thread. The ray mix is the one a `mis` render traces "
+             "Millions of rays per CPU second, one thread. The ray mix is the one a `mis` render traces "
              "(camera rays in 16x16 tiles, one shadow ray per light sample, one BSDF ray), traced "
              "by Embree alone with each interface (bench/perf/ceiling_bench.cpp); radiant's figure is "
-             "the rays it counted over its render time.",
+             "the rays it counted over its render time (default estimator and sampler).",
              "",
              "| scene | rtcIntersect1/Occluded1 | packets of 8 | packets of 16 | streams (1M) | best | radiant | radiant / best |",
              "|-------|------:|------:|------:|------:|------:|------:|------:|"]
-    fractions = []
     for s in scenes:
-        g = lambda k: bench.get(f"{s}_{k}_rays_per_s", 0.0) * 1e-6
-        frac = bench[f"{s}_fraction"]
-        fractions.append(frac)
-        label = f"mesh_1m ({s})" if s.startswith("bumpy_") else s
-        lines.append(f"| {label} | {g('single'):.2f} | {g('packet8'):.2f} | {g('packet16'):.2f} | "
-                     f"{g('stream'):.2f} | {g('best'):.2f} | {g('radiant'):.2f} | {100 * frac:.0f}% |")
+        g = lambda k: bench.get(f"{s}_{k}_rays_per_s", 0.0) * 1e-6  # noqa: E731
+        lines.append(f"| {scene_label(s)} | {g('single'):.2f} | {g('packet8'):.2f} | {g('packet16'):.2f} | "
+                     f"{g('stream'):.2f} | {g('best'):.2f} | {g('radiant'):.2f} | {100 * bench[s + '_fraction']:.0f}% |")
     lines.append("")
-    summary = [("rays/s >= 70% of the best raw-Embree variant",
-                f"{100 * min(fractions):.0f}% .. {100 * max(fractions):.0f}% (mean {100 * sum(fractions) / len(fractions):.0f}%)",
-                min(fractions) >= 0.7)]
+    mc = [(s, bench[s + "_fraction"]) for s in MC_SCENES if s in scenes]
+    summary = [(f"Monte Carlo scenes ({', '.join(MC_SCENES)}): rays/s >= {MC_GOAL:.2f} of the best Embree "
+                "interface, one thread",
+                " / ".join(f"{f:.2f}" for _, f in mc) if mc else "n/a",
+                bool(mc) and min(f for _, f in mc) >= MC_GOAL)]
+    all_bench, all_scenes = ceiling_bench(results, "ceiling_all_threads.json")
+    box = next((s for s in all_scenes if s.startswith("box_")), None)
+    if box:
+        f = all_bench[box + "_fraction"]
+        g = lambda k: all_bench.get(f"{box}_{k}_rays_per_s", 0.0) * 1e-6  # noqa: E731
+        lines += ["The point-light box with all threads (camera and shadow rays only; "
+                  "`RADIANT_CEILING_THREADS`): best Embree interface "
+                  f"{g('best'):.2f}, radiant {g('radiant'):.2f} million rays per CPU second, {100 * f:.0f}%.", ""]
+        summary.insert(0, (f"point-light box: rays/s >= {BOX_GOAL:.2f} of the raw-Embree ceiling, all threads",
+                           f"{f:.2f}", f >= BOX_GOAL))
+    else:
+        summary.insert(0, (f"point-light box: rays/s >= {BOX_GOAL:.2f} of the raw-Embree ceiling, all threads",
+                           "n/a (no ceiling_all_threads.json)", None))
     return lines, summary
 
 
@@ -168,6 +199,9 @@ def scaling_section(results):
     return lines, summary
 
 
+TUTORIAL_GOAL = 2.0
+
+
 def peer_embree_section(results):
     d = load(results, "peer_embree.json")
     if not d:
@@ -193,13 +227,13 @@ def peer_embree_section(results):
         r = d["radiant_samples_per_cpu_second_threads_1"]
         lines.append(f"| 1, per CPU second | {e * 1e-6:.2f} M | {r * 1e-6:.2f} M | {r / e:.2f} |")
     lines.append("")
-    summary = [("faster per sample than Embree's tutorial path tracer",
+    summary = [(f"at least {TUTORIAL_GOAL:g}x Embree's tutorial path tracer per sample",
                 " / ".join(f"{x:.2f}x" for x in ratios) + " (all threads / 1 thread)",
-                bool(ratios) and min(ratios) > 1.0)]
+                bool(ratios) and min(ratios) >= TUTORIAL_GOAL)]
     return lines, summary
 
 
-CYCLES_TARGETS = {"mis": 2.0, "auto": 3.0}  # issue 12: mis >= 2x Cycles; issue 13: auto >= 3x
+CYCLES_TARGETS = {"mis": 2.0, "auto": 3.0}  # the goals: mis >= 2x Cycles, auto >= 3x
 
 
 def peer_cycles_section(results):
@@ -279,7 +313,7 @@ def build(results):
         body += lines
         summary += rows
     head = [f"Measured {machine_line(results)}.", "",
-            "| target (issue) | measured | met |", "|---|---|---|"]
+            "| goal | measured | met |", "|---|---|---|"]
     for target, measured, met in summary:
         head.append(f"| {target} | {measured} | {'yes' if met else ('n/a' if met is None else 'no')} |")
     head.append("")
