@@ -77,12 +77,14 @@ BOX_GOAL, MC_GOAL, MC_SCENES = 0.70, 0.55, ("default", "quad_occlusion")
 
 def ceiling_section(results):
     bench, scenes = ceiling_bench(results, "ceiling.json")
+    box_lines, summary = box_all_threads(results)
     if not bench:
-        return [], []
+        return box_lines, summary
     lines = ["### Ceiling: radiant against raw Embree on the same rays",
              "",
              "Millions of rays per CPU second, one thread. The ray mix is the one a `mis` render traces "
-             "(camera rays in 16x16 tiles, one shadow ray per light sample, one BSDF ray), traced "
+             "(camera rays in 16x16 tiles, one shadow ray per light sample, one BSDF ray where the scene "
+             "has an extended light), traced "
              "by Embree alone with each interface (bench/perf/ceiling_bench.cpp); radiant's figure is "
              "the rays it counted over its render time (default estimator and sampler).",
              "",
@@ -94,24 +96,26 @@ def ceiling_section(results):
                      f"{g('stream'):.2f} | {g('best'):.2f} | {g('radiant'):.2f} | {100 * bench[s + '_fraction']:.0f}% |")
     lines.append("")
     mc = [(s, bench[s + "_fraction"]) for s in MC_SCENES if s in scenes]
-    summary = [(f"Monte Carlo scenes ({', '.join(MC_SCENES)}): rays/s >= {MC_GOAL:.2f} of the best Embree "
-                "interface, one thread",
-                " / ".join(f"{f:.2f}" for _, f in mc) if mc else "n/a",
-                bool(mc) and min(f for _, f in mc) >= MC_GOAL)]
-    all_bench, all_scenes = ceiling_bench(results, "ceiling_all_threads.json")
-    box = next((s for s in all_scenes if s.startswith("box_")), None)
-    if box:
-        f = all_bench[box + "_fraction"]
-        g = lambda k: all_bench.get(f"{box}_{k}_rays_per_s", 0.0) * 1e-6  # noqa: E731
-        lines += ["The point-light box with all threads (camera and shadow rays only; "
-                  "`RADIANT_CEILING_THREADS`): best Embree interface "
-                  f"{g('best'):.2f}, radiant {g('radiant'):.2f} million rays per CPU second, {100 * f:.0f}%.", ""]
-        summary.insert(0, (f"point-light box: rays/s >= {BOX_GOAL:.2f} of the raw-Embree ceiling, all threads",
-                           f"{f:.2f}", f >= BOX_GOAL))
-    else:
-        summary.insert(0, (f"point-light box: rays/s >= {BOX_GOAL:.2f} of the raw-Embree ceiling, all threads",
-                           "n/a (no ceiling_all_threads.json)", None))
-    return lines, summary
+    summary.append((f"Monte Carlo scenes ({', '.join(MC_SCENES)}): rays/s >= {MC_GOAL:.2f} of the best Embree "
+                    "interface, one thread",
+                    " / ".join(f"{f:.2f}" for _, f in mc) if mc else "n/a",
+                    bool(mc) and min(f for _, f in mc) >= MC_GOAL))
+    return lines + box_lines, summary
+
+
+def box_all_threads(results):
+    """The point-light box's ceiling with all threads: a line and its goal row."""
+    bench, scenes = ceiling_bench(results, "ceiling_all_threads.json")
+    box = next((s for s in scenes if s.startswith("box_")), None)
+    goal = f"point-light box: rays/s >= {BOX_GOAL:.2f} of the raw-Embree ceiling, all threads"
+    if not box:
+        return [], [(goal, "n/a (no ceiling_all_threads.json)", None)]
+    f = bench[box + "_fraction"]
+    g = lambda k: bench.get(f"{box}_{k}_rays_per_s", 0.0) * 1e-6  # noqa: E731
+    lines = [f"The point-light box ({box}) with all threads, camera and shadow rays only "
+             f"(`RADIANT_CEILING_THREADS`): best Embree interface {g('best'):.2f}, radiant {g('radiant'):.2f} "
+             f"million rays per CPU second, {100 * f:.0f}%.", ""]
+    return lines, [(goal, f"{f:.2f}", f >= BOX_GOAL)]
 
 
 def end_to_end_section(results):
