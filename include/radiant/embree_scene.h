@@ -57,6 +57,11 @@ class EmbreeScene {
   void commit();
   // Seconds the last commit() spent building the BVH.
   double build_seconds() const;
+  // Which of Embree's kernels trace the rays: "avx2" (pinned, the same on
+  // every CPU with AVX2, so the pixels do not depend on the machine), or on a
+  // CPU without AVX2 a description of Embree's own choice.
+  const char* kernels() const;
+  bool kernels_pinned() const;
 
   // Queries answered so far, summed over the threads that asked. Counted in
   // per-thread slots, so counting costs no shared write per ray.

@@ -125,6 +125,10 @@ class Scene {
   // took to build the acceleration structure.
   RayCounts ray_counts() const;
   double build_seconds() const;
+  // Embree's kernels (EmbreeScene::kernels) and whether they are the pinned,
+  // machine-independent ones.
+  const char* ray_kernels() const;
+  bool ray_kernels_pinned() const;
   // The ray occluded() traces: from sp offset off the surface towards the
   // point sp.p + dist wi, ending just short of it (tfar = 0 when nothing is
   // left to test); for dist = infinity, the ray along wi.

@@ -28,6 +28,18 @@ struct alignas(64) CounterSlot {
 };
 constexpr size_t kCounterSlots = 256;
 
+// Embree chooses its kernels (SSE4.2, AVX, AVX2, AVX-512) by the CPU it runs
+// on, and they round differently (the AVX2 and AVX-512 kernels fuse
+// multiply-adds, and build different BVHs): a hit's t and (u, v), and so the
+// pixels, would change in their last bits from one machine to the next with
+// the same binary (measured on scenes/default.json: max difference 3.3e-5
+// between the AVX2 and AVX-512 kernels). radiant therefore asks for the AVX2
+// kernels, the same code on every x86-64 CPU that has AVX2 (the x86-64-v3
+// level); no speed difference against AVX-512 was measured
+// (docs/performance.md#embree-kernels). Only on a CPU without AVX2 does the
+// device fall back to Embree's own choice, and the render says so.
+constexpr const char* kPinnedKernels = "avx2";
+
 void bump(std::atomic<uint64_t>& c, uint64_t n = 1) {
   c.store(c.load(std::memory_order_relaxed) + n, std::memory_order_relaxed);
 }
@@ -37,6 +49,7 @@ void bump(std::atomic<uint64_t>& c, uint64_t n = 1) {
 struct EmbreeScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
+  const char* kernels = "";
   double build_seconds = 0.0;
   std::array<CounterSlot, kCounterSlots> counters;
 
@@ -56,7 +69,12 @@ struct EmbreeScene::Impl {
 };
 
 EmbreeScene::EmbreeScene() : m_impl(std::make_unique<Impl>()) {
-  m_impl->device = rtcNewDevice(nullptr);
+  m_impl->device = rtcNewDevice((std::string("isa=") + kPinnedKernels).c_str());
+  m_impl->kernels = kPinnedKernels;
+  if (!m_impl->device) {
+    m_impl->device = rtcNewDevice(nullptr);  // a CPU without AVX2
+    m_impl->kernels = "the CPU's own (no AVX2)";
+  }
   if (!m_impl->device) {
     throw RenderError("Embree: cannot create a device (error " + std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
   }
@@ -73,6 +91,10 @@ EmbreeScene::EmbreeScene() : m_impl(std::make_unique<Impl>()) {
   rtcSetSceneFlags(m_impl->scene, RTC_SCENE_FLAG_ROBUST);
   m_impl->throw_if_error("creating the scene");
 }
+
+const char* EmbreeScene::kernels() const { return m_impl->kernels; }
+
+bool EmbreeScene::kernels_pinned() const { return m_impl->kernels == kPinnedKernels; }
 
 EmbreeScene::~EmbreeScene() {
   if (m_impl->scene) rtcReleaseScene(m_impl->scene);

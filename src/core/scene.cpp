@@ -164,6 +164,8 @@ void Scene::occluded(std::span<const Ray> rays, std::span<uint8_t> blocked) cons
 RayCounts Scene::ray_counts() const { return m_accel->ray_counts(); }
 
 double Scene::build_seconds() const { return m_accel->build_seconds(); }
+const char* Scene::ray_kernels() const { return m_accel->kernels(); }
+bool Scene::ray_kernels_pinned() const { return m_accel->kernels_pinned(); }
 
 bool Scene::occluded(const ShadingPoint& sp, Vec3 wi, float dist) const {
   const Ray r = shadow_ray(sp, wi, dist);

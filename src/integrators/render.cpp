@@ -196,6 +196,7 @@ std::map<std::string, std::string> render_metadata(const Scene& scene, const Ren
       {"samples_max", std::to_string(film.max_samples())},
       {"samples_total", std::to_string(film.total_samples())},
       {"render_end", to_string(end)},
+      {"embree_kernels", scene.ray_kernels()},
   };
   if (options.estimator == Estimator::Analytic) m["analytic"] = "unshadowed closed form";
   if (options.shading == ShadingMode::Reference) {
@@ -208,18 +209,24 @@ std::map<std::string, std::string> render_metadata(const Scene& scene, const Ren
 }
 
 std::vector<std::string> render_warnings(const Scene& scene, const RenderOptions& options) {
+  std::vector<std::string> warnings;
+  if (!scene.ray_kernels_pinned())
+    warnings.push_back(std::string("Embree traces with ") + scene.ray_kernels() +
+                       " kernels: the pixels differ in their last bits from those of a CPU with AVX2 "
+                       "(header: embree_kernels)");
   const bool classic = options.shading != ShadingMode::Reference;
   if (scene.lights.empty()) {
     const bool ambient = classic && scene.ambient.mode == AmbientMode::Constant && !is_black(scene.ambient.value);
-    return {scene.source + ": the scene has no light: " +
-            (ambient ? "only the ambient term lights it" : "the render is black")};
+    warnings.push_back(scene.source + ": the scene has no light: " +
+                       (ambient ? "only the ambient term lights it" : "the render is black"));
+    return warnings;
   }
-  if (!classic) return {};
-  const std::string stand_ins = stand_in_summary(scene);
-  if (stand_ins.empty()) return {};
-  return {scene.source + ": --shading " + to_string(options.shading) +
-          ": the local models stand in for extended lights with " + stand_ins +
-          " (docs/shading_modes.md; header: stand_ins)"};
+  const std::string stand_ins = classic ? stand_in_summary(scene) : std::string();
+  if (!stand_ins.empty())
+    warnings.push_back(scene.source + ": --shading " + to_string(options.shading) +
+                       ": the local models stand in for extended lights with " + stand_ins +
+                       " (docs/shading_modes.md; header: stand_ins)");
+  return warnings;
 }
 
 Image render(const Scene& scene, const RenderOptions& options, const std::vector<std::string>& aovs,
