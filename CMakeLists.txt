@@ -72,6 +72,19 @@ endif()
 if(RADIANT_FRAME_POINTERS)
   add_compile_options(-fno-omit-frame-pointer)
 endif()
+# RADIANT_LTO=ON compiles radiant_lib and the radiant executable for
+# link-time optimisation (CMake's INTERPROCEDURAL_OPTIMIZATION; GCC: -flto,
+# clang: -flto=thin). Tests, benchmarks and fuzzers that link radiant_lib
+# then run the link-time optimiser as well. A toolchain that cannot do it
+# stops the configuration rather than building something else than asked.
+option(RADIANT_LTO "Link-time optimisation of radiant_lib and the radiant executable" OFF)
+if(RADIANT_LTO)
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT _radiant_ipo OUTPUT _radiant_ipo_log LANGUAGES CXX)
+  if(NOT _radiant_ipo)
+    message(FATAL_ERROR "RADIANT_LTO=ON: ${CMAKE_CXX_COMPILER_ID} cannot link with LTO here: ${_radiant_ipo_log}")
+  endif()
+endif()
 
 # One library holds all of radiant; the executable and the tests are thin.
 file(GLOB_RECURSE RADIANT_LIB_SOURCES CONFIGURE_DEPENDS
@@ -105,6 +118,9 @@ target_link_libraries(radiant_cli PRIVATE radiant_lib CLI11::CLI11)
 add_executable(radiant src/app/radiant.cpp $<TARGET_OBJECTS:radiant_cli>)
 target_include_directories(radiant PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(radiant PRIVATE radiant_lib CLI11::CLI11)
+if(RADIANT_LTO)
+  set_target_properties(radiant_lib radiant_cli radiant PROPERTIES INTERPROCEDURAL_OPTIMIZATION ON)
+endif()
 
 # radiant-mpi: the same command line over the ranks of an MPI job
 # (docs/scale_out.md). A second executable, so that a plain radiant neither
