@@ -120,6 +120,10 @@ target_include_directories(radiant PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(radiant PRIVATE radiant_lib CLI11::CLI11)
 if(RADIANT_LTO)
   set_target_properties(radiant_lib radiant_cli radiant PROPERTIES INTERPROCEDURAL_OPTIMIZATION ON)
+  # Whatever else links the library's LTO objects (radiant-mpi, tests,
+  # benchmarks, fuzzers) links them through the link-time optimiser too:
+  # clang's bitcode cannot be linked otherwise.
+  target_link_options(radiant_lib INTERFACE ${CMAKE_CXX_COMPILE_OPTIONS_IPO})
 endif()
 
 # radiant-mpi: the same command line over the ranks of an MPI job
@@ -169,6 +173,11 @@ if(RADIANT_BUILD_TESTS)
         ENVIRONMENT "GTEST_TOTAL_SHARDS=${RADIANT_TEST_SHARDS};GTEST_SHARD_INDEX=${_shard}")
   endforeach()
   # The floors of src/ point one way (tools/layers.txt, docs/layout.md).
+  # RADIANT_LTO configures with this compiler and reaches exactly radiant's
+  # targets (tools/check_lto.py; configures only, a few seconds).
+  add_test(NAME lto_option COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_lto.py
+           ${CMAKE_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
+  set_tests_properties(lto_option PROPERTIES LABELS "unit")
   add_test(NAME layering COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_layers.py ${CMAKE_SOURCE_DIR})
   set_tests_properties(layering PROPERTIES LABELS "unit")
   add_test(NAME slow_statistics COMMAND radiant_tests --gtest_filter=*Slow*)
