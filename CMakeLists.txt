@@ -72,6 +72,19 @@ endif()
 if(RADIANT_FRAME_POINTERS)
   add_compile_options(-fno-omit-frame-pointer)
 endif()
+# RADIANT_LTO=ON compiles radiant_lib and the radiant executable for
+# link-time optimisation (CMake's INTERPROCEDURAL_OPTIMIZATION; GCC: -flto,
+# clang: -flto=thin). Tests, benchmarks and fuzzers that link radiant_lib
+# then run the link-time optimiser as well. A toolchain that cannot do it
+# stops the configuration rather than building something else than asked.
+option(RADIANT_LTO "Link-time optimisation of radiant_lib and the radiant executable" OFF)
+if(RADIANT_LTO)
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT _radiant_ipo OUTPUT _radiant_ipo_log LANGUAGES CXX)
+  if(NOT _radiant_ipo)
+    message(FATAL_ERROR "RADIANT_LTO=ON: ${CMAKE_CXX_COMPILER_ID} cannot link with LTO here: ${_radiant_ipo_log}")
+  endif()
+endif()
 
 # One library holds all of radiant; the executable and the tests are thin.
 file(GLOB_RECURSE RADIANT_LIB_SOURCES CONFIGURE_DEPENDS
@@ -105,6 +118,13 @@ target_link_libraries(radiant_cli PRIVATE radiant_lib CLI11::CLI11)
 add_executable(radiant src/app/radiant.cpp $<TARGET_OBJECTS:radiant_cli>)
 target_include_directories(radiant PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(radiant PRIVATE radiant_lib CLI11::CLI11)
+if(RADIANT_LTO)
+  set_target_properties(radiant_lib radiant_cli radiant PROPERTIES INTERPROCEDURAL_OPTIMIZATION ON)
+  # Whatever else links the library's LTO objects (radiant-mpi, tests,
+  # benchmarks, fuzzers) links them through the link-time optimiser too:
+  # clang's bitcode cannot be linked otherwise.
+  target_link_options(radiant_lib INTERFACE ${CMAKE_CXX_COMPILE_OPTIONS_IPO})
+endif()
 
 # radiant-mpi: the same command line over the ranks of an MPI job
 # (docs/scale_out.md). A second executable, so that a plain radiant neither
@@ -153,6 +173,11 @@ if(RADIANT_BUILD_TESTS)
         ENVIRONMENT "GTEST_TOTAL_SHARDS=${RADIANT_TEST_SHARDS};GTEST_SHARD_INDEX=${_shard}")
   endforeach()
   # The floors of src/ point one way (tools/layers.txt, docs/layout.md).
+  # RADIANT_LTO configures with this compiler and reaches exactly radiant's
+  # targets (tools/check_lto.py; configures only, a few seconds).
+  add_test(NAME lto_option COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_lto.py
+           ${CMAKE_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
+  set_tests_properties(lto_option PROPERTIES LABELS "unit")
   add_test(NAME layering COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_layers.py ${CMAKE_SOURCE_DIR})
   set_tests_properties(layering PROPERTIES LABELS "unit")
   add_test(NAME slow_statistics COMMAND radiant_tests --gtest_filter=*Slow*)
