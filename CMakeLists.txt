@@ -21,6 +21,9 @@ foreach(_dir IN LISTS _oiio_includes)
   endif()
 endforeach()
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_existing}")
+# EXR files go through OpenEXR itself; every other format through
+# OpenImageIO in the module radiant_oiio, loaded only when needed.
+find_package(OpenEXR 3.1 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tinyobjloader REQUIRED)
@@ -87,16 +90,30 @@ target_include_directories(radiant_lib PUBLIC ${CMAKE_SOURCE_DIR}/include
 target_compile_definitions(radiant_lib PUBLIC RADIANT_VERSION="${PROJECT_VERSION}"
                                               GLM_FORCE_XYZW_ONLY)
 target_compile_options(radiant_lib PRIVATE -Wall -Wextra -Wno-unused-parameter)
-# Embree and OpenImageIO are radiant's own business (src/accel/, src/io/):
-# the library's users see neither; a test or benchmark that calls one
-# directly links it itself.
+# Embree and OpenEXR are radiant's own business (src/accel/, src/io/): the
+# library's users see neither; a test or benchmark that calls one directly
+# links it itself. OpenImageIO is only in the module radiant_oiio (below).
 target_link_libraries(radiant_lib PUBLIC TBB::tbb nlohmann_json::nlohmann_json
-                                  PRIVATE embree OpenImageIO::OpenImageIO tinyobjloader::tinyobjloader)
+                                  PRIVATE embree OpenEXR::OpenEXR tinyobjloader::tinyobjloader ${CMAKE_DL_LIBS})
 if(RADIANT_FUZZ)
   # The library gets libFuzzer's coverage instrumentation; only the harnesses
   # link libFuzzer's main.
   target_compile_options(radiant_lib PRIVATE -fsanitize=fuzzer-no-link)
 endif()
+
+# radiant_oiio: every image format but EXR, through OpenImageIO, as a module
+# radiant dlopen()s on first use (src/io/oiio_loader.cpp,
+# docs/image_formats.md), so that starting radiant does not load
+# OpenImageIO's ~250 shared libraries. Named radiant_oiio.so and put next
+# to the executables; the library also knows this build path.
+add_library(radiant_oiio MODULE src/oiio/oiio_module.cpp)
+set_target_properties(radiant_oiio PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(radiant_oiio PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_compile_options(radiant_oiio PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(radiant_oiio PRIVATE OpenImageIO::OpenImageIO)
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/io/oiio_loader.cpp PROPERTIES
+    COMPILE_DEFINITIONS "RADIANT_OIIO_MODULE_PATH=\"$<TARGET_FILE:radiant_oiio>\"")
+add_dependencies(radiant_lib radiant_oiio)
 
 # The command line, shared by radiant and radiant-mpi.
 add_library(radiant_cli OBJECT src/app/main.cpp src/app/render_command.cpp)

@@ -1,4 +1,6 @@
-// Reading and writing images through OpenImageIO.
+// Reading and writing images: EXR through OpenEXR, every other format
+// through OpenImageIO, in a module loaded only when such a file is first
+// read or written (docs/image_formats.md).
 #pragma once
 
 #include <radiant/film.h>
@@ -24,12 +26,15 @@ void write_images(const Image& image, const std::vector<std::string>& paths, flo
 // checkpoint's state) in a file at `path`: EXR only.
 bool keeps_uint_channels(const std::string& path);
 
-// Checks, before rendering, that `path` can be written: OpenImageIO knows its
-// extension and its directory exists. Throws InputError "flag: path: why".
+// Checks, before rendering, that `path` can be written: its extension is
+// .exr or one OpenImageIO knows (which loads the module), and its directory
+// exists. Throws InputError "flag: path: why".
 void check_output_path(const std::string& path, const std::string& flag);
 
-// Reads any image OpenImageIO can read, all channels as float, with the
-// header's string attributes as metadata. Throws InputError naming the file.
+// Reads an EXR (by its content) or any image OpenImageIO can read: float
+// channels as float, an EXR's unsigned channels exactly, the header's
+// "radiant:*" string attributes as metadata. Throws InputError naming the
+// file (also when the OpenImageIO module a non-EXR file needs is missing).
 Image read_image(const std::string& path);
 
 // Linear to sRGB-encoded value in [0, 1].

@@ -141,7 +141,7 @@ fs::path temporary_for(const OutputFile& out) {
   const std::string prefix = ".radiant-" + std::to_string(::getpid()) + "-";
   const std::string name = out.kind == OutputKind::Descriptor ? "stdout" : out.target.filename().string();
   if (out.kind == OutputKind::Replace) return directory_of(out.target) / (prefix + name);
-  // The extension stays last: it tells OpenImageIO the format.
+  // The extension stays last, so the temporary reads as the format it holds.
   const std::string suffix = "-" + name;
   std::string pattern = (fs::temp_directory_path() / (prefix + "XXXXXX")).string() + suffix;
   const int fd = ::mkstemps(pattern.data(), int(suffix.size()));
