@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Fails when a file of src/ or include/radiant includes a header of a higher
 floor (or of another folder on its own floor), or reaches Embree outside
-src/accel/. The floors are written down once,
+src/accel/ or OpenImageIO outside src/oiio/ (the module radiant loads only
+when it needs a format other than EXR). The floors are written down once,
 in tools/layers.txt. Usage: check_layers.py [ROOT] (default: the checkout)."""
 import pathlib
 import re
@@ -56,6 +57,19 @@ def embree_outside_accel(root, files):
     return problems
 
 
+def oiio_outside_module(root, files):
+    """Only src/oiio/ (the module radiant_oiio) includes OpenImageIO."""
+    problems = []
+    for path in files:
+        rel = path.relative_to(root).as_posix()
+        if rel.startswith('src/oiio/'):
+            continue
+        for number, line in enumerate(path.read_text().splitlines(), 1):
+            if re.match(r'\s*#\s*include\s*[<"]OpenImageIO/', line):
+                problems.append(f'{rel}:{number}: includes OpenImageIO outside src/oiio/')
+    return problems
+
+
 def check(root):
     owner = read_floors(root / 'tools' / 'layers.txt')
     problems, unplaced = [], []
@@ -81,6 +95,7 @@ def check(root):
             elif there is None and target:
                 unplaced.append(target)
     problems += embree_outside_accel(root, files)
+    problems += oiio_outside_module(root, files)
     for rel in sorted(set(unplaced)):
         problems.append(f'{rel}: on no floor of tools/layers.txt')
     return problems
