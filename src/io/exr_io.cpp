@@ -173,7 +173,8 @@ Image read_pixels(Imf::InputFile& file, const std::string& path) {
   for (auto it = header.begin(); it != header.end(); ++it) {
     const std::string name = it.name();
     const auto* text = dynamic_cast<const Imf::StringAttribute*>(&it.attribute());
-    if (text && name.rfind("radiant:", 0) == 0) image.metadata[name.substr(8)] = text->value();
+    // An empty string reads as no attribute at all, as OpenImageIO had it.
+    if (text && !text->value().empty() && name.rfind("radiant:", 0) == 0) image.metadata[name.substr(8)] = text->value();
   }
   return image;
 }

@@ -76,7 +76,10 @@ TEST(ImageFormats, AnExrReadsBackBitExactAndAsOpenImageIOReadsIt) {
     ASSERT_GE(b, 0) << image.uint_channels[c];
     EXPECT_EQ(back.uint_planes[b], image.uint_planes[c]) << image.uint_channels[c];
   }
-  EXPECT_EQ(back.metadata, image.metadata);
+  // An empty string is written, but reads as absent (as OpenImageIO reads it).
+  std::map<std::string, std::string> expected = image.metadata;
+  expected.erase("empty");
+  EXPECT_EQ(back.metadata, expected);
 
   // OpenImageIO reads the same file: the same channels in the same order,
   // FLOAT and UINT32 as written, the same values, ZIP compression and
@@ -95,7 +98,8 @@ TEST(ImageFormats, AnExrReadsBackBitExactAndAsOpenImageIOReadsIt) {
   EXPECT_EQ(uints, back.uint_channels);
   EXPECT_EQ(spec.get_string_attribute("compression"), "zip");
   EXPECT_FALSE(spec.get_string_attribute("DateTime").empty());
-  for (const auto& [k, v] : image.metadata) EXPECT_EQ(spec.get_string_attribute("radiant:" + k, "?"), v) << k;
+  for (const auto& [k, v] : expected) EXPECT_EQ(spec.get_string_attribute("radiant:" + k, "?"), v) << k;
+  EXPECT_EQ(spec.get_string_attribute("radiant:empty", "?"), "?");
   std::vector<float> pixels(size_t(spec.width) * spec.height * spec.nchannels);
   ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()));
   for (int c = 0, f = 0; c < spec.nchannels; ++c) {
@@ -211,7 +215,9 @@ TEST(ImageFormats, AMissingModuleIsBadInputForOtherFormatsOnly) {
                    /*add_output=*/false);
   EXPECT_TRUE(dir.entries().empty());
   // An HDR environment map: bad input naming the map.
-  expect_bad_input({"render", env_scene(maps, "sky.hdr")}, {(maps / "sky.hdr").string(), why});
+  expect_bad_input({"render", env_scene(maps, "sky.hdr"), "-o", (dir / "lit.exr").string()},
+                   {"lights[0].file: " + (maps / "sky.hdr").string() + ": " + why}, /*add_output=*/false);
+  EXPECT_TRUE(dir.entries().empty());
   // EXR in and out needs no module.
   const RunResult r = run_radiant({"render", exr_scene, "-o", (dir / "out.exr").string(), "--quiet"});
   EXPECT_EQ(r.status, 0) << r.err;
