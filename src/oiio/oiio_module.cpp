@@ -29,7 +29,7 @@ int can_write(const char* path) {
   return 0;
 }
 
-int write(const char* format_path, const char* file, int width, int height, int nchannels, const char* const* names,
+int write_file(const char* format_path, const char* file, int width, int height, int nchannels, const char* const* names,
           const float* pixels, int srgb_uint8, const char* const* keys, const char* const* values, int nmeta,
           char* error, size_t error_size) {
   OIIO::ImageSpec spec(width, height, nchannels, srgb_uint8 ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
@@ -64,7 +64,7 @@ struct Reader {
   std::vector<std::string> keys, values;
 };
 
-void* open(const char* path, RadiantOiioInfo* info, char* error, size_t error_size) {
+void* open_file(const char* path, RadiantOiioInfo* info, char* error, size_t error_size) {
   auto reader = std::make_unique<Reader>();
   reader->in = OIIO::ImageInput::open(path);
   if (!reader->in) {
@@ -94,21 +94,22 @@ void string_attribute(void* handle, int i, const char** key, const char** value)
   *value = r.values[i].c_str();
 }
 
-int read(void* handle, float* pixels, char* error, size_t error_size) {
+int read_pixels(void* handle, float* pixels, char* error, size_t error_size) {
   OIIO::ImageInput& in = *static_cast<Reader*>(handle)->in;
   if (in.read_image(0, 0, 0, in.spec().nchannels, OIIO::TypeDesc::FLOAT, pixels)) return 1;
   set_error(error, error_size, "cannot read the image: " + in.geterror());
   return 0;
 }
 
-void close(void* handle) {
+void close_file(void* handle) {
   auto* reader = static_cast<Reader*>(handle);
   reader->in->close();
   delete reader;
 }
 
-constexpr RadiantOiioApi kApi = {kRadiantOiioAbiVersion, can_write, write, open, channel_name,
-                                 string_attribute_count, string_attribute, read, close};
+constexpr RadiantOiioApi kApi = {kRadiantOiioAbiVersion, can_write,   write_file,
+                                 open_file,              channel_name, string_attribute_count,
+                                 string_attribute,       read_pixels,  close_file};
 
 }  // namespace
 
