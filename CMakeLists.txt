@@ -166,8 +166,8 @@ if(RADIANT_BUILD_TESTS)
   file(GLOB_RECURSE RADIANT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
   add_executable(radiant_tests ${RADIANT_TEST_SOURCES})
   target_include_directories(radiant_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/src)
-  # tests/accel/watertight_test.cpp also calls Embree itself (a bare scene
-  # without RTC_SCENE_FLAG_ROBUST, to count what the flag prevents).
+  # tests/support/bare_embree.cpp also calls Embree itself (bare scenes
+  # without RTC_SCENE_FLAG_ROBUST or with pinned kernels, for tests/accel/).
   target_link_libraries(radiant_tests PRIVATE radiant_lib OpenImageIO::OpenImageIO embree GTest::gtest GTest::gtest_main)
   target_compile_definitions(radiant_tests PRIVATE
       RADIANT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

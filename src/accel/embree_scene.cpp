@@ -49,7 +49,7 @@ void bump(std::atomic<uint64_t>& c, uint64_t n = 1) {
 struct EmbreeScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
-  const char* kernels = "";
+  bool pinned = false;  // the kernels are kPinnedKernels, not Embree's own choice
   double build_seconds = 0.0;
   std::array<CounterSlot, kCounterSlots> counters;
 
@@ -70,11 +70,8 @@ struct EmbreeScene::Impl {
 
 EmbreeScene::EmbreeScene() : m_impl(std::make_unique<Impl>()) {
   m_impl->device = rtcNewDevice((std::string("isa=") + kPinnedKernels).c_str());
-  m_impl->kernels = kPinnedKernels;
-  if (!m_impl->device) {
-    m_impl->device = rtcNewDevice(nullptr);  // a CPU without AVX2
-    m_impl->kernels = "the CPU's own (no AVX2)";
-  }
+  m_impl->pinned = m_impl->device != nullptr;
+  if (!m_impl->pinned) m_impl->device = rtcNewDevice(nullptr);  // a CPU without AVX2
   if (!m_impl->device) {
     throw RenderError("Embree: cannot create a device (error " + std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
   }
@@ -92,9 +89,9 @@ EmbreeScene::EmbreeScene() : m_impl(std::make_unique<Impl>()) {
   m_impl->throw_if_error("creating the scene");
 }
 
-const char* EmbreeScene::kernels() const { return m_impl->kernels; }
+const char* EmbreeScene::kernels() const { return m_impl->pinned ? kPinnedKernels : "the CPU's own (no AVX2)"; }
 
-bool EmbreeScene::kernels_pinned() const { return m_impl->kernels == kPinnedKernels; }
+bool EmbreeScene::kernels_pinned() const { return m_impl->pinned; }
 
 EmbreeScene::~EmbreeScene() {
   if (m_impl->scene) rtcReleaseScene(m_impl->scene);

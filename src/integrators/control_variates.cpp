@@ -32,7 +32,7 @@ struct CvDraw {
 // nothing), on the heap past that.
 class CvDraws {
  public:
-  static constexpr size_t kInline = 32;
+  static constexpr size_t kInline = 16;
   explicit CvDraws(size_t n) {
     if (n > kInline) {
       m_u_heap.resize(n);

@@ -6,13 +6,13 @@
 #include <radiant/render.h>
 #include <radiant/sampling.h>
 
-#include <embree3/rtcore.h>
 #include <gtest/gtest.h>
 
 #include <bit>
 #include <cstring>
 #include <vector>
 
+#include "support/bare_embree.h"
 #include "support/scene_support.h"
 
 namespace radiant {
@@ -56,49 +56,6 @@ std::vector<Ray> random_rays(int count) {
   return rays;
 }
 
-// The same mesh and rays through a bare Embree device with the given config.
-std::vector<RayHit> bare_hits(const char* config, const Mesh& mesh, const std::vector<Ray>& rays) {
-  RTCDevice device = rtcNewDevice(config);
-  if (!device) return {};
-  RTCScene scene = rtcNewScene(device);
-  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
-  rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
-  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.positions.data(), 0,
-                             sizeof(Vec3), mesh.positions.size());
-  rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.indices.data(), 0,
-                             3 * sizeof(uint32_t), mesh.indices.size() / 3);
-  rtcCommitGeometry(geom);
-  rtcAttachGeometry(scene, geom);
-  rtcReleaseGeometry(geom);
-  rtcCommitScene(scene);
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  std::vector<RayHit> hits;
-  for (const Ray& r : rays) {
-    RTCRayHit rh{};
-    rh.ray.org_x = r.o.x, rh.ray.org_y = r.o.y, rh.ray.org_z = r.o.z;
-    rh.ray.dir_x = r.d.x, rh.ray.dir_y = r.d.y, rh.ray.dir_z = r.d.z;
-    rh.ray.tnear = r.tnear;
-    rh.ray.tfar = r.tfar;
-    rh.ray.mask = ~0u;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(scene, &context, &rh);
-    RayHit h;
-    if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
-      h.t = rh.ray.tfar;
-      h.geom_id = rh.hit.geomID;
-      h.prim_id = rh.hit.primID;
-      h.uv = Vec2(rh.hit.u, rh.hit.v);
-    }
-    hits.push_back(h);
-  }
-  rtcReleaseScene(scene);
-  rtcReleaseDevice(device);
-  return hits;
-}
-
 bool same_bits(float a, float b) { return std::bit_cast<uint32_t>(a) == std::bit_cast<uint32_t>(b); }
 
 size_t differing(const std::vector<RayHit>& a, const std::vector<RayHit>& b) {
@@ -130,14 +87,14 @@ TEST(EmbreeKernels, HitsAreTheAvx2KernelsBitForBit) {
   accel.commit();
   std::vector<RayHit> ours;
   for (const Ray& r : rays) ours.push_back(accel.intersect(r));
-  const std::vector<RayHit> avx2 = bare_hits("isa=avx2", mesh, rays);
+  const std::vector<RayHit> avx2 = test::bare_embree_hits("isa=avx2", true, mesh.positions, mesh.indices, rays);
   ASSERT_EQ(avx2.size(), rays.size());
   size_t hit = 0;
   for (const RayHit& h : ours) hit += h.hit() ? 1 : 0;
   EXPECT_GT(hit, rays.size() / 2);
   EXPECT_EQ(differing(ours, avx2), 0u);
   if (__builtin_cpu_supports("avx512f")) {
-    const std::vector<RayHit> avx512 = bare_hits("isa=avx512", mesh, rays);
+    const std::vector<RayHit> avx512 = test::bare_embree_hits("isa=avx512", true, mesh.positions, mesh.indices, rays);
     ASSERT_EQ(avx512.size(), rays.size());
     // Not radiant's business, but the reason for the pin: record it.
     RecordProperty("differing_from_avx512", int(differing(avx2, avx512)));

@@ -4,8 +4,8 @@
 // exactly at its vertices and at points on its shared edges: the places where
 // a non-watertight triangle test lets a ray slip between two triangles.
 // The same rays go through radiant's EmbreeScene (RTC_SCENE_FLAG_ROBUST) and
-// through bare Embree scenes with and without the flag (the one place besides
-// src/accel/ that calls Embree: to measure what the flag buys). Embree's
+// through bare Embree scenes with and without the flag (support/bare_embree.h:
+// to measure what the flag buys). Embree's
 // robust test is not perfectly watertight either (embree/embree issue 387):
 // measured, it lets at most 1 in 2,100 of these rays out where the default
 // test lets out 1 in 11 to 33 (docs/performance.md). So radiant must let out at most
@@ -14,13 +14,14 @@
 #include <radiant/hash.h>
 #include <radiant/scene.h>
 
-#include <embree3/rtcore.h>
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cstdio>
 #include <map>
 #include <vector>
+
+#include "support/bare_embree.h"
 
 namespace radiant {
 namespace {
@@ -98,38 +99,12 @@ size_t escaping_rays(const TriangleMesh& mesh, const std::vector<Ray>& rays) {
   return escaped;
 }
 
-// The same rays through a bare Embree scene with the given flags.
-size_t escaping_rays_embree(const TriangleMesh& mesh, const std::vector<Ray>& rays, RTCSceneFlags flags) {
-  RTCDevice device = rtcNewDevice(nullptr);
-  RTCScene scene = rtcNewScene(device);
-  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
-  rtcSetSceneFlags(scene, flags);
-  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.positions.data(), 0,
-                             sizeof(Vec3), mesh.positions.size());
-  rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.indices.data(), 0,
-                             3 * sizeof(uint32_t), mesh.triangle_count());
-  rtcCommitGeometry(geom);
-  rtcAttachGeometry(scene, geom);
-  rtcReleaseGeometry(geom);
-  rtcCommitScene(scene);
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
+// The same rays through a bare Embree scene, with or without
+// RTC_SCENE_FLAG_ROBUST.
+size_t escaping_rays_embree(const TriangleMesh& mesh, const std::vector<Ray>& rays, bool robust) {
   size_t escaped = 0;
-  for (const Ray& r : rays) {
-    RTCRayHit rh{};
-    rh.ray.org_x = r.o.x, rh.ray.org_y = r.o.y, rh.ray.org_z = r.o.z;
-    rh.ray.dir_x = r.d.x, rh.ray.dir_y = r.d.y, rh.ray.dir_z = r.d.z;
-    rh.ray.tnear = r.tnear;
-    rh.ray.tfar = r.tfar;
-    rh.ray.mask = ~0u;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(scene, &context, &rh);
-    escaped += rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? 1 : 0;
-  }
-  rtcReleaseScene(scene);
-  rtcReleaseDevice(device);
+  for (const RayHit& h : test::bare_embree_hits(nullptr, robust, mesh.positions, mesh.indices, rays))
+    escaped += h.hit() ? 0 : 1;
   return escaped;
 }
 
@@ -139,8 +114,8 @@ TEST_P(Watertight, RobustTraversalKeepsRaysInAClosedMesh) {
   const TriangleMesh mesh = cube_sphere(GetParam(), 24);
   const std::vector<Ray> rays = edge_rays(mesh, GetParam());
   const size_t radiant = escaping_rays(mesh, rays);
-  const size_t robust = escaping_rays_embree(mesh, rays, RTC_SCENE_FLAG_ROBUST);
-  const size_t plain = escaping_rays_embree(mesh, rays, RTC_SCENE_FLAG_NONE);
+  const size_t robust = escaping_rays_embree(mesh, rays, true);
+  const size_t plain = escaping_rays_embree(mesh, rays, false);
   std::printf("[ watertight ] %s: %zu rays at edges and vertices escape: %zu (radiant), %zu (Embree with "
               "RTC_SCENE_FLAG_ROBUST), %zu (Embree without)\n", GetParam().name, rays.size(), radiant, robust, plain);
   EXPECT_LE(radiant * 1000, rays.size());
