@@ -41,33 +41,33 @@ def target_of(name, root):
     return None
 
 
-def embree_outside_accel(root, files):
-    """Only src/accel/ reaches Embree: no embree3/ include elsewhere, and no
-    call of Scene::accel() in src/ (it is there for the tests of src/accel/)."""
+def outside_owner(root, files, owner, pattern, problem, also=None):
+    """The lines of files outside the folder `owner` that match `pattern`
+    (or, for files in src/, the `also` pattern): "<file>:<line>: <problem>"."""
     problems = []
     for path in files:
         rel = path.relative_to(root).as_posix()
-        if rel.startswith('src/accel/'):
+        if rel.startswith(owner):
             continue
         for number, line in enumerate(path.read_text().splitlines(), 1):
-            if re.match(r'\s*#\s*include\s*[<"]embree', line):
-                problems.append(f'{rel}:{number}: includes Embree outside src/accel/')
-            elif rel.startswith('src/') and re.search(r'\baccel\(\)', line.split('//', 1)[0]):
-                problems.append(f'{rel}:{number}: calls Scene::accel() outside src/accel/')
+            if re.match(pattern, line):
+                problems.append(f'{rel}:{number}: {problem}')
+            elif also and rel.startswith('src/') and re.search(also[0], line.split('//', 1)[0]):
+                problems.append(f'{rel}:{number}: {also[1]}')
     return problems
+
+
+def embree_outside_accel(root, files):
+    """Only src/accel/ reaches Embree: no embree3/ include elsewhere, and no
+    call of Scene::accel() in src/ (it is there for the tests of src/accel/)."""
+    return outside_owner(root, files, 'src/accel/', r'\s*#\s*include\s*[<"]embree', 'includes Embree outside src/accel/',
+                         (r'\baccel\(\)', 'calls Scene::accel() outside src/accel/'))
 
 
 def oiio_outside_module(root, files):
     """Only src/oiio/ (the module radiant_oiio) includes OpenImageIO."""
-    problems = []
-    for path in files:
-        rel = path.relative_to(root).as_posix()
-        if rel.startswith('src/oiio/'):
-            continue
-        for number, line in enumerate(path.read_text().splitlines(), 1):
-            if re.match(r'\s*#\s*include\s*[<"]OpenImageIO/', line):
-                problems.append(f'{rel}:{number}: includes OpenImageIO outside src/oiio/')
-    return problems
+    return outside_owner(root, files, 'src/oiio/', r'\s*#\s*include\s*[<"]OpenImageIO/',
+                         'includes OpenImageIO outside src/oiio/')
 
 
 def check(root):

@@ -49,4 +49,10 @@ void check_render_memory(int width, int height, int aov_channels, const std::str
 // whose header claims more pixels than the machine can hold).
 void check_allocation(uint64_t bytes, const std::string& what, const std::string& where);
 
+// check_allocation for an image file whose header claims width x height
+// pixels of `channels` channels, read as floats and kept again as the
+// Image's planes (2 floats per pixel and channel, the product saturating):
+// "<path>: <W>x<H> pixels of <C> channels needs ...".
+void check_image_allocation(uint64_t width, uint64_t height, uint64_t channels, const std::string& path);
+
 }  // namespace radiant

@@ -110,4 +110,15 @@ void check_allocation(uint64_t bytes, const std::string& what, const std::string
                    " GiB of memory available");
 }
 
+void check_image_allocation(uint64_t width, uint64_t height, uint64_t channels, const std::string& path) {
+  uint64_t bytes = 0;
+  if (__builtin_mul_overflow(width, height, &bytes)) bytes = ~uint64_t(0);
+  for (const uint64_t factor : {channels, uint64_t(2 * sizeof(float))})
+    if (__builtin_mul_overflow(bytes, factor, &bytes)) bytes = ~uint64_t(0);
+  check_allocation(bytes,
+                   std::to_string(width) + "x" + std::to_string(height) + " pixels of " + std::to_string(channels) +
+                       " channels",
+                   path);
+}
+
 }  // namespace radiant

@@ -135,15 +135,8 @@ Image read_pixels(Imf::InputFile& file, const std::string& path) {
   if (w <= 0 || h <= 0 || keys.empty() || w > INT32_MAX || h > INT32_MAX)
     throw InputError(path + ": empty image (" + std::to_string(std::max<int64_t>(w, 0)) + "x" +
                      std::to_string(std::max<int64_t>(h, 0)) + ", " + std::to_string(keys.size()) + " channels)");
-  // The same budget as for any other format: the header may claim more
-  // pixels than the file holds or the machine can keep.
-  uint64_t bytes = uint64_t(w) * uint64_t(h);
-  for (const uint64_t factor : {uint64_t(keys.size()), uint64_t(2 * sizeof(float))})
-    if (__builtin_mul_overflow(bytes, factor, &bytes)) bytes = ~uint64_t(0);
-  check_allocation(bytes,
-                   std::to_string(w) + "x" + std::to_string(h) + " pixels of " + std::to_string(keys.size()) +
-                       " channels",
-                   path);
+  // The same budget as for any other format.
+  check_image_allocation(uint64_t(w), uint64_t(h), keys.size(), path);
 
   std::vector<std::string> names, uint_names;
   for (const ChannelKey& k : keys) (k.type == Imf::UINT ? uint_names : names).push_back(k.name);

@@ -93,18 +93,8 @@ Image read_with_module(const std::string& path) {
                      std::to_string(spec.nchannels) + " channels)");
   }
   if (spec.depth > 1) throw InputError(path + ": a volume image (depth " + std::to_string(spec.depth) + "), not a 2D one");
-  // A header may claim more pixels than the file holds or the machine can
-  // keep: the floats read here, and again the planes of the Image.
-  // Each factor is below 2^31, so the product of the first two fits; the
-  // rest saturates.
-  uint64_t bytes = uint64_t(spec.width) * uint64_t(spec.height);
-  for (const uint64_t factor : {uint64_t(spec.nchannels), uint64_t(2 * sizeof(float))}) {
-    if (__builtin_mul_overflow(bytes, factor, &bytes)) bytes = ~uint64_t(0);
-  }
-  check_allocation(bytes,
-                   std::to_string(spec.width) + "x" + std::to_string(spec.height) + " pixels of " +
-                       std::to_string(spec.nchannels) + " channels",
-                   path);
+  // A header may claim more pixels than the file holds or the machine can keep.
+  check_image_allocation(uint64_t(spec.width), uint64_t(spec.height), uint64_t(spec.nchannels), path);
   const size_t nc = spec.nchannels, count = size_t(spec.width) * spec.height;
   std::vector<float> pixels(count * nc);
   if (!oiio.read(in, pixels.data(), error, sizeof error)) throw InputError(path + ": " + error);
