@@ -8,6 +8,7 @@
 // saved into the EXR as exact 32-bit unsigned channels (docs/long_renders.md).
 #pragma once
 
+#include <radiant/large_buffer.h>
 #include <radiant/math.h>
 
 #include <cstdint>
@@ -140,8 +141,9 @@ class Film {
   int m_width, m_height;
   std::vector<std::string> m_aovs;
   int m_replicates;
-  std::vector<PixelState> m_pixels;
-  std::vector<Vec3d> m_replicate_sums;  // pixel i's replicate r at i * R + r (R > 1 only)
+  // (Huge-page blocks: radiant/large_buffer.h.)
+  std::vector<PixelState, LargeBufferAllocator<PixelState>> m_pixels;
+  std::vector<Vec3d, LargeBufferAllocator<Vec3d>> m_replicate_sums;  // pixel i's replicate r at i * R + r (R > 1 only)
   std::vector<uint8_t> m_held;          // empty: every pixel
 };
 
