@@ -10,15 +10,21 @@
 // clock starts ("trivial shading": nothing is evaluated at the hits), then the
 // same batches are traced with each of Embree's interfaces (TraceMode:
 // rtcIntersect1/rtcOccluded1, 8- and 16-wide packets, 1M streams). The best
-// variant is the ceiling; radiant's figure is the rays it counted in a real
-// render (RenderStats) over its CPU time, on the same thread count; every rate
-// is over CPU seconds (cpu_now), so other load on the machine does not lower it.
+// variant is the ceiling. radiant renders the scene as `radiant render` does
+// (its "render" block applied, then the bench's spp and threads) and gives two
+// figures: the rays it counted (RenderStats) over the CPU time of the whole
+// render() call at kSpp (film, passes, image: what a user waits for), and the
+// per-sample rate, the extra rays of a kSpp render over a 1-spp render divided
+// by the extra CPU time (the steady state, without the fixed costs both pay).
+// Every rate is over CPU seconds (cpu_now), so other load on the machine does
+// not lower it.
 //   radiant_bench --benchmark_filter=Ceiling
 // Extra scenes (e.g. the generated 1M-triangle mesh): RADIANT_CEILING_SCENES
 // = "path.json[,path.json...]"; RADIANT_CEILING_THREADS = N (default 1);
 // RADIANT_CEILING_STANDARD=0 leaves the standard scenes out (only the extra
 // ones: bench/run_perf.sh's all-thread run of the point-light box).
 #include <radiant/hash.h>
+#include <radiant/integrator.h>
 #include <radiant/render.h>
 #include <radiant/sampling.h>
 #include <radiant/scene_file.h>
@@ -200,6 +206,33 @@ struct BareScene {
   }
 };
 
+// radiant's own rates on a scene, rays per CPU second (best of 3 renders each).
+struct RadiantRate {
+  double whole = 0.0;       // rays of a kSpp render over its whole render() call
+  double per_sample = 0.0;  // (rays(kSpp) - rays(1)) / (cpu(kSpp) - cpu(1))
+  RenderStats stats;        // of the kSpp render
+};
+
+RadiantRate radiant_rate(const Scene& scene, RenderOptions o) {
+  const auto best_of_3 = [&scene, &o](int spp, RenderStats& stats) {
+    o.spp = spp;
+    double t = 1e30;
+    for (int r = 0; r < 3; ++r) {
+      const double start = cpu_now();
+      render(scene, o, {}, &stats);
+      t = std::min(t, cpu_now() - start);
+    }
+    return t;
+  };
+  RadiantRate rate;
+  RenderStats one;
+  const double t_one = best_of_3(1, one);
+  const double t_all = best_of_3(kSpp, rate.stats);
+  rate.whole = double(rate.stats.rays()) / t_all;
+  if (t_all > t_one) rate.per_sample = double(rate.stats.rays() - one.rays()) / (t_all - t_one);
+  return rate;
+}
+
 std::vector<std::string> ceiling_scenes() {
   const std::string root = std::string(RADIANT_SOURCE_DIR) + "/scenes/";
   std::vector<std::string> scenes;
@@ -229,10 +262,15 @@ void BM_Ceiling(benchmark::State& state) {
   const TraceMode modes[] = {TraceMode::Single, TraceMode::Packet8, TraceMode::Packet16, TraceMode::Stream};
   for (auto _ : state) {
     std::printf("\n  ceiling: %d thread(s), %d spp, rays per second (millions)\n", threads, kSpp);
-    std::printf("  %-18s %7s %7s %7s %7s %7s | %7s %9s | %7s %7s %5s  %s\n", "scene", "single", "pack8", "pack16",
-                "stream", "best", "radiant", "fraction", "robust1", "plain1", "cost", "mix c/s/b (bench | radiant), M");
+    std::printf("  radiant: the scene's render block, whole = one %d-spp render() call, per-sample = %d spp minus 1 spp\n",
+                kSpp, kSpp);
+    std::printf("  %-18s %7s %7s %7s %7s %7s | %7s %6s | %7s %6s | %7s %7s %5s  %s\n", "scene", "single", "pack8",
+                "pack16", "stream", "best", "whole", "frac", "per-spp", "frac", "robust1", "plain1", "cost",
+                "mix c/s/b (bench | radiant), M");
     for (const std::string& path : ceiling_scenes()) {
-      Scene scene = load_scene(path);
+      const SceneDescription desc = parse_scene_file(path);
+      Scene scene = build_scene(desc);
+      print_warnings(scene);
       if (scene.camera.width() * scene.camera.height() < 256 * 256) {
         // The standard bench scenes are 80x80; trace a bigger image of them.
         CameraDesc c = scene.camera.desc();
@@ -266,28 +304,27 @@ void BM_Ceiling(benchmark::State& state) {
       state.counters[name + "_plain_single_rays_per_s"] = double(mix.total()) / t_plain;
       state.counters[name + "_robust_misses"] = double(miss_robust);
       state.counters[name + "_plain_misses"] = double(miss_plain);
-      // radiant itself, on the same scene, spp and threads.
+      // radiant itself, on the same scene and threads, with the scene's own
+      // settings as the command line reads them.
       RenderOptions o;
-      o.spp = kSpp;
+      apply_render_block(desc.render, o);
       o.threads = threads;
       o.quiet = true;
-      double radiant_rps = 0.0;
-      RenderStats stats;
-      for (int r = 0; r < 3; ++r) {
-        const double start = cpu_now();
-        render(scene, o, {}, &stats);
-        radiant_rps = std::max(radiant_rps, double(stats.rays()) / (cpu_now() - start));
-      }
+      const RadiantRate rate = radiant_rate(scene, o);
+      const RenderStats& stats = rate.stats;
       state.counters[name + "_best_rays_per_s"] = best;
-      state.counters[name + "_radiant_rays_per_s"] = radiant_rps;
-      state.counters[name + "_fraction"] = radiant_rps / best;
-      std::printf("  %-18s %7.2f %7.2f %7.2f %7.2f %7.2f | %7.2f %8.1f%% | %7.2f %7.2f %4.0f%%  %.2f/%.2f/%.2f | "
-                  "%.2f/%.2f/%.2f  misses %llu/%llu\n",
+      state.counters[name + "_radiant_rays_per_s"] = rate.whole;
+      state.counters[name + "_fraction"] = rate.whole / best;
+      state.counters[name + "_radiant_per_sample_rays_per_s"] = rate.per_sample;
+      state.counters[name + "_fraction_per_sample"] = rate.per_sample / best;
+      std::printf("  %-18s %7.2f %7.2f %7.2f %7.2f %7.2f | %7.2f %5.1f%% | %7.2f %5.1f%% | %7.2f %7.2f %4.0f%%  "
+                  "%.2f/%.2f/%.2f | %.2f/%.2f/%.2f  misses %llu/%llu\n",
                   name.c_str(), rps[0] * 1e-6, rps[1] * 1e-6, rps[2] * 1e-6, rps[3] * 1e-6, best * 1e-6,
-                  radiant_rps * 1e-6, 100.0 * radiant_rps / best, mix.total() / t_robust * 1e-6,
-                  mix.total() / t_plain * 1e-6, 100.0 * (t_robust / t_plain - 1.0), mix.camera * 1e-6, mix.shadow * 1e-6,
-                  mix.bsdf * 1e-6, stats.camera_rays * 1e-6, stats.shadow_rays * 1e-6, stats.bsdf_rays * 1e-6,
-                  (unsigned long long)miss_robust, (unsigned long long)miss_plain);
+                  rate.whole * 1e-6, 100.0 * rate.whole / best, rate.per_sample * 1e-6, 100.0 * rate.per_sample / best,
+                  mix.total() / t_robust * 1e-6, mix.total() / t_plain * 1e-6, 100.0 * (t_robust / t_plain - 1.0),
+                  mix.camera * 1e-6, mix.shadow * 1e-6, mix.bsdf * 1e-6, stats.camera_rays * 1e-6,
+                  stats.shadow_rays * 1e-6, stats.bsdf_rays * 1e-6, (unsigned long long)miss_robust,
+                  (unsigned long long)miss_plain);
     }
   }
 }

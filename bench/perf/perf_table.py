@@ -85,15 +85,22 @@ def ceiling_section(results):
              "Millions of rays per CPU second, one thread. The ray mix is the one a `mis` render traces "
              "(camera rays in 16x16 tiles, one shadow ray per light sample, one BSDF ray where the scene "
              "has an extended light), traced "
-             "by Embree alone with each interface (bench/perf/ceiling_bench.cpp); radiant's figure is "
-             "the rays it counted over its render time (default estimator and sampler).",
+             "by Embree alone with each interface (bench/perf/ceiling_bench.cpp). radiant renders with the "
+             "scene's own render block (as `radiant render` does) at the same spp and threads: *whole* is "
+             "the rays it counted over the CPU time of the whole render call (film, passes, image), "
+             "*per sample* the extra rays of that render over a 1-spp render divided by the extra CPU "
+             "time (the steady state, without the fixed costs).",
              "",
-             "| scene | rtcIntersect1/Occluded1 | packets of 8 | packets of 16 | streams (1M) | best | radiant | radiant / best |",
-             "|-------|------:|------:|------:|------:|------:|------:|------:|"]
+             "| scene | rtcIntersect1/Occluded1 | packets of 8 | packets of 16 | streams (1M) | best | "
+             "radiant, whole | whole / best | radiant, per sample | per sample / best |",
+             "|-------|------:|------:|------:|------:|------:|------:|------:|------:|------:|"]
     for s in scenes:
         g = lambda k: bench.get(f"{s}_{k}_rays_per_s", 0.0) * 1e-6  # noqa: E731
+        steady = bench.get(s + "_fraction_per_sample")
         lines.append(f"| {scene_label(s)} | {g('single'):.2f} | {g('packet8'):.2f} | {g('packet16'):.2f} | "
-                     f"{g('stream'):.2f} | {g('best'):.2f} | {g('radiant'):.2f} | {100 * bench[s + '_fraction']:.0f}% |")
+                     f"{g('stream'):.2f} | {g('best'):.2f} | {g('radiant'):.2f} | {100 * bench[s + '_fraction']:.0f}% | "
+                     f"{fmt(bench.get(s + '_radiant_per_sample_rays_per_s', 0.0) * 1e-6 if steady else None)} | "
+                     f"{fmt(100 * steady if steady else None, '.0f')}{'%' if steady else ''} |")
     lines.append("")
     mc = [(s, bench[s + "_fraction"]) for s in MC_SCENES if s in scenes]
     summary.append((f"Monte Carlo scenes ({', '.join(MC_SCENES)}): rays/s >= {MC_GOAL:.2f} of the best Embree "
@@ -114,7 +121,9 @@ def box_all_threads(results):
     g = lambda k: bench.get(f"{box}_{k}_rays_per_s", 0.0) * 1e-6  # noqa: E731
     lines = [f"The point-light box ({box}) with all threads, camera and shadow rays only "
              f"(`RADIANT_CEILING_THREADS`): best Embree interface {g('best'):.2f}, radiant {g('radiant'):.2f} "
-             f"million rays per CPU second, {100 * f:.0f}%.", ""]
+             f"million rays per CPU second, {100 * f:.0f}% (whole render)"
+             + (f"; per sample {g('radiant_per_sample'):.2f}, {100 * bench[box + '_fraction_per_sample']:.0f}%"
+                if box + "_fraction_per_sample" in bench else "") + ".", ""]
     return lines, [(goal, f"{f:.2f}", f >= BOX_GOAL)]
 
 
