@@ -10,6 +10,7 @@
 
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace radiant {
@@ -35,6 +36,9 @@ struct RenderSettings {
 // A digest of the file's bytes (64-bit, hex). Throws InputError naming the
 // file when it cannot be read.
 std::string file_digest(const std::string& path);
+// The same digest of bytes already in memory: bytes_digest(contents of F)
+// == file_digest(F).
+std::string bytes_digest(std::string_view bytes);
 
 // The header entries that describe `settings` (merged into an image's
 // metadata when it is written with its state).

@@ -80,6 +80,16 @@ struct Ambient {
   Rgb value{0.0f};  // c_a for Constant; Auto is resolved by the classic integrator
 };
 
+// A file the scene's build read whole (an OBJ mesh): its absolute, lexically
+// normal path, the digest of the bytes it read (file_digest's) and the MTL
+// files it named (same form). The resume digest and the list of the files a
+// scene reads (io/scene_inputs.h) take them from here instead of reading
+// the file again.
+struct InputFileRecord {
+  std::string path, digest;
+  std::vector<std::string> mtl_files;
+};
+
 class Scene {
  public:
   Scene();
@@ -100,6 +110,7 @@ class Scene {
   // stderr once its own checks have passed, so that bad input found after
   // building still prints exactly one line (print_warnings in scene_loader.h).
   std::vector<std::string> warnings;
+  std::vector<InputFileRecord> input_files;
 
   // Builds the acceleration structure and hands lights the scene bounds.
   // After commit() the scene is read-only.

@@ -4,6 +4,7 @@
 
 #include <radiant/scene.h>
 
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,6 +22,10 @@ class SceneBuilder {
   // --strict-energy: a material that breaks the energy rule is an error, not
   // a warning (bsdfs/energy.h).
   bool strict_energy() const { return m_strict_energy; }
+  // Records a file the build read whole (Scene::input_files); `path` and
+  // `mtl_files` as the loader named them (made absolute and normal here).
+  void record_input(const std::filesystem::path& file, std::string digest,
+                    const std::vector<std::filesystem::path>& mtl_files);
 
   // The index the light being created will have in Scene::lights.
   int next_light_index() const { return static_cast<int>(m_scene.lights.size()); }

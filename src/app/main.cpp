@@ -92,16 +92,18 @@ nlohmann::json stats_json(const std::string& scene_path, const Scene& scene, con
 // Before rendering: no output is an input or another output (by file
 // identity), the files the scene reads are those a resumed checkpoint
 // recorded, and what killed runs left in the output directories goes.
-void check_render_files(const RenderCommand& cmd, const SceneDescription& desc, const Checkpoint* resumed) {
+void check_render_files(const RenderCommand& cmd, const SceneDescription& desc, const Scene& scene,
+                        const Checkpoint* resumed) {
   std::vector<NamedPath> inputs = {{"the scene", desc.file}};
-  for (const std::string& file : scene_input_files(desc)) inputs.push_back({"a file the scene reads", file});
+  for (const std::string& file : scene_input_files(desc, &scene.input_files))
+    inputs.push_back({"a file the scene reads", file});
   // Resuming into the checkpoint itself is the usual case.
   if (resumed && file_identity(cmd.resume_path) != file_identity(cmd.out_path))
     inputs.push_back({"the checkpoint being resumed", cmd.resume_path});
   const std::vector<NamedPath> outputs = {
       {"-o", cmd.out_path}, {"--preview", cmd.preview_path}, {"--stats-json", cmd.stats_path}};
   if (resumed && !resumed->settings.scene_files.empty())
-    check_scene_files(resumed->settings.scene_files, desc, cmd.resume_path);
+    check_scene_files(resumed->settings.scene_files, desc, cmd.resume_path, &scene.input_files);
   prepare_outputs(outputs, inputs, true);
 }
 
@@ -166,7 +168,7 @@ int run_render(const std::vector<std::string>& args, RenderJob* job) {
   check_shard(shard, control, out_path);
   if (job) job->start(scene_path, desc, options, cmd.strict_energy);
   Scene scene = build_scene(desc, {.strict_energy = cmd.strict_energy});
-  check_render_files(cmd, desc, resumed ? &*resumed : nullptr);
+  check_render_files(cmd, desc, scene, resumed ? &*resumed : nullptr);
   // Loading frees as much as it keeps (the OBJ parser's copy of the file);
   // hand that back to the system before rendering.
   malloc_trim(0);
@@ -193,11 +195,11 @@ int run_render(const std::vector<std::string>& args, RenderJob* job) {
   if (resumed) {
     settings = resumed->settings;
     settings.options = options;
-    if (settings.scene_files.empty()) settings.scene_files = scene_files_digest(desc);
+    if (settings.scene_files.empty()) settings.scene_files = scene_files_digest(desc, &scene.input_files);
   } else {
     settings.scene_path = std::filesystem::absolute(scene_path).lexically_normal().string();
     settings.scene_digest = file_digest(scene_path);
-    settings.scene_files = scene_files_digest(desc);
+    settings.scene_files = scene_files_digest(desc, &scene.input_files);
     settings.options = options;
     settings.aovs = cmd.aovs;
   }

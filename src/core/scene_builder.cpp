@@ -9,6 +9,14 @@
 
 namespace radiant {
 
+void SceneBuilder::record_input(const std::filesystem::path& file, std::string digest,
+                                const std::vector<std::filesystem::path>& mtl_files) {
+  const auto normal = [](const std::filesystem::path& p) { return std::filesystem::absolute(p).lexically_normal().string(); };
+  InputFileRecord record{normal(file), std::move(digest), {}};
+  for (const auto& mtl : mtl_files) record.mtl_files.push_back(normal(mtl));
+  m_scene.input_files.push_back(std::move(record));
+}
+
 const TriangleMesh* SceneBuilder::add_mesh(std::unique_ptr<TriangleMesh> mesh, std::vector<int> face_bsdf, int light,
                                            Vec3 tangent) {
   Surface s;

@@ -13,28 +13,50 @@
 
 namespace radiant {
 
+namespace {
+
+// The digest's state: the bytes eight at a time (the tail zero-padded), then
+// the length. Every block but the last is a multiple of 8 bytes long.
+class Digest {
+ public:
+  void add(const char* bytes, size_t size) {
+    for (size_t i = 0; i < size; i += 8) {
+      uint64_t word = 0;
+      for (size_t b = i; b < std::min(size, i + 8); ++b)
+        word |= uint64_t(static_cast<unsigned char>(bytes[b])) << (8 * (b - i));
+      m_h = hash_values(m_h, word);
+    }
+    m_total += uint64_t(size);
+  }
+  std::string hex() const {
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash_values(m_h, m_total)));
+    return hex;
+  }
+
+ private:
+  uint64_t m_h = hash_values(0x5ce7e5u);
+  uint64_t m_total = 0;
+};
+
+}  // namespace
+
 std::string file_digest(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot read the file");
-  uint64_t h = hash_values(0x5ce7e5u);
+  Digest digest;
   char buffer[1 << 14];
-  uint64_t total = 0;
   while (in) {
     in.read(buffer, sizeof buffer);
-    const std::streamsize got = in.gcount();
-    // Eight bytes at a time, the tail zero-padded, then the length.
-    for (std::streamsize i = 0; i < got; i += 8) {
-      uint64_t word = 0;
-      for (std::streamsize b = i; b < std::min(got, i + 8); ++b)
-        word |= uint64_t(static_cast<unsigned char>(buffer[b])) << (8 * (b - i));
-      h = hash_values(h, word);
-    }
-    total += uint64_t(got);
+    digest.add(buffer, size_t(in.gcount()));
   }
-  h = hash_values(h, total);
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  return hex;
+  return digest.hex();
+}
+
+std::string bytes_digest(std::string_view bytes) {
+  Digest digest;
+  digest.add(bytes.data(), bytes.size());
+  return digest.hex();
 }
 
 namespace {

@@ -1,7 +1,10 @@
 #include "io/obj_check.h"
 
+#include "io/file_bytes.h"
+
 #include <radiant/error.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -17,58 +20,6 @@
 namespace radiant {
 
 namespace {
-
-// Reads a text file line by line (any length, '\n' or "\r\n"), numbering
-// them, in blocks of 1 MiB (a 75 MB OBJ never sits in memory whole).
-class LineReader {
- public:
-  LineReader(const std::string& path, const std::string& where) : m_path(path), m_where(where) {
-    m_file = std::fopen(path.c_str(), "rb");
-    if (!m_file) throw InputError(where + ": " + path + ": cannot open: " + std::strerror(errno));
-  }
-  ~LineReader() {
-    if (m_file) std::fclose(m_file);
-  }
-  LineReader(const LineReader&) = delete;
-  LineReader& operator=(const LineReader&) = delete;
-  bool next(std::string_view* line) {
-    for (;;) {
-      const char* begin = m_buffer.data() + m_pos;
-      const char* end = m_buffer.data() + m_buffer.size();
-      const char* newline = static_cast<const char*>(std::memchr(begin, '\n', size_t(end - begin)));
-      if (newline || (m_eof && begin != end)) {
-        const char* stop = newline ? newline : end;
-        m_pos = size_t((newline ? newline + 1 : end) - m_buffer.data());
-        while (stop > begin && stop[-1] == '\r') --stop;
-        *line = std::string_view(begin, size_t(stop - begin));
-        ++m_number;
-        return true;
-      }
-      if (m_eof) return false;
-      // Keep the unfinished line, then read the next block after it.
-      m_buffer.erase(0, m_pos);
-      m_pos = 0;
-      const size_t kept = m_buffer.size();
-      m_buffer.resize(kept + kBlock);
-      const size_t got = std::fread(m_buffer.data() + kept, 1, kBlock, m_file);
-      m_buffer.resize(kept + got);
-      if (got < kBlock) {
-        if (std::ferror(m_file)) throw InputError(m_where + ": " + m_path + ": read error: " + std::strerror(errno));
-        m_eof = true;
-      }
-    }
-  }
-  size_t number() const { return m_number; }
-
- private:
-  static constexpr size_t kBlock = size_t(1) << 16;
-  std::string m_path, m_where;
-  std::FILE* m_file = nullptr;
-  std::string m_buffer;
-  size_t m_pos = 0;
-  bool m_eof = false;
-  size_t m_number = 0;
-};
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
@@ -236,7 +187,8 @@ std::string_view trim(std::string_view s) {
 
 // Checks one MTL file and adds the names of its materials to `names`.
 void check_mtl_file(const std::string& path, const std::string& where, std::set<std::string>* names) {
-  LineReader reader(path, where);
+  const FileBytes bytes(path, where);
+  TextLines reader(bytes.view());
   const Place place(where, path);
   std::string_view line;
   std::vector<std::string_view> tokens;
@@ -276,9 +228,11 @@ std::string mtl_path(const std::filesystem::path& obj, const std::string& name) 
 
 }  // namespace
 
-void check_obj_file(const std::filesystem::path& obj, const std::string& where) {
+std::vector<std::filesystem::path> check_obj(std::string_view text, const std::filesystem::path& obj,
+                                             const std::string& where) {
   const std::string file = obj.string();
-  LineReader reader(file, where);
+  TextLines reader(text);
+  std::vector<std::filesystem::path> mtl_files;
   const Place place(where, file);
   Element v{"vertex", "vertices", 0, {}}, vt{"texture coordinate", "texture coordinates", 0, {}}, vn{"normal", "normals", 0, {}};
   std::set<std::string> material_names;
@@ -330,6 +284,8 @@ void check_obj_file(const std::filesystem::path& obj, const std::string& where) 
         }
         // tinyobjloader reads the first one it finds.
         check_mtl_file(path, where, &material_names);
+        if (std::find(mtl_files.begin(), mtl_files.end(), std::filesystem::path(path)) == mtl_files.end())
+          mtl_files.emplace_back(path);
         found = any_mtl = true;
         break;
       }
@@ -356,6 +312,7 @@ void check_obj_file(const std::filesystem::path& obj, const std::string& where) 
       if (!material_names.count(u.name)) place.fail(u.line, "usemtl", "no material " + shown(u.name) + " in the MTL");
     }
   }
+  return mtl_files;
 }
 
 std::vector<std::filesystem::path> mtl_files_of(const std::filesystem::path& obj) {

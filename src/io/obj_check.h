@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace radiant {
@@ -24,8 +25,12 @@ namespace radiant {
 // - in the MTL: Ka / Kd / Ks / Ke / Kt / Tf not 3 finite, non-negative
 //   numbers; Ns negative or not finite; Ni / d / Tr not finite.
 // Statements radiant does not use (o, g, s, l, p, vp, map_*, ...) are not
-// checked. `where` is the scene's "scene.json: shapes[0].file".
-void check_obj_file(const std::filesystem::path& obj, const std::string& where);
+// checked. `text` is the bytes of the file `obj` (io/file_bytes.h: read
+// once for the checks, the digest and the parser); `where` is the scene's
+// "scene.json: shapes[0].file". Returns the MTL files the OBJ reads, each
+// once, as mtl_files_of() finds them.
+std::vector<std::filesystem::path> check_obj(std::string_view text, const std::filesystem::path& obj,
+                                             const std::string& where);
 
 // The MTL files `obj` reads: for each mtllib line, the first of its names
 // that exists (as tinyobjloader picks it). An unreadable OBJ names none.

@@ -1,35 +1,74 @@
 #include "io/obj_mesh.h"
 
+#include <radiant/checkpoint.h>
 #include <radiant/error.h>
 
+#include "io/file_bytes.h"
 #include "io/obj_check.h"
 
 #include <tiny_obj_loader.h>
 
+#include <istream>
 #include <map>
+#include <streambuf>
+#include <string_view>
 
 namespace radiant {
 
-ObjData load_obj(const std::filesystem::path& path, const std::string& where) {
-  // Malformed numbers, bad indices and missing MTL files, with their line
-  // (tinyobjloader would read most of them as something else).
-  check_obj_file(path, where);
-  tinyobj::ObjReaderConfig config;
-  config.triangulate = true;
-  config.vertex_color = false;
-  config.mtl_search_path = path.parent_path().string();
-  tinyobj::ObjReader reader;
-  if (!reader.ParseFromFile(path.string(), config)) {
-    std::string msg = reader.Error();
-    while (!msg.empty() && (msg.back() == '\n' || msg.back() == '\r')) msg.pop_back();
-    for (char& c : msg) if (c == '\n') c = ' ';
-    throw InputError(where + ": cannot read OBJ " + path.string() + (msg.empty() ? "" : ": " + msg));
-  }
-  const auto& attrib = reader.GetAttrib();
-  const auto& shapes = reader.GetShapes();
-  const auto& mtls = reader.GetMaterials();
+namespace {
 
+// A read-only stream over bytes in memory, for tinyobjloader's istream API.
+class MemoryBuffer : public std::streambuf {
+ public:
+  explicit MemoryBuffer(std::string_view bytes) {
+    char* begin = const_cast<char*>(bytes.data());  // never written: no put area
+    setg(begin, begin, begin + bytes.size());
+  }
+};
+
+struct ParsedObj {
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::vector<tinyobj::material_t> materials;
+};
+
+// tinyobjloader on the OBJ's bytes, its MTL files found as ObjReader::
+// ParseFromFile finds them (beside the OBJ).
+ParsedObj parse_obj(std::string_view text, const std::filesystem::path& path, const std::string& where) {
+  MemoryBuffer buffer(text);
+  std::istream in(&buffer);
+  std::string dir = path.parent_path().string();
+  if (!dir.empty() && dir.back() != '/') dir += '/';
+  tinyobj::MaterialFileReader mtl_reader(dir);
+  ParsedObj out;
+  std::string warn, err;
+  if (!tinyobj::LoadObj(&out.attrib, &out.shapes, &out.materials, &warn, &err, &in, &mtl_reader,
+                        /*triangulate=*/true, /*default_vcols_fallback=*/false)) {
+    while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
+    for (char& c : err) if (c == '\n') c = ' ';
+    throw InputError(where + ": cannot read OBJ " + path.string() + (err.empty() ? "" : ": " + err));
+  }
+  return out;
+}
+
+}  // namespace
+
+ObjData load_obj(const std::filesystem::path& path, const std::string& where) {
   ObjData out;
+  ParsedObj parsed;
+  {
+    // One read of the file for the digest, the checks and the parser.
+    const FileBytes bytes(path.string(), where);
+    out.digest = bytes_digest(bytes.view());
+    // Malformed numbers, bad indices and missing MTL files, with their line
+    // (tinyobjloader would read most of them as something else).
+    out.mtl_files = check_obj(bytes.view(), path, where);
+    parsed = parse_obj(bytes.view(), path, where);
+  }
+  const auto& attrib = parsed.attrib;
+  const auto& shapes = parsed.shapes;
+  const auto& mtls = parsed.materials;
+
   for (const auto& m : mtls) {
     ObjMaterial om;
     om.name = m.name;

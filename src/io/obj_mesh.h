@@ -20,6 +20,11 @@ struct ObjData {
   std::vector<int> face_material;  // per triangle, index into materials or -1
   std::vector<ObjMaterial> materials;
   bool had_normals = false;        // file normals used; else area-weighted
+  // What the load read: the digest of the OBJ's bytes (file_digest's) and
+  // the MTL files it named (mtl_files_of's answer), so that the resume
+  // digest and the list of input files need not read the OBJ again.
+  std::string digest;
+  std::vector<std::filesystem::path> mtl_files;
 };
 
 // Loads and triangulates an OBJ. `where` prefixes error messages

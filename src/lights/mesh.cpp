@@ -35,6 +35,7 @@ std::unique_ptr<Light> MeshLight::create(const ParamSet& params, SceneBuilder& b
   const auto path = params.get_file("file");
   const Rgb radiance = params.get_rgb("radiance", Rgb(1.0f));
   ObjData obj = load_obj(path, params.where("file"));
+  builder.record_input(path, std::move(obj.digest), obj.mtl_files);
   double area = 0.0;
   for (size_t i = 0; i < obj.mesh.triangle_count(); ++i) area += obj.mesh.area(i);
   if (!(area > 0.0)) params.fail("file", "the mesh light has no area");

@@ -169,6 +169,7 @@ void build_shape(const EntityDesc& e, Scene& scene, SceneBuilder& builder, std::
   } else if (e.type == "mesh") {
     const auto path = p.get_file("file");
     ObjData obj = load_obj(path, p.where("file"));
+    builder.record_input(path, std::move(obj.digest), obj.mtl_files);
     std::vector<int> face_bsdf;
     if (p.has("material")) {
       face_bsdf = {material_index(p, names)};

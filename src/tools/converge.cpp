@@ -179,7 +179,8 @@ int run_converge(const std::vector<std::string>& argv) {
   Scene scene = build_scene(desc);
   // The outputs, checked before the first render.
   std::vector<NamedPath> inputs = {{"the scene", scene_path}};
-  for (const std::string& file : scene_input_files(desc)) inputs.push_back({"a file the scene reads", file});
+  for (const std::string& file : scene_input_files(desc, &scene.input_files))
+    inputs.push_back({"a file the scene reads", file});
   if (!reference_path.empty()) inputs.push_back({"--reference", reference_path});
   const std::vector<OutputFile> outputs = prepare_outputs({{"--csv", csv_path}, {"--json", json_path}}, inputs);
   print_warnings(scene);
