@@ -333,6 +333,16 @@ void report(const char* what, const char* message) {
 }  // namespace
 
 int command_main(int argc, char** argv, RenderJob* job) {
+  // Loading a mesh grows vectors of many megabytes (tinyobjloader's), each
+  // step a fresh mapping whose pages fault one by one, and a page fault is
+  // expensive in a virtual machine. Up to 32 MiB (glibc's largest
+  // threshold) a block comes from the heap instead and the heap's top is
+  // not trimmed on every free, so a vector that grows reuses pages that
+  // have already faulted: 37% fewer faults and ~17% less CPU to load the
+  // 250k-triangle box (docs/performance.md). malloc_trim after the load
+  // still hands the free memory back.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   try {
     return run(argc, argv, job);
   } catch (const InputError& e) {

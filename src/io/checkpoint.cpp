@@ -5,8 +5,10 @@
 #include <radiant/image_io.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -20,7 +22,15 @@ namespace {
 class Digest {
  public:
   void add(const char* bytes, size_t size) {
-    for (size_t i = 0; i < size; i += 8) {
+    size_t i = 0;
+    // Whole words: on a little-endian machine a word's bytes are in order.
+    if constexpr (std::endian::native == std::endian::little)
+      for (; i + 8 <= size; i += 8) {
+        uint64_t word;
+        std::memcpy(&word, bytes + i, 8);
+        m_h = hash_values(m_h, word);
+      }
+    for (; i < size; i += 8) {
       uint64_t word = 0;
       for (size_t b = i; b < std::min(size, i + 8); ++b)
         word |= uint64_t(static_cast<unsigned char>(bytes[b])) << (8 * (b - i));
