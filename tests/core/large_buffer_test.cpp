@@ -1,0 +1,47 @@
+// Huge-page blocks for a Film's per-pixel state (radiant/large_buffer.h):
+// aligned to 2 MiB, zeroed, writable, and a Film built on them starts empty.
+#include <radiant/film.h>
+#include <radiant/large_buffer.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+
+namespace radiant::test {
+namespace {
+
+TEST(LargeBuffer, BigBlocksStartOn2MiBBoundariesAndAreZeroed) {
+  for (size_t bytes : {kLargeBlockBytes, kLargeBlockBytes + 1, size_t(3) * kLargeBlockBytes + 4096}) {
+    auto* p = static_cast<unsigned char*>(allocate_large(bytes));
+    ASSERT_NE(p, nullptr);
+#if defined(__linux__)
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(p) % (size_t(2) << 20), 0u) << bytes;
+#endif
+    size_t nonzero = 0;
+    for (size_t i = 0; i < bytes; i += 4093) nonzero += p[i] != 0;
+    EXPECT_EQ(nonzero + (p[bytes - 1] != 0), 0u) << bytes;
+    std::memset(p, 0xab, bytes);  // every byte is ours
+    EXPECT_EQ(p[bytes - 1], 0xab);
+    free_large(p, bytes);
+  }
+  void* small = allocate_large(64);
+  ASSERT_NE(small, nullptr);
+  free_large(small, 64);
+}
+
+TEST(LargeBuffer, AFilmOnHugePagesStartsEmpty) {
+  Film film(512, 512, {"albedo"}, 8);
+  for (size_t i = 0; i < film.pixel_count(); i += 997) {
+    const PixelState& p = film.pixel(i);
+    EXPECT_EQ(p.radiance.n, 0u);
+    EXPECT_EQ(p.radiance.mean, Vec3d(0.0));
+    EXPECT_EQ(p.albedo, Vec3d(0.0));
+    EXPECT_EQ(film.replicate_sum(i, 7), Vec3d(0.0));
+  }
+  EXPECT_TRUE(film.add_sample(film.pixel_count() - 1, Rgb(1.0f)));
+  EXPECT_EQ(film.total_samples(), 1u);
+}
+
+}  // namespace
+}  // namespace radiant::test
