@@ -5,7 +5,7 @@
 // Fresh memory costs a page fault per 4 KiB page the first time it is
 // touched. In a virtual machine a fault is expensive: on the machine of
 // docs/performance.md, constructing a 512x512 film of 8 replicates took
-// 0.17-0.28 CPU seconds, almost all of it in the kernel's fault path: half
+// 0.17-0.28 CPU seconds, almost all of it in the kernel's fault path: a third
 // of what an 8-spp render of the 250k-triangle box then takes.
 // Blocks of at least kLargeBlockBytes are therefore mapped on their own,
 // aligned to 2 MiB and marked for transparent huge pages (Linux
