@@ -116,5 +116,6 @@ Rgb delta_light_radiance(const Scene& scene, const Light& light, const ShadingPo
 // Radiance of the lights a ray sees directly: the emitter it hit, or every
 // environment when it escaped.
 Rgb emitted_radiance(const Scene& scene, const Ray& ray, const std::optional<SurfaceHit>& hit);
+Rgb emitted_radiance(const Scene& scene, const Ray& ray, const SurfaceHit* hit);  // null: escaped
 
 }  // namespace radiant

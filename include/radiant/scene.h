@@ -108,6 +108,14 @@ class Scene {
   std::optional<SurfaceHit> intersect(const Ray& ray) const;
   // Closest hits for a tile's worth of rays.
   void intersect(std::span<const Ray> rays, std::span<std::optional<SurfaceHit>> hits) const;
+  // The same queries for the tile renderer's camera rays, each hit built in
+  // place in hits[i] (no optional to copy): found[i] = 1 when rays[i] hit
+  // something, else 0 and hits[i] is left as it was. Unless `all_tangents`,
+  // a hit's dpdu is computed only where its material needs a shading frame
+  // (Bsdf::constant_value() is empty) and is not written elsewhere: the
+  // delta lights of a constant material need only the normals.
+  void intersect(std::span<const Ray> rays, std::span<SurfaceHit> hits, std::span<uint8_t> found,
+                 bool all_tangents) const;
   // True when something blocks the segment from sp.p along wi up to dist
   // (dist = infinity: the whole ray). The origin is offset off the surface.
   bool occluded(const ShadingPoint& sp, Vec3 wi, float dist) const;
@@ -144,10 +152,16 @@ class Scene {
   const EmbreeScene& accel() const { return *m_accel; }
 
  private:
-  void make_hit(const Ray& ray, const RayHit& hit, SurfaceHit& out) const;
+  // tangent = false leaves out.dpdu as it was.
+  void make_hit(const Ray& ray, const RayHit& hit, SurfaceHit& out, bool tangent = true) const;
+  // Closest hits of `rays` in 16-wide packets, a chunk at a time on the
+  // stack; build(i, raw) gets ray i's raw record.
+  template <typename Build>
+  void intersect_chunks(std::span<const Ray> rays, Build&& build) const;
 
   std::unique_ptr<EmbreeScene> m_accel;
   std::vector<int> m_environment_lights;
+  std::vector<uint8_t> m_needs_frame;  // per material: !constant_value()
 };
 
 inline Ray Scene::spawn_ray(const ShadingPoint& sp, Vec3 wi) const {

@@ -63,6 +63,8 @@ void Scene::commit() {
     bounds_center = 0.5f * (lo + hi);
     bounds_radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
   }
+  m_needs_frame.clear();
+  for (const auto& b : bsdfs) m_needs_frame.push_back(!b->constant_value().has_value());
   m_environment_lights.clear();
   for (size_t i = 0; i < lights.size(); ++i) {
     lights[i]->set_scene_bounds(bounds_center, bounds_radius);
@@ -70,9 +72,20 @@ void Scene::commit() {
   }
 }
 
+namespace {
+// A vertex attribute read as three floats. Copied as a Vec3, g++ reads 8 +
+// 4 bytes, spills them and reloads the last 8, which the store buffer cannot
+// forward: a stall of about 12 cycles per vertex (perf annotate on the box
+// scene: a third of make_hit).
+inline Vec3 load(const Vec3& v) {
+  const float* f = &v.x;
+  return Vec3(f[0], f[1], f[2]);
+}
+}  // namespace
+
 // Built in place (the caller's record), with no square root it can skip:
 // whether a surface has a tangent hint is a squared length against 0.
-void Scene::make_hit(const Ray& ray, const RayHit& rh, SurfaceHit& h) const {
+void Scene::make_hit(const Ray& ray, const RayHit& rh, SurfaceHit& h, bool tangent) const {
   const Surface& s = surfaces[rh.geom_id];
   const bool has_tangent = glm::dot(s.tangent, s.tangent) > 0.0f;
   h.t = rh.t;
@@ -90,22 +103,22 @@ void Scene::make_hit(const Ray& ray, const RayHit& rh, SurfaceHit& h) const {
     h.ng = h.ns = h.ng_light = n;
     // Tangent along increasing longitude about the y axis, unless the scene
     // gave one.
-    h.dpdu = has_tangent ? s.tangent : glm::cross(Vec3(0, 1, 0), n);
+    if (tangent) h.dpdu = has_tangent ? s.tangent : glm::cross(Vec3(0, 1, 0), n);
   } else {
     const TriangleMesh& m = *s.mesh;
     const uint32_t* idx = &m.indices[3 * rh.prim_id];
     const float b1 = rh.uv.x, b2 = rh.uv.y, b0 = 1.0f - b1 - b2;
-    const Vec3 v0 = m.positions[idx[0]], v1 = m.positions[idx[1]], v2 = m.positions[idx[2]];
+    const Vec3 v0 = load(m.positions[idx[0]]), v1 = load(m.positions[idx[1]]), v2 = load(m.positions[idx[2]]);
     h.p = b0 * v0 + b1 * v1 + b2 * v2;
     h.ng = h.ng_light = glm::normalize(glm::cross(v1 - v0, v2 - v0));
     h.ns = h.ng;
     if (!m.normals.empty()) {
-      const Vec3 n = b0 * m.normals[idx[0]] + b1 * m.normals[idx[1]] + b2 * m.normals[idx[2]];
+      const Vec3 n = b0 * load(m.normals[idx[0]]) + b1 * load(m.normals[idx[1]]) + b2 * load(m.normals[idx[2]]);
       const float len = glm::length(n);
       if (len > 0.0f) h.ns = n / len;
     }
-    h.dpdu = has_tangent ? s.tangent : v1 - v0;
-    if (!m.uvs.empty() && !has_tangent) {
+    if (tangent) h.dpdu = has_tangent ? s.tangent : v1 - v0;
+    if (tangent && !m.uvs.empty() && !has_tangent) {
       // dp/du from the triangle's uv parameterisation where it is not degenerate.
       const Vec2 duv1 = m.uvs[idx[1]] - m.uvs[idx[0]], duv2 = m.uvs[idx[2]] - m.uvs[idx[0]];
       const float det = duv1.x * duv2.y - duv1.y * duv2.x;
@@ -131,7 +144,8 @@ std::optional<SurfaceHit> Scene::intersect(const Ray& ray) const {
   return h;
 }
 
-void Scene::intersect(std::span<const Ray> rays, std::span<std::optional<SurfaceHit>> hits) const {
+template <typename Build>
+void Scene::intersect_chunks(std::span<const Ray> rays, Build&& build) const {
   // Coherent rays (a tile's camera rays) in 16-wide packets, the fastest of
   // Embree's interfaces for them (bench/ceiling_bench.cpp), through a small
   // buffer on the stack.
@@ -140,15 +154,28 @@ void Scene::intersect(std::span<const Ray> rays, std::span<std::optional<Surface
   for (size_t first = 0; first < rays.size(); first += kChunk) {
     const size_t n = std::min(kChunk, rays.size() - first);
     m_accel->intersect(rays.subspan(first, n), std::span<RayHit>(raw.data(), n), TraceMode::Packet16, true);
-    for (size_t i = 0; i < n; ++i) {
-      const Ray& ray = rays[first + i];
-      if (raw[i].hit()) {
-        make_hit(ray, raw[i], hits[first + i].emplace());
-      } else {
-        hits[first + i].reset();
-      }
-    }
+    for (size_t i = 0; i < n; ++i) build(first + i, raw[i]);
   }
+}
+
+void Scene::intersect(std::span<const Ray> rays, std::span<std::optional<SurfaceHit>> hits) const {
+  intersect_chunks(rays, [&](size_t i, const RayHit& rh) {
+    if (rh.hit()) {
+      make_hit(rays[i], rh, hits[i].emplace());
+    } else {
+      hits[i].reset();
+    }
+  });
+}
+
+void Scene::intersect(std::span<const Ray> rays, std::span<SurfaceHit> hits, std::span<uint8_t> found,
+                      bool all_tangents) const {
+  intersect_chunks(rays, [&](size_t i, const RayHit& rh) {
+    found[i] = rh.hit();
+    if (!rh.hit()) return;
+    const int b = surfaces[rh.geom_id].bsdf_of(rh.prim_id);
+    make_hit(rays[i], rh, hits[i], all_tangents || (b >= 0 && m_needs_frame[b]));
+  });
 }
 
 void Scene::trace_closest(std::span<const Ray> rays, std::span<RayHit> hits) const {

@@ -53,6 +53,10 @@ Rgb delta_light_radiance(const Scene& scene, const Light& light, const ShadingPo
 }
 
 Rgb emitted_radiance(const Scene& scene, const Ray& ray, const std::optional<SurfaceHit>& hit) {
+  return emitted_radiance(scene, ray, hit ? &*hit : nullptr);
+}
+
+Rgb emitted_radiance(const Scene& scene, const Ray& ray, const SurfaceHit* hit) {
   if (hit) {
     if (hit->light < 0) return Rgb(0.0f);
     return scene.lights[hit->light]->le(ray.d, hit->light_hit());

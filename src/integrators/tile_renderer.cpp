@@ -76,14 +76,23 @@ void TileRenderer::trace_and_shade() {
   // together.
   const size_t count = m_active.size();
   m_rays.resize(count);
-  m_hits.resize(count);
   for (size_t i = 0; i < count; ++i) {
     const Pixel px = m_active[i].pixel;
     m_sampler->start_pixel_sample(px, m_active[i].index);
     const Vec2 jitter = m_sampler->get_2d();
     m_rays[i] = m_scene.camera.generate_ray(Vec2(float(px.x), float(px.y)) + jitter);
   }
-  m_scene.intersect(m_rays, m_hits);
+  if (m_direct) {
+    // dpdu only where a shading frame is built from it: the extended lights
+    // build one at every hit, the delta lights only for the materials that
+    // are not constant.
+    m_hits.resize(count);
+    m_found.resize(count);
+    m_scene.intersect(m_rays, m_hits, m_found, m_direct->has_extended_lights());
+  } else {
+    m_li_hits.resize(count);
+    m_scene.intersect(m_rays, m_li_hits);
+  }
   shade();
   trace_directions();
   trace_shadows();
@@ -100,7 +109,7 @@ void TileRenderer::shade() {
   if (!m_direct) {
     for (size_t i = 0; i < count; ++i) {
       m_sampler->start_pixel_sample(m_active[i].pixel, m_active[i].index, 2);
-      m_values[i] = m_integrator.li(m_rays[i], m_hits[i], *m_sampler);
+      m_values[i] = m_integrator.li(m_rays[i], m_li_hits[i], *m_sampler);
     }
     return;
   }
@@ -108,17 +117,17 @@ void TileRenderer::shade() {
   m_delta_shadows.clear();
   for (size_t i = 0; i < count; ++i) {
     m_values[i] = Rgb(0.0f);
-    if (m_hits[i] && m_hits[i]->bsdf) m_delta.add(*m_hits[i], -m_rays[i].d, static_cast<uint32_t>(i));
+    if (m_found[i] && m_hits[i].bsdf) m_delta.add(m_hits[i], -m_rays[i].d, static_cast<uint32_t>(i));
   }
   m_delta.shade(m_scene, m_direct->shadows(), m_delta_shadows, m_values);
   const bool extended = m_direct->has_extended_lights();
   for (size_t i = 0; i < count; ++i) {
-    if (!m_hits[i] || !m_hits[i]->bsdf) {
-      m_values[i] = emitted_radiance(m_scene, m_rays[i], m_hits[i]);
+    if (!m_found[i] || !m_hits[i].bsdf) {
+      m_values[i] = emitted_radiance(m_scene, m_rays[i], hit(i));
     } else if (extended) {
       m_sampler->start_pixel_sample(m_active[i].pixel, m_active[i].index, 2);
       m_queues.begin_sample(static_cast<uint32_t>(i));
-      m_values[i] = m_direct->extended_queued(m_rays[i], *m_hits[i], *m_sampler, m_queues, m_values[i]);
+      m_values[i] = m_direct->extended_queued(m_rays[i], m_hits[i], *m_sampler, m_queues, m_values[i]);
     }
   }
 }
@@ -134,7 +143,7 @@ void TileRenderer::trace_directions() {
   m_direction_sums.assign(m_active.size(), Rgb(0.0f));
   for (size_t j = 0; j < q.rays.size(); ++j) {
     const DirectionQueue::Entry& e = q.entries[j];
-    m_direct->add_direction(*m_hits[e.sample], e, q.rays[j], m_direction_hits[j], m_direction_sums[e.sample]);
+    m_direct->add_direction(m_hits[e.sample], e, q.rays[j], m_direction_hits[j], m_direction_sums[e.sample]);
   }
   for (size_t i = 0; i < m_active.size(); ++i)
     if (q.has_sum[i]) m_values[i] += m_direction_sums[i];
@@ -160,12 +169,12 @@ void TileRenderer::accumulate(Film& film) {
   for (size_t i = 0; i < m_active.size(); ++i) {
     const size_t index = size_t(m_active[i].pixel.y) * film.width() + m_active[i].pixel.x;
     m_nonfinite += !film.add_sample(index, m_values[i]);
-    if (!aovs || !m_hits[i]) continue;
+    const SurfaceHit* h = aovs ? hit(i) : nullptr;
+    if (!h) continue;
     PixelState& p = film.pixel(index);
-    const SurfaceHit& hit = *m_hits[i];
-    if (m_aov_albedo && hit.bsdf) p.albedo += Vec3d(hit.bsdf->diffuse_albedo());
-    if (m_aov_normal) p.normal += Vec3d(hit.ns);
-    if (m_aov_depth) p.depth += hit.t;
+    if (m_aov_albedo && h->bsdf) p.albedo += Vec3d(h->bsdf->diffuse_albedo());
+    if (m_aov_normal) p.normal += Vec3d(h->ns);
+    if (m_aov_depth) p.depth += h->t;
   }
 }
 

@@ -49,6 +49,11 @@ class TileRenderer {
   void trace_directions();
   void trace_shadows();
   void accumulate(Film& film);
+  // Sample i's camera hit, or null when its ray escaped.
+  const SurfaceHit* hit(size_t i) const {
+    if (!m_direct) return m_li_hits[i] ? &*m_li_hits[i] : nullptr;
+    return m_found[i] ? &m_hits[i] : nullptr;
+  }
 
   const Scene& m_scene;
   const Integrator& m_integrator;
@@ -59,7 +64,11 @@ class TileRenderer {
   uint64_t m_nonfinite = 0;
   std::vector<PixelSample> m_active;
   std::vector<Ray> m_rays;
-  std::vector<std::optional<SurfaceHit>> m_hits;
+  // The camera hits, built in place: found[i] says whether ray i hit. The
+  // integrators without a batch interface take optionals (m_li_hits).
+  std::vector<SurfaceHit> m_hits;
+  std::vector<uint8_t> m_found;
+  std::vector<std::optional<SurfaceHit>> m_li_hits;
   std::vector<Rgb> m_values;  // this round's sample of each active pixel
   std::vector<uint8_t> m_blocked;
   RayQueues m_queues;
