@@ -91,7 +91,9 @@ std::unique_ptr<Integrator> make_integrator(const Scene& scene, const RenderOpti
 // true when the caller should add the contribution now (the segment is
 // clear). With `deferred` the ray goes there with its contribution and the
 // answer is false (the tile renderer adds it if the ray is not blocked).
-bool visible_now(const Scene& scene, const ShadingPoint& sp, Vec3 wi, float dist, Rgb contribution,
+// (wi and contribution by reference: passed in registers and spilled, g++
+// reloads them across the spills and stalls on store forwarding.)
+bool visible_now(const Scene& scene, const ShadingPoint& sp, const Vec3& wi, float dist, const Rgb& contribution,
                  ShadowQueue* deferred);
 
 // Whether the light sample ls of light index `light` reaches sp: the shadow

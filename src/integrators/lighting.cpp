@@ -6,7 +6,7 @@
 
 namespace radiant {
 
-bool visible_now(const Scene& scene, const ShadingPoint& sp, Vec3 wi, float dist, Rgb contribution,
+bool visible_now(const Scene& scene, const ShadingPoint& sp, const Vec3& wi, float dist, const Rgb& contribution,
                  ShadowQueue* deferred) {
   if (!deferred) return !scene.occluded(sp, wi, dist);
   const Ray ray = scene.shadow_ray(sp, wi, dist);
