@@ -55,19 +55,33 @@ uint64_t TileRenderer::render(Film& film, const TileRect& tile, StopPolicy& stop
 // One sample per pending pixel, or several in a row when few pixels are
 // pending (late adaptive passes), so that a round traces about a full tile
 // of rays. Each pixel draws sample numbers n, n + 1, ... from its count n.
+// One scan of the tile lists the pending pixels; that list is the round
+// when each takes one sample (every full pass), else it is expanded.
 bool TileRenderer::plan_round(const Film& film, const TileRect& tile) {
-  size_t pending = 0;
-  for (int y = tile.y0; y < tile.y1; ++y)
-    for (int x = tile.x0; x < tile.x1; ++x) pending += film.pixel(x, y).radiance.n < film.pixel(x, y).pass_target;
-  if (pending == 0) return false;
-  const uint32_t per_pixel = static_cast<uint32_t>(std::max<size_t>(1, kRoundSamples / pending));
   m_active.clear();
+  m_remaining.clear();
   for (int y = tile.y0; y < tile.y1; ++y)
     for (int x = tile.x0; x < tile.x1; ++x) {
       const PixelState& p = film.pixel(x, y);
-      const uint32_t take = p.radiance.n < p.pass_target ? std::min(per_pixel, p.pass_target - p.radiance.n) : 0;
-      for (uint32_t j = 0; j < take; ++j) m_active.push_back({Pixel(x, y), p.radiance.n + j});
+      if (p.radiance.n >= p.pass_target) continue;
+      m_active.push_back({Pixel(x, y), p.radiance.n});
+      m_remaining.push_back(p.pass_target - p.radiance.n);
     }
+  const size_t pending = m_active.size();
+  if (pending == 0) return false;
+  const uint32_t per_pixel = static_cast<uint32_t>(std::max<size_t>(1, kRoundSamples / pending));
+  if (per_pixel == 1) return true;
+  // Pixel k takes `take` samples; written from the back, in place, since
+  // pixel k's first entry never lies before its listing.
+  size_t total = 0;
+  for (size_t k = 0; k < pending; ++k) total += std::min(per_pixel, m_remaining[k]);
+  m_active.resize(total);
+  for (size_t k = pending, end = total; k-- > 0;) {
+    const PixelSample first = m_active[k];
+    const uint32_t take = std::min(per_pixel, m_remaining[k]);
+    end -= take;
+    for (uint32_t j = 0; j < take; ++j) m_active[end + j] = {first.pixel, first.index + j};
+  }
   return true;
 }
 

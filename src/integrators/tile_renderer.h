@@ -63,6 +63,7 @@ class TileRenderer {
   bool m_aov_albedo, m_aov_normal, m_aov_depth;
   uint64_t m_nonfinite = 0;
   std::vector<PixelSample> m_active;
+  std::vector<uint32_t> m_remaining;  // plan_round: per pending pixel, samples left in the pass
   std::vector<Ray> m_rays;
   // The camera hits, built in place: found[i] says whether ray i hit. The
   // integrators without a batch interface take optionals (m_li_hits).
