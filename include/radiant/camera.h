@@ -5,6 +5,8 @@
 
 #include <radiant/math.h>
 
+#include <span>
+
 namespace radiant {
 
 enum class Projection { Perspective, Orthographic };
@@ -27,6 +29,9 @@ class Camera {
 
   // The ray through film position `film` (pixels), direction normalised.
   Ray generate_ray(Vec2 film) const;
+  // rays[i] = generate_ray(film[i]) to the bit, four at a time (the
+  // divisions and the square root are IEEE operations in any width).
+  void generate_rays(std::span<const Vec2> film, std::span<Ray> rays) const;
   int width() const { return m_desc.width_px; }
   int height() const { return m_desc.height_px; }
   const CameraDesc& desc() const { return m_desc; }

@@ -90,12 +90,14 @@ void TileRenderer::trace_and_shade() {
   // together.
   const size_t count = m_active.size();
   m_rays.resize(count);
+  m_film_points.resize(count);
   for (size_t i = 0; i < count; ++i) {
     const Pixel px = m_active[i].pixel;
     m_sampler->start_pixel_sample(px, m_active[i].index);
     const Vec2 jitter = m_sampler->get_2d();
-    m_rays[i] = m_scene.camera.generate_ray(Vec2(float(px.x), float(px.y)) + jitter);
+    m_film_points[i] = Vec2(float(px.x), float(px.y)) + jitter;
   }
+  m_scene.camera.generate_rays(m_film_points, m_rays);
   if (m_direct) {
     // dpdu only where a shading frame is built from it: the extended lights
     // build one at every hit, the delta lights only for the materials that

@@ -64,6 +64,7 @@ class TileRenderer {
   uint64_t m_nonfinite = 0;
   std::vector<PixelSample> m_active;
   std::vector<uint32_t> m_remaining;  // plan_round: per pending pixel, samples left in the pass
+  std::vector<Vec2> m_film_points;  // the camera samples' film positions (pixels)
   std::vector<Ray> m_rays;
   // The camera hits, built in place: found[i] says whether ray i hit. The
   // integrators without a batch interface take optionals (m_li_hits).
