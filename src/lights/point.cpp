@@ -2,6 +2,10 @@
 
 #include <radiant/params.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace radiant {
 
 bool read_inverse_square_falloff(const ParamSet& params) {
@@ -41,7 +45,42 @@ std::optional<LightSample> PointLight::sample_li(const ShadingPoint& sp, Vec2, L
 
 void PointLight::sample_li_batch(std::span<const ShadingPoint> points, Vec2, LightStrategy,
                                  std::span<LightSample> out) const {
-  for (size_t i = 0; i < points.size(); ++i) out[i] = sample_at(points[i].p);
+  size_t i = 0;
+#if defined(__SSE2__)
+  // Four points at a time, sample_at's operations in its order (d.d =
+  // (x x + y y) + z z, wi = d / r, li = I / r2): the square root and the
+  // divisions are IEEE operations in any width, so the samples are the same
+  // to the bit. A group with a point at the light goes one at a time.
+  const __m128 zero = _mm_setzero_ps();
+  for (; i + 4 <= points.size(); i += 4) {
+    const ShadingPoint* q = &points[i];
+    __m128 d[3];
+    for (int c = 0; c < 3; ++c)
+      d[c] = _mm_sub_ps(_mm_set1_ps(m_position[c]), _mm_setr_ps(q[0].p[c], q[1].p[c], q[2].p[c], q[3].p[c]));
+    const __m128 r2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(d[0], d[0]), _mm_mul_ps(d[1], d[1])), _mm_mul_ps(d[2], d[2]));
+    if (_mm_movemask_ps(_mm_cmpgt_ps(r2, zero)) != 0xf) {
+      for (int k = 0; k < 4; ++k) out[i + k] = sample_at(q[k].p);
+      continue;
+    }
+    const __m128 r = _mm_sqrt_ps(r2);
+    alignas(16) float wi[3][4], li[3][4], dist[4];
+    for (int c = 0; c < 3; ++c) {
+      _mm_store_ps(wi[c], _mm_div_ps(d[c], r));
+      const __m128 intensity = _mm_set1_ps(m_intensity[c]);
+      _mm_store_ps(li[c], m_inverse_square ? _mm_div_ps(intensity, r2) : intensity);
+    }
+    _mm_store_ps(dist, r);
+    for (int k = 0; k < 4; ++k) {
+      LightSample& s = out[i + k];
+      s.li = Rgb(li[0][k], li[1][k], li[2][k]);
+      s.wi = Vec3(wi[0][k], wi[1][k], wi[2][k]);
+      s.pdf = 1.0f;
+      s.dist = dist[k];
+      s.delta = true;
+    }
+  }
+#endif
+  for (; i < points.size(); ++i) out[i] = sample_at(points[i].p);
 }
 
 }  // namespace radiant

@@ -101,8 +101,12 @@ TEST(LightBatch, SampleLiBatchIsSampleLi) {
   const Hits h = camera_hits(scene);
   std::vector<ShadingPoint> points;
   for (const SurfaceHit& hit : h.hits) points.push_back(hit.shading_point());
-  // A receiver at the point light itself: no sample (li = 0).
-  points.push_back(ShadingPoint{Vec3(0.5f, 1.5f, 1.0f), Vec3(0, 1, 0), Vec3(0, 1, 0)});
+  // A receiver at the point light itself: no sample (li = 0); once inside
+  // the first group of four (the point light takes four at a time), once
+  // at the end.
+  const ShadingPoint at_light{Vec3(0.5f, 1.5f, 1.0f), Vec3(0, 1, 0), Vec3(0, 1, 0)};
+  points.insert(points.begin() + 1, at_light);
+  points.push_back(at_light);
   std::vector<LightSample> out(points.size());
   for (const auto& light : scene.lights) {
     SCOPED_TRACE(light->name());
