@@ -10,12 +10,19 @@
 #include <glm/vec2.hpp>
 
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
 namespace radiant {
 
 using Pixel = glm::ivec2;
+
+// One sample of one pixel: the pixel and the sample's number in it.
+struct PixelSampleId {
+  Pixel pixel;
+  uint32_t index;
+};
 
 class Sampler {
  public:
@@ -31,6 +38,23 @@ class Sampler {
   virtual Vec2 get_2d() = 0;
   // A fresh copy for another thread.
   virtual std::unique_ptr<Sampler> clone() const = 0;
+  // The first two coordinates (the camera's) of a batch of samples:
+  // out[i] is start_pixel_sample(samples[i].pixel, samples[i].index) then
+  // get_2d(), and the sampler is left where the last sample's get_2d() left
+  // it. One virtual call for the tile renderer's round; the final samplers
+  // override it with the same loop, their own calls then inlined.
+  virtual void first_2d(std::span<const PixelSampleId> samples, std::span<Vec2> out) {
+    first_2d_of(*this, samples, out);
+  }
+
+ protected:
+  template <typename S>
+  static void first_2d_of(S& sampler, std::span<const PixelSampleId> samples, std::span<Vec2> out) {
+    for (size_t i = 0; i < samples.size(); ++i) {
+      sampler.start_pixel_sample(samples[i].pixel, samples[i].index, 0);
+      out[i] = sampler.get_2d();
+    }
+  }
 };
 
 enum class SamplerType { Independent, Stratified, Sobol };

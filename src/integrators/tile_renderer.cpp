@@ -91,12 +91,8 @@ void TileRenderer::trace_and_shade() {
   const size_t count = m_active.size();
   m_rays.resize(count);
   m_film_points.resize(count);
-  for (size_t i = 0; i < count; ++i) {
-    const Pixel px = m_active[i].pixel;
-    m_sampler->start_pixel_sample(px, m_active[i].index);
-    const Vec2 jitter = m_sampler->get_2d();
-    m_film_points[i] = Vec2(float(px.x), float(px.y)) + jitter;
-  }
+  m_sampler->first_2d(m_active, m_film_points);
+  for (size_t i = 0; i < count; ++i) m_film_points[i] += Vec2(float(m_active[i].pixel.x), float(m_active[i].pixel.y));
   m_scene.camera.generate_rays(m_film_points, m_rays);
   if (m_direct) {
     // dpdu only where a shading frame is built from it: the extended lights

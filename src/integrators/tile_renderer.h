@@ -37,10 +37,7 @@ class TileRenderer {
   uint64_t nonfinite() const { return m_nonfinite; }
 
  private:
-  struct PixelSample {
-    Pixel pixel;
-    uint32_t index;  // the sample's number in its pixel
-  };
+  using PixelSample = PixelSampleId;
   // This round's samples; false when the tile has none pending.
   bool plan_round(const Film& film, const TileRect& tile);
   void trace_and_shade();

@@ -35,6 +35,9 @@ class IndependentSampler final : public Sampler {
     return {a, get_1d()};
   }
   std::unique_ptr<Sampler> clone() const override { return std::make_unique<IndependentSampler>(*this); }
+  void first_2d(std::span<const PixelSampleId> samples, std::span<Vec2> out) override {
+    first_2d_of(*this, samples, out);
+  }
 
  private:
   uint64_t next_bits() { return mix_bits(m_key ^ (0x632be59bd9b4e019ULL * ++m_dimension)); }

@@ -50,6 +50,9 @@ class SobolSampler final : public Sampler {
   float get_1d() override;
   Vec2 get_2d() override;
   std::unique_ptr<Sampler> clone() const override { return std::make_unique<SobolSampler>(*this); }
+  void first_2d(std::span<const PixelSampleId> samples, std::span<Vec2> out) override {
+    first_2d_of(*this, samples, out);
+  }
 
  private:
   uint64_t request_key() const;

@@ -38,6 +38,9 @@ class StratifiedSampler final : public Sampler {
   float get_1d() override;
   Vec2 get_2d() override;
   std::unique_ptr<Sampler> clone() const override { return std::make_unique<StratifiedSampler>(*this); }
+  void first_2d(std::span<const PixelSampleId> samples, std::span<Vec2> out) override {
+    first_2d_of(*this, samples, out);
+  }
 
  private:
   // Keys of the current request: the strata permutation (per pixel and
