@@ -55,19 +55,33 @@ uint64_t TileRenderer::render(Film& film, const TileRect& tile, StopPolicy& stop
 // One sample per pending pixel, or several in a row when few pixels are
 // pending (late adaptive passes), so that a round traces about a full tile
 // of rays. Each pixel draws sample numbers n, n + 1, ... from its count n.
+// One scan of the tile lists the pending pixels; that list is the round
+// when each takes one sample (every full pass), else it is expanded.
 bool TileRenderer::plan_round(const Film& film, const TileRect& tile) {
-  size_t pending = 0;
-  for (int y = tile.y0; y < tile.y1; ++y)
-    for (int x = tile.x0; x < tile.x1; ++x) pending += film.pixel(x, y).radiance.n < film.pixel(x, y).pass_target;
-  if (pending == 0) return false;
-  const uint32_t per_pixel = static_cast<uint32_t>(std::max<size_t>(1, kRoundSamples / pending));
   m_active.clear();
+  m_remaining.clear();
   for (int y = tile.y0; y < tile.y1; ++y)
     for (int x = tile.x0; x < tile.x1; ++x) {
       const PixelState& p = film.pixel(x, y);
-      const uint32_t take = p.radiance.n < p.pass_target ? std::min(per_pixel, p.pass_target - p.radiance.n) : 0;
-      for (uint32_t j = 0; j < take; ++j) m_active.push_back({Pixel(x, y), p.radiance.n + j});
+      if (p.radiance.n >= p.pass_target) continue;
+      m_active.push_back({Pixel(x, y), p.radiance.n});
+      m_remaining.push_back(p.pass_target - p.radiance.n);
     }
+  const size_t pending = m_active.size();
+  if (pending == 0) return false;
+  const uint32_t per_pixel = static_cast<uint32_t>(std::max<size_t>(1, kRoundSamples / pending));
+  if (per_pixel == 1) return true;
+  // Pixel k takes `take` samples; written from the back, in place, since
+  // pixel k's first entry never lies before its listing.
+  size_t total = 0;
+  for (size_t k = 0; k < pending; ++k) total += std::min(per_pixel, m_remaining[k]);
+  m_active.resize(total);
+  for (size_t k = pending, end = total; k-- > 0;) {
+    const PixelSample first = m_active[k];
+    const uint32_t take = std::min(per_pixel, m_remaining[k]);
+    end -= take;
+    for (uint32_t j = 0; j < take; ++j) m_active[end + j] = {first.pixel, first.index + j};
+  }
   return true;
 }
 
@@ -76,14 +90,21 @@ void TileRenderer::trace_and_shade() {
   // together.
   const size_t count = m_active.size();
   m_rays.resize(count);
-  m_hits.resize(count);
-  for (size_t i = 0; i < count; ++i) {
-    const Pixel px = m_active[i].pixel;
-    m_sampler->start_pixel_sample(px, m_active[i].index);
-    const Vec2 jitter = m_sampler->get_2d();
-    m_rays[i] = m_scene.camera.generate_ray(Vec2(float(px.x), float(px.y)) + jitter);
+  m_film_points.resize(count);
+  m_sampler->first_2d(m_active, m_film_points);
+  for (size_t i = 0; i < count; ++i) m_film_points[i] += Vec2(float(m_active[i].pixel.x), float(m_active[i].pixel.y));
+  m_scene.camera.generate_rays(m_film_points, m_rays);
+  if (m_direct) {
+    // dpdu only where a shading frame is built from it: the extended lights
+    // build one at every hit, the delta lights only for the materials that
+    // are not constant.
+    m_hits.resize(count);
+    m_found.resize(count);
+    m_scene.intersect(m_rays, m_hits, m_found, m_direct->has_extended_lights());
+  } else {
+    m_li_hits.resize(count);
+    m_scene.intersect(m_rays, m_li_hits);
   }
-  m_scene.intersect(m_rays, m_hits);
   shade();
   trace_directions();
   trace_shadows();
@@ -100,7 +121,7 @@ void TileRenderer::shade() {
   if (!m_direct) {
     for (size_t i = 0; i < count; ++i) {
       m_sampler->start_pixel_sample(m_active[i].pixel, m_active[i].index, 2);
-      m_values[i] = m_integrator.li(m_rays[i], m_hits[i], *m_sampler);
+      m_values[i] = m_integrator.li(m_rays[i], m_li_hits[i], *m_sampler);
     }
     return;
   }
@@ -108,17 +129,17 @@ void TileRenderer::shade() {
   m_delta_shadows.clear();
   for (size_t i = 0; i < count; ++i) {
     m_values[i] = Rgb(0.0f);
-    if (m_hits[i] && m_hits[i]->bsdf) m_delta.add(*m_hits[i], -m_rays[i].d, static_cast<uint32_t>(i));
+    if (m_found[i] && m_hits[i].bsdf) m_delta.add(m_hits[i], -m_rays[i].d, static_cast<uint32_t>(i));
   }
   m_delta.shade(m_scene, m_direct->shadows(), m_delta_shadows, m_values);
   const bool extended = m_direct->has_extended_lights();
   for (size_t i = 0; i < count; ++i) {
-    if (!m_hits[i] || !m_hits[i]->bsdf) {
-      m_values[i] = emitted_radiance(m_scene, m_rays[i], m_hits[i]);
+    if (!m_found[i] || !m_hits[i].bsdf) {
+      m_values[i] = emitted_radiance(m_scene, m_rays[i], hit(i));
     } else if (extended) {
       m_sampler->start_pixel_sample(m_active[i].pixel, m_active[i].index, 2);
       m_queues.begin_sample(static_cast<uint32_t>(i));
-      m_values[i] = m_direct->extended_queued(m_rays[i], *m_hits[i], *m_sampler, m_queues, m_values[i]);
+      m_values[i] = m_direct->extended_queued(m_rays[i], m_hits[i], *m_sampler, m_queues, m_values[i]);
     }
   }
 }
@@ -134,7 +155,7 @@ void TileRenderer::trace_directions() {
   m_direction_sums.assign(m_active.size(), Rgb(0.0f));
   for (size_t j = 0; j < q.rays.size(); ++j) {
     const DirectionQueue::Entry& e = q.entries[j];
-    m_direct->add_direction(*m_hits[e.sample], e, q.rays[j], m_direction_hits[j], m_direction_sums[e.sample]);
+    m_direct->add_direction(m_hits[e.sample], e, q.rays[j], m_direction_hits[j], m_direction_sums[e.sample]);
   }
   for (size_t i = 0; i < m_active.size(); ++i)
     if (q.has_sum[i]) m_values[i] += m_direction_sums[i];
@@ -160,12 +181,12 @@ void TileRenderer::accumulate(Film& film) {
   for (size_t i = 0; i < m_active.size(); ++i) {
     const size_t index = size_t(m_active[i].pixel.y) * film.width() + m_active[i].pixel.x;
     m_nonfinite += !film.add_sample(index, m_values[i]);
-    if (!aovs || !m_hits[i]) continue;
+    const SurfaceHit* h = aovs ? hit(i) : nullptr;
+    if (!h) continue;
     PixelState& p = film.pixel(index);
-    const SurfaceHit& hit = *m_hits[i];
-    if (m_aov_albedo && hit.bsdf) p.albedo += Vec3d(hit.bsdf->diffuse_albedo());
-    if (m_aov_normal) p.normal += Vec3d(hit.ns);
-    if (m_aov_depth) p.depth += hit.t;
+    if (m_aov_albedo && h->bsdf) p.albedo += Vec3d(h->bsdf->diffuse_albedo());
+    if (m_aov_normal) p.normal += Vec3d(h->ns);
+    if (m_aov_depth) p.depth += h->t;
   }
 }
 
