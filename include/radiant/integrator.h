@@ -40,6 +40,10 @@ struct RenderOptions {
   LightSelection light_selection = LightSelection::All;
   int light_samples = 1;   // per hit and selected light
   int bsdf_samples = 1;    // per hit
+  // Control-variate samples per covered light (cv, auto): fixed
+  // 2 x light_samples, or per pixel sample from the pixel's earlier samples
+  // in other replicates (control_variates.h, docs/estimators.md).
+  bool cv_adaptive = false;
   int threads = 0;         // 0: all cores
   bool quiet = false;
   float exposure = 0.0f;   // stops, for the PNG preview
@@ -53,6 +57,9 @@ LightSelection parse_light_selection(const std::string& name);
 std::vector<std::string> estimator_names();
 std::vector<std::string> shading_mode_names();
 std::vector<std::string> light_selection_names();
+// "fixed" -> false, "adaptive" -> true (RenderOptions::cv_adaptive); throws
+// InputError otherwise.
+bool parse_cv_samples(const std::string& name);
 std::string to_string(Estimator e);
 std::string to_string(ShadingMode m);
 std::string to_string(LightSelection s);

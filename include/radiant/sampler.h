@@ -29,6 +29,11 @@ class Sampler {
   // The next two coordinates, a 2D point (stratified together where the
   // sampler stratifies).
   virtual Vec2 get_2d() = 0;
+  // Skips `dimensions` coordinates, as that many get_1d() calls would, so
+  // that what follows keeps its dimensions whether or not they were drawn.
+  virtual void skip(uint32_t dimensions) {
+    for (uint32_t d = 0; d < dimensions; ++d) get_1d();
+  }
   // A fresh copy for another thread.
   virtual std::unique_ptr<Sampler> clone() const = 0;
 };

@@ -138,6 +138,7 @@ int run_render(const std::vector<std::string>& args, RenderJob* job) {
         {given.seed, "--seed"},
         {given.shadows, "--no-shadows"}, {given.shading, "--shading"}, {given.selection, "--light-selection"},
         {given.light_samples, "--light-samples"}, {given.bsdf_samples, "--bsdf-samples"},
+        {given.cv_samples, "--cv-samples"},
         {given.resolution, "--resolution"}, {given.aovs, "--aov"}, {given.min_spp, "--min-spp"},
         {given.shard, "--shard"}};
     for (const auto& [set, flag] : fixed)

@@ -12,7 +12,7 @@ const char* const kRenderUsage =
     "usage: radiant render SCENE.json [-o OUT] [--preview PNG] [--spp N] [--estimator E]\n"
     "                      [--sampler S] [--replicates R] [--seed N] [--threads N] [--no-shadows]\n"
     "                      [--shading M] [--light-selection all|uniform|power] [--light-samples N]\n"
-    "                      [--bsdf-samples N] [--resolution W H] [--aov LIST] [--exposure STOPS]\n"
+    "                      [--bsdf-samples N] [--cv-samples fixed|adaptive] [--resolution W H] [--aov LIST] [--exposure STOPS]\n"
     "                      [--stats-json FILE|-] [--time-limit S] [--target-error E] [--min-spp N]\n"
     "                      [--checkpoint S] [--keep-state] [--shard K/N] [--strict-energy] [--quiet]\n"
     "       radiant render --resume OUT.exr [-o OUT] [--spp N] [--time-limit S] [--target-error E] ...";
@@ -77,6 +77,10 @@ void declare_render_flags(CommandLine& cli, RenderCommand& cmd, const RenderOpti
       ->default_str(std::to_string(d.light_samples));
   cli.integer("--bsdf-samples", f.bsdf_samples, 0, 4096, "BSDF samples per hit")
       ->default_str(std::to_string(d.bsdf_samples));
+  cli.parsed(
+         "--cv-samples", f.cv_adaptive, [](const std::string& v) { return parse_cv_samples(v); }, "fixed|adaptive",
+         "Control-variate samples per hit: 2x light samples, or 8x where the pixel saw penumbra")
+      ->default_str(d.cv_adaptive ? "adaptive" : "fixed");
   cli.integer_pair("--resolution", f.resolution, 1, 32768, "Overrides camera.resolution")->default_str("the camera's");
   cli.parsed("--aov", cmd.aovs, parse_aov_list, "LIST of albedo,normal,depth,stderr", "Extra EXR channels");
   cli.number<float>("--exposure", f.exposure, "The PNG is scaled by 2^STOPS (the EXR never is)")
@@ -109,6 +113,7 @@ RenderCommand parse_render_command(const std::vector<std::string>& args) {
   g.replicates = cli.given("--replicates"), g.seed = cli.given("--seed"), g.shadows = cli.given("--no-shadows");
   g.shading = cli.given("--shading"), g.selection = cli.given("--light-selection");
   g.light_samples = cli.given("--light-samples"), g.bsdf_samples = cli.given("--bsdf-samples");
+  g.cv_samples = cli.given("--cv-samples");
   g.exposure = cli.given("--exposure"), g.aovs = cli.given("--aov"), g.resolution = cli.given("--resolution");
   g.target_error = cli.given("--target-error"), g.min_spp = cli.given("--min-spp"), g.shard = cli.given("--shard");
   return cmd;
@@ -147,6 +152,7 @@ RenderOptions merge_options(const RenderCommand& cmd, const SceneDescription& de
     if (given.selection) options.light_selection = flags.light_selection;
     if (given.light_samples) options.light_samples = flags.light_samples;
     if (given.bsdf_samples) options.bsdf_samples = flags.bsdf_samples;
+    if (given.cv_samples) options.cv_adaptive = flags.cv_adaptive;
     options.resolution = flags.resolution;
   }
   if (given.exposure) options.exposure = flags.exposure;

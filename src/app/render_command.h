@@ -25,7 +25,7 @@ struct RenderCommand {
   // Flags override the scene's render block, so remember which were given.
   struct Given {
     bool spp = false, estimator = false, sampler = false, replicates = false, seed = false, shadows = false, shading = false,
-         selection = false, light_samples = false, bsdf_samples = false, exposure = false, aovs = false,
+         selection = false, light_samples = false, bsdf_samples = false, cv_samples = false, exposure = false, aovs = false,
          resolution = false, target_error = false, min_spp = false, shard = false;
   } given;
   std::vector<std::string> aovs;

@@ -97,6 +97,26 @@ void Film::copy_pixel(const Film& other, size_t i) {
     m_replicate_sums[i * m_replicates + r] = other.m_replicate_sums[i * m_replicates + r];
 }
 
+void Film::note_cv_sample(size_t i, bool penumbra) {
+  PixelState& p = m_pixels[i];
+  const uint32_t n = p.radiance.n;  // the sample was number n - 1
+  if (penumbra) p.cv_seen |= uint64_t(1) << ((n - 1) % uint32_t(m_replicates));
+  if (std::has_single_bit(n)) p.cv_snapshot = p.cv_seen;
+}
+
+bool Film::cv_wide(size_t i, uint32_t s) const {
+  if (s < 2) return false;
+  const uint64_t own = m_replicates > 1 ? uint64_t(1) << (s % uint32_t(m_replicates)) : 0;
+  return (m_pixels[i].cv_snapshot & ~own) != 0;
+}
+
+uint32_t Film::cv_round_limit(size_t i) const {
+  const uint32_t n = m_pixels[i].radiance.n;
+  if (n < 2) return 2 - n;                      // samples 0 and 1: no snapshot needed
+  if (n >= (1u << 31)) return UINT32_MAX - n;   // past the last power of two
+  return 2 * std::bit_floor(n) - n;             // up to the next power of two
+}
+
 double Film::mean_relative_error() const {
   double sum = 0.0;
   size_t n = 0;
@@ -193,6 +213,40 @@ void get_double_plane(const Image& image, const std::string& name, const std::st
   }
 }
 
+// The adaptive control-variate masks (PixelState::cv_seen, cv_snapshot), as
+// "<name>.hi" and "<name>.lo"; written only when some pixel has a bit set,
+// and read as 0 where absent (a film without them has none set).
+using MaskField = uint64_t PixelState::*;
+constexpr std::pair<const char*, MaskField> kMaskFields[] = {{"state.cv_seen", &PixelState::cv_seen},
+                                                             {"state.cv_snapshot", &PixelState::cv_snapshot}};
+
+void put_mask_planes(Image& image, const std::vector<PixelState>& pixels) {
+  const bool any = std::any_of(pixels.begin(), pixels.end(), [](const PixelState& p) { return p.cv_seen != 0; });
+  if (!any) return;
+  for (const auto& field : kMaskFields) {
+    std::vector<uint32_t> hi(pixels.size()), lo(pixels.size());
+    for (size_t i = 0; i < pixels.size(); ++i) {
+      hi[i] = static_cast<uint32_t>(pixels[i].*field.second >> 32);
+      lo[i] = static_cast<uint32_t>(pixels[i].*field.second);
+    }
+    image.uint_channels.push_back(std::string(field.first) + ".hi");
+    image.uint_planes.push_back(std::move(hi));
+    image.uint_channels.push_back(std::string(field.first) + ".lo");
+    image.uint_planes.push_back(std::move(lo));
+  }
+}
+
+void get_mask_planes(const Image& image, const std::string& file, std::vector<PixelState>& pixels) {
+  for (const auto& field : kMaskFields) {
+    const std::string name = field.first;
+    const int hi = image.uint_channel(name + ".hi"), lo = image.uint_channel(name + ".lo");
+    if (hi < 0 && lo < 0) continue;
+    if (hi < 0 || lo < 0) throw InputError(file + ": channel " + name + ": half of it is missing from the checkpoint");
+    for (size_t i = 0; i < pixels.size(); ++i)
+      pixels[i].*field.second = (uint64_t(image.uint_planes[hi][i]) << 32) | image.uint_planes[lo][i];
+  }
+}
+
 constexpr const char* kCountChannel = "state.n";
 constexpr const char* kTargetChannel = "state.target";
 
@@ -237,6 +291,7 @@ Image Film::to_image(bool with_state) const {
         return field(p);
       });
     }
+    put_mask_planes(image, m_pixels);
     if (m_replicates > 1)
       for (int r = 0; r < m_replicates; ++r)
         for (int c = 0; c < 3; ++c)
@@ -263,6 +318,7 @@ Film Film::from_image(const Image& image, const std::vector<std::string>& aovs, 
     const bool non_negative = name.find(".m2.") != std::string::npos || name == "state.depth.Z";
     get_double_plane(image, name, file, non_negative, [&film, &field](size_t i, double v) { field(film.m_pixels[i]) = v; });
   }
+  get_mask_planes(image, file, film.m_pixels);
   const int R = film.m_replicates;
   if (R > 1)
     for (int r = 0; r < R; ++r)

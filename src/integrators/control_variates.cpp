@@ -1,6 +1,7 @@
 #include "integrators/control_variates.h"
 
 #include "integrators/analytic.h"
+#include "integrators/ray_queues.h"
 #include "integrators/sh_control_variate.h"
 
 #include "bsdfs/lambert.h"
@@ -63,7 +64,10 @@ class CvDraws {
 }  // namespace
 
 ControlVariates::ControlVariates(const Scene& scene, const RenderOptions& options)
-    : m_scene(scene), m_shadows(options.shadows), m_samples(control_variate_samples(options)) {
+    : m_scene(scene),
+      m_shadows(options.shadows),
+      m_samples(control_variate_samples(options)),
+      m_samples_wide(control_variate_samples_wide(options)) {
   const size_t lights = scene.lights.size();
   m_check_hemisphere.assign(lights, 0);
   for (size_t k = 0; k < lights; ++k) m_sh.push_back(sh_control_variate(*scene.lights[k]));
@@ -82,6 +86,20 @@ ControlVariates::ControlVariates(const Scene& scene, const RenderOptions& option
 
 int control_variate_samples(const RenderOptions& options) {
   return kSamplesPerLightSample * std::max(options.light_samples, 0);
+}
+
+int control_variate_samples_wide(const RenderOptions& options) {
+  return adaptive_cv_samples(options) ? kWideFactor * control_variate_samples(options)
+                                      : control_variate_samples(options);
+}
+
+bool adaptive_cv_samples(const RenderOptions& options) {
+  const bool cv = options.estimator == Estimator::Cv || options.estimator == Estimator::Auto;
+  // One randomisation of a quasi-random sampler has no independent earlier
+  // samples to decide from (docs/estimators.md): fixed n there.
+  const bool independent_peers =
+      options.sampler == SamplerType::Independent || effective_replicates(options.sampler, options.replicates) > 1;
+  return options.cv_adaptive && cv && options.shadows && options.light_samples > 0 && independent_peers;
 }
 
 bool ControlVariates::applies(const Light& light, const Bsdf& bsdf, Estimator estimator) {
@@ -118,12 +136,15 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
 
   // The light samples and their unshadowed values.
   const ShadingPoint sp = hit.shading_point();
-  const int n = m_samples;
-  // The sampler's points first (one 2D request each, in order), then the
-  // light's samples from one set-up for the receiver.
+  const int n = deferred && deferred->wants_wide() ? m_samples_wide : m_samples;
+  // The sampler's points first (one 2D request each, in order; the wide
+  // n's dimensions are reserved whatever n is, so that every later request
+  // keeps its dimensions), then the light's samples from one set-up for the
+  // receiver.
   CvDraws buffers(static_cast<size_t>(n));
   const std::span<CvDraw> draws = buffers.draws;
   for (Vec2& u : buffers.u) u = sampler.get_2d();
+  sampler.skip(2 * static_cast<uint32_t>(m_samples_wide - n));
   if (sh) {
     for (size_t j = 0; j < draws.size(); ++j) buffers.ls[j] = sh_sample(*sh, hit, buffers.u[j]);
   } else {
@@ -160,19 +181,17 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
     else constant += U - d.g;
   }
   Rgb sum(constant / double(n));
+  // Draws 0 and 1 probe the pixel's penumbra when both count (adaptive n).
+  const bool probe = !sh && draws.size() >= 2 && draws[0].valid && draws[1].valid && deferred &&
+                     deferred->current < deferred->partial.size();
   for (size_t j = 0; j < draws.size(); ++j) {
     const CvDraw& d = draws[j];
     if (!d.valid) continue;
-    const LightSample& ls = *buffers.ls[j];
     const int m = valid - 1;
     const glm::dvec3 own = m > 0 ? (U - d.g) / double(m) : glm::dvec3(0.0);
     const Rgb c((d.f + (d.cluster < 0 ? share - own : glm::dvec3(0.0))) / double(n));
-    // Its shadow ray: deferred when occlusion alone decides (as in mis).
-    const bool now = !m_shadows ? true
-                     : deferred && !light.can_occlude_own_samples()
-                         ? visible_now(m_scene, sp, ls.wi, ls.dist, c, deferred)
-                         : light_sample_visible(m_scene, sp, ls, k);
-    if (now) sum += c;
+    const uint32_t probe_bit = probe && j < 2 ? 1u << (unsigned(k) % 32u) : 0u;
+    if (shadow_test(k, sp, *buffers.ls[j], c, deferred, probe_bit)) sum += c;
   }
   if (sh) {
     std::array<Vec3d, kShClusters> in_cluster{};
@@ -183,6 +202,20 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
   return sum;
 }
 
+bool ControlVariates::shadow_test(int k, const ShadingPoint& sp, const LightSample& ls, Rgb c, ShadowQueue* deferred,
+                                  uint32_t probe_bit) const {
+  if (!m_shadows) return true;
+  const Light& light = *m_scene.lights[size_t(k)];
+  // Deferred when occlusion alone decides (as in mis).
+  const size_t queued = deferred ? deferred->rays.size() : 0;
+  const bool now = deferred && !light.can_occlude_own_samples() ? visible_now(m_scene, sp, ls.wi, ls.dist, c, deferred)
+                                                                : light_sample_visible(m_scene, sp, ls, k);
+  // A probe's visibility flips the sample's bit for the light: set when
+  // exactly one of the two probes reaches it.
+  if (probe_bit && deferred->rays.size() > queued) deferred->probes.emplace_back(uint32_t(queued), probe_bit);
+  else if (probe_bit && now) deferred->partial[deferred->current] ^= probe_bit;
+  return now;
+}
 
 std::string light_estimators(const Scene& scene, const RenderOptions& options) {
   const bool cv = options.estimator == Estimator::Cv || options.estimator == Estimator::Auto;
@@ -198,7 +231,10 @@ std::string light_estimators(const Scene& scene, const RenderOptions& options) {
       bool any = false;
       for (const auto& bsdf : scene.bsdfs) any = any || ControlVariates::applies(light, *bsdf, options.estimator);
       const bool lambert_only = options.estimator == Estimator::Auto && light.is_environment();
-      const std::string n = "n = " + std::to_string(control_variate_samples(options));
+      const std::string n = "n = " + std::to_string(control_variate_samples(options)) +
+                            (adaptive_cv_samples(options)
+                                 ? ", " + std::to_string(control_variate_samples_wide(options)) + " in penumbra"
+                                 : "");
       method = !any || options.light_samples <= 0 ? "mis"
                : sh_control_variate(light)        ? "cv (order-2 spherical harmonics, " + n + ") on lambert, else mis"
                : lambert_only                     ? "cv (" + n + ") on lambert, else mis"

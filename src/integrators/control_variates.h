@@ -35,6 +35,22 @@ class EnvironmentLight;
 inline constexpr int kSamplesPerLightSample = 2;
 int control_variate_samples(const RenderOptions& options);
 
+// Adaptive n (--cv-samples adaptive, docs/estimators.md): a pixel sample
+// takes the wide n = kWideFactor x control_variate_samples() where the
+// pixel's earlier samples in other replicates (any earlier sample with the
+// independent sampler) saw penumbra, the narrow n elsewhere (Film::cv_wide,
+// decided before the sample is drawn). Every sample reserves the wide n's
+// sampler dimensions. A sample sees penumbra when its first two draws of some
+// covered light disagree in visibility; those two draws use the same
+// dimensions and the same light samples whatever n is, so what a sample
+// reports does not depend on its own n. On only with cv or auto, shadows, at
+// least one light sample, and a sampler with independent earlier samples
+// (independent, or R > 1 replicates).
+inline constexpr int kWideFactor = 4;
+bool adaptive_cv_samples(const RenderOptions& options);
+// The wide n (the narrow one when the rule is off).
+int control_variate_samples_wide(const RenderOptions& options);
+
 class ControlVariates {
  public:
   ControlVariates(const Scene& scene, const RenderOptions& options);
@@ -56,10 +72,16 @@ class ControlVariates {
  private:
   Rgb light_estimate(int k, const SurfaceHit& hit, const Frame& frame, Vec3 wo, Vec3 wo_world, Sampler& sampler,
                      ShadowQueue* deferred) const;
+  // Light sample ls's shadow test, carrying c: true when c counts now (else
+  // it went to `deferred`). A nonzero probe_bit records the draw as one of
+  // the sample's two penumbra probes for the light (ShadowQueue::partial).
+  bool shadow_test(int k, const ShadingPoint& sp, const LightSample& ls, Rgb c, ShadowQueue* deferred,
+                   uint32_t probe_bit) const;
 
   const Scene& m_scene;
   bool m_shadows;
-  int m_samples;  // n, per covered light and camera sample
+  int m_samples;       // n, per covered light and camera sample
+  int m_samples_wide;  // n where the pixel asks for more (adaptive n), else m_samples
   // Per (material, light): whether the pair has a control variate (under
   // auto: one that pays, docs/estimators.md); row index by BSDF address.
   std::unordered_map<const Bsdf*, size_t> m_row;

@@ -61,6 +61,11 @@ std::string name_of(const std::array<std::pair<const char*, T>, N>& table, T val
 }  // namespace
 
 Estimator parse_estimator(const std::string& name) { return parse_name(kEstimators, name, "estimator"); }
+bool parse_cv_samples(const std::string& name) {
+  if (name != "fixed" && name != "adaptive")
+    throw InputError("unknown control-variate sample rule '" + name + "' (expected fixed, adaptive)");
+  return name == "adaptive";
+}
 ShadingMode parse_shading_mode(const std::string& name) { return parse_name(kShadingModes, name, "shading mode"); }
 LightSelection parse_light_selection(const std::string& name) {
   return parse_name(kSelections, name, "light selection");

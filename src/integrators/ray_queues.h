@@ -10,6 +10,7 @@
 #include <radiant/math.h>
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace radiant {
@@ -21,6 +22,15 @@ struct ShadowQueue {
   std::vector<Rgb> contributions;
   std::vector<uint32_t> samples;  // which sample of the round each belongs to
   uint32_t current = 0;           // the sample being shaded now
+  // Adaptive control-variate samples (control_variates.h), per sample of the
+  // round: `wide` (set by the tile renderer before shading) asks for the
+  // larger n; `partial` collects a bit per covered light whose two probe
+  // draws disagreed in visibility. A probe ray that is queued goes to
+  // `probes` (its index in `rays`, its bit), and the tile renderer flips the
+  // sample's bit when the ray is not blocked. Empty outside adaptive renders.
+  std::vector<uint8_t> wide;
+  std::vector<uint32_t> partial;
+  std::vector<std::pair<uint32_t, uint32_t>> probes;
 
   void add(const Ray& ray, Rgb contribution) {
     rays.push_back(ray);
@@ -31,7 +41,9 @@ struct ShadowQueue {
     rays.clear();
     contributions.clear();
     samples.clear();
+    probes.clear();
   }
+  bool wants_wide() const { return current < wide.size() && wide[current]; }
 };
 
 // Direction samples of the direction technique (uniform, cosine, bsdf, the

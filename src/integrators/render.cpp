@@ -187,6 +187,7 @@ std::map<std::string, std::string> render_metadata(const Scene& scene, const Ren
       {"light_selection", to_string(options.light_selection)},
       {"light_samples", std::to_string(options.light_samples)},
       {"bsdf_samples", std::to_string(options.bsdf_samples)},
+      {"cv_samples", options.cv_adaptive ? "adaptive" : "fixed"},
       {"render_time_seconds", format_double(stats.seconds)},
       {"mean_relative_stderr", format_double(stats.mean_relative_stderr)},
       {"nonfinite_samples", std::to_string(stats.nonfinite_samples)},

@@ -19,7 +19,8 @@ TileRenderer::TileRenderer(const Scene& scene, const Integrator& integrator, con
       m_sampler(prototype.clone()),
       m_aov_albedo(film.has_aov("albedo")),
       m_aov_normal(film.has_aov("normal")),
-      m_aov_depth(film.has_aov("depth")) {
+      m_aov_depth(film.has_aov("depth")),
+      m_cv_adaptive(m_direct && m_direct->cv_adaptive()) {
   // The queues at their most for a round, so that no round grows them (up
   // to a bound on memory; past it they grow in the first rounds).
   if (!m_direct) return;
@@ -65,8 +66,13 @@ bool TileRenderer::plan_round(const Film& film, const TileRect& tile) {
   for (int y = tile.y0; y < tile.y1; ++y)
     for (int x = tile.x0; x < tile.x1; ++x) {
       const PixelState& p = film.pixel(x, y);
-      const uint32_t take = p.radiance.n < p.pass_target ? std::min(per_pixel, p.pass_target - p.radiance.n) : 0;
-      for (uint32_t j = 0; j < take; ++j) m_active.push_back({Pixel(x, y), p.radiance.n + j});
+      uint32_t take = p.radiance.n < p.pass_target ? std::min(per_pixel, p.pass_target - p.radiance.n) : 0;
+      // Adaptive n: a round stops at the pixel's next power of two, so that
+      // every sample's snapshot exists before it is drawn (Film::cv_wide).
+      const size_t i = size_t(y) * film.width() + x;
+      if (m_cv_adaptive) take = std::min(take, film.cv_round_limit(i));
+      for (uint32_t j = 0; j < take; ++j)
+        m_active.push_back({Pixel(x, y), p.radiance.n + j, m_cv_adaptive && film.cv_wide(i, p.radiance.n + j)});
     }
   return true;
 }
@@ -112,6 +118,11 @@ void TileRenderer::shade() {
   }
   m_delta.shade(m_scene, m_direct->shadows(), m_delta_shadows, m_values);
   const bool extended = m_direct->has_extended_lights();
+  if (m_cv_adaptive) {
+    m_queues.shadows.wide.resize(count);
+    for (size_t i = 0; i < count; ++i) m_queues.shadows.wide[i] = m_active[i].wide;
+    m_queues.shadows.partial.assign(count, 0);
+  }
   for (size_t i = 0; i < count; ++i) {
     if (!m_hits[i] || !m_hits[i]->bsdf) {
       m_values[i] = emitted_radiance(m_scene, m_rays[i], m_hits[i]);
@@ -151,6 +162,10 @@ void TileRenderer::trace_shadows() {
     for (size_t j = 0; j < q->rays.size(); ++j)
       if (!m_blocked[j]) m_values[q->samples[j]] += q->contributions[j];
   }
+  // The penumbra probes that reached their light (adaptive n).
+  ShadowQueue& q = m_queues.shadows;
+  for (const auto& probe : q.probes)
+    if (!m_blocked[probe.first]) q.partial[q.samples[probe.first]] ^= probe.second;
 }
 
 // The samples into the pixels' statistics, each pixel's in the order of
@@ -160,6 +175,7 @@ void TileRenderer::accumulate(Film& film) {
   for (size_t i = 0; i < m_active.size(); ++i) {
     const size_t index = size_t(m_active[i].pixel.y) * film.width() + m_active[i].pixel.x;
     m_nonfinite += !film.add_sample(index, m_values[i]);
+    if (m_cv_adaptive) film.note_cv_sample(index, m_queues.shadows.partial[i] != 0);
     if (!aovs || !m_hits[i]) continue;
     PixelState& p = film.pixel(index);
     const SurfaceHit& hit = *m_hits[i];

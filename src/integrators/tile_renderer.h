@@ -40,6 +40,7 @@ class TileRenderer {
   struct PixelSample {
     Pixel pixel;
     uint32_t index;  // the sample's number in its pixel
+    bool wide;       // it takes the wide control-variate n (adaptive n)
   };
   // This round's samples; false when the tile has none pending.
   bool plan_round(const Film& film, const TileRect& tile);
@@ -56,6 +57,7 @@ class TileRenderer {
   const DirectIntegrator* m_direct;
   std::unique_ptr<Sampler> m_sampler;
   bool m_aov_albedo, m_aov_normal, m_aov_depth;
+  bool m_cv_adaptive;  // samples choose their control-variate n (Film::cv_wide)
   uint64_t m_nonfinite = 0;
   std::vector<PixelSample> m_active;
   std::vector<Ray> m_rays;

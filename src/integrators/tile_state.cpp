@@ -27,6 +27,8 @@ void for_each_field(FilmT& film, const Layout& l, size_t i, F&& f) {
   f(p.radiance.m2);
   f(p.radiance.n);
   f(p.pass_target);
+  f(p.cv_seen);
+  f(p.cv_snapshot);
   if (l.albedo) f(p.albedo);
   if (l.normal) f(p.normal);
   if (l.depth) f(p.depth);

@@ -17,8 +17,8 @@
 namespace radiant {
 
 // Bytes per pixel of a film's state: the radiance statistics (mean and M2 in
-// double, the count, the pass target), the AOV sums the film has and, with
-// R > 1 replicates, the R replicate sums.
+// double, the count, the pass target), the adaptive control-variate masks,
+// the AOV sums the film has and, with R > 1 replicates, the R replicate sums.
 size_t pixel_state_bytes(const Film& film);
 
 // Appends the states of the tile's pixels, row by row, to `out`.

@@ -34,6 +34,7 @@ class IndependentSampler final : public Sampler {
     const float a = get_1d();
     return {a, get_1d()};
   }
+  void skip(uint32_t dimensions) override { m_dimension += dimensions; }
   std::unique_ptr<Sampler> clone() const override { return std::make_unique<IndependentSampler>(*this); }
 
  private:

@@ -37,6 +37,7 @@ class StratifiedSampler final : public Sampler {
   void start_pixel_sample(Pixel pixel, uint32_t index, uint32_t dimension) override;
   float get_1d() override;
   Vec2 get_2d() override;
+  void skip(uint32_t dimensions) override { m_dimension += dimensions; }
   std::unique_ptr<Sampler> clone() const override { return std::make_unique<StratifiedSampler>(*this); }
 
  private:
