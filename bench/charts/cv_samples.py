@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""Efficiency against mis for a sweep of light samples per hit
-(docs/estimators.md, "Efficiency against mis").
+"""Efficiency against mis for a sweep of light samples per hit and the
+adaptive rule (docs/estimators.md, "How many samples per hit").
 
 For each scene: a converged reference (built once, with --threads 2), then
 for each configuration the CPU time of the child process (user + sys, one
@@ -35,11 +35,14 @@ SCENES = {
     "hdr_environment": ("scenes/bench/hdr_environment.json", [256],
                         ["--spp", "2048", "--estimator", "mis", "--light-samples", "4"], []),
 }
+# n = 2 x light samples per control-variate light (fixed), and the adaptive
+# rule (n = 2, or 8 where the pixel's earlier samples saw penumbra).
 CONFIGS = [
     ("mis ls1", "--estimator mis --light-samples 1"),
-    ("auto ls1", "--estimator auto --light-samples 1"),
-    ("auto ls2", "--estimator auto --light-samples 2"),
-    ("auto ls4", "--estimator auto --light-samples 4"),
+    ("auto n2", "--estimator auto --light-samples 1 --cv-samples fixed"),
+    ("auto n4", "--estimator auto --light-samples 2 --cv-samples fixed"),
+    ("auto n8", "--estimator auto --light-samples 4 --cv-samples fixed"),
+    ("auto adaptive", "--estimator auto --light-samples 1 --cv-samples adaptive"),
 ]
 
 

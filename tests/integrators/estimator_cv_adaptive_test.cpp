@@ -1,0 +1,237 @@
+// Adaptive control-variate samples (--cv-samples adaptive, docs/estimators.md):
+// a pixel sample takes the wide n where the pixel's earlier samples in other
+// replicates saw penumbra. Unbiased on fully lit, fully shadowed and penumbra
+// receivers under quad and sphere lights (t-tests with their power shown,
+// and over seeds with sobol replicates), exact where fully lit, the same
+// image for any thread count, and the same bits after an interruption inside
+// a pass and a resume through the checkpoint's state channels.
+#include <radiant/film.h>
+#include <radiant/render.h>
+
+#include <gtest/gtest.h>
+
+#include "integrators/cv_receiver.h"
+#include "integrators/estimator_support.h"
+
+#include <atomic>
+#include <cstring>
+
+namespace radiant::test {
+namespace {
+
+using namespace cv_receiver;
+constexpr double kAlpha = 1e-4;
+
+RenderOptions adaptive_options(int spp, SamplerType sampler, uint64_t seed, bool adaptive = true) {
+  RenderOptions o = estimator_options(Estimator::Auto, spp, sampler, seed);
+  o.cv_adaptive = adaptive;
+  return o;
+}
+
+// The rule on a film (Film::cv_wide, cv_round_limit): narrow for samples 0
+// and 1; then by the snapshot at the largest power of two <= s, excluding
+// the sample's own replicate.
+TEST(CvAdaptiveRule, SnapshotsAtPowersOfTwoAndExcludesTheOwnReplicate) {
+  Film film(1, 1, {}, 4);
+  EXPECT_EQ(film.cv_round_limit(0), 2u);
+  // Sample 0 (replicate 0) sees penumbra, sample 1 does not.
+  film.add_sample(0, Rgb(1.0f));
+  film.note_cv_sample(0, true);
+  EXPECT_EQ(film.cv_round_limit(0), 1u);
+  film.add_sample(0, Rgb(1.0f));
+  film.note_cv_sample(0, false);
+  EXPECT_EQ(film.pixel(0).cv_snapshot, 1u);
+  EXPECT_EQ(film.cv_round_limit(0), 2u);  // samples 2 and 3, then 4 needs the snapshot at 4
+  EXPECT_FALSE(film.cv_wide(0, 0));
+  EXPECT_FALSE(film.cv_wide(0, 1));
+  EXPECT_TRUE(film.cv_wide(0, 2));   // replicate 2: replicate 0 saw penumbra
+  EXPECT_TRUE(film.cv_wide(0, 3));
+  // Sample 2 (replicate 2) sees penumbra: not in the snapshot until 4.
+  film.add_sample(0, Rgb(1.0f));
+  film.note_cv_sample(0, true);
+  EXPECT_EQ(film.pixel(0).cv_snapshot, 1u);
+  EXPECT_EQ(film.pixel(0).cv_seen, 5u);
+  film.add_sample(0, Rgb(1.0f));
+  film.note_cv_sample(0, false);
+  EXPECT_EQ(film.pixel(0).cv_snapshot, 5u);
+  EXPECT_EQ(film.cv_round_limit(0), 4u);
+  EXPECT_TRUE(film.cv_wide(0, 4));  // replicate 0: replicate 2 saw penumbra
+  // A pixel where only replicate 0 saw penumbra: its own later samples stay narrow.
+  Film one(1, 1, {}, 4);
+  one.pixel(0).cv_snapshot = 1;
+  one.pixel(0).radiance.n = 8;
+  EXPECT_FALSE(one.cv_wide(0, 8));
+  EXPECT_TRUE(one.cv_wide(0, 9));
+  // R = 1 (the independent sampler): its own earlier samples count.
+  Film ind(1, 1, {}, 1);
+  ind.pixel(0).cv_snapshot = 1;
+  EXPECT_TRUE(ind.cv_wide(0, 2));
+}
+
+// Lit: exact (U) and never wide; shadowed: 0. Quad and sphere lights.
+TEST(EstimatorCvAdaptive, LitIsExactAndShadowedIsZeroAndNeitherGoesWide) {
+  for (const auto& [light, name] : {std::pair{quad_light(), "quad"}, std::pair{sphere_light(), "sphere"}}) {
+    for (const Occlusion& o : {kLit, kShadowed}) {
+      SCOPED_TRACE(std::string(name) + ", " + o.what);
+      const Scene scene = scene_from_json(scene_json(lambert(), light, o.x0));
+      const Estimate analytic = render_estimate(scene, estimator_options(Estimator::Analytic, 1));
+      for (SamplerType s : {SamplerType::Sobol, SamplerType::Independent}) {
+        RenderStats fixed_stats, adaptive_stats;
+        const Image fixed = render(scene, adaptive_options(64, s, 2, false), {"stderr"}, &fixed_stats);
+        const Image adaptive = render(scene, adaptive_options(64, s, 2), {"stderr"}, &adaptive_stats);
+        const double mean = adaptive.at(0, 0, 0), se = adaptive.at(adaptive.channel("stderr.R"), 0, 0);
+        EXPECT_EQ(mean, fixed.at(0, 0, 0)) << to_string(s);
+        if (o.x0 == kLit.x0) {
+          EXPECT_NEAR(mean, analytic.mean, 1e-6 * analytic.mean) << to_string(s);
+          EXPECT_LE(se, 1e-6 * analytic.mean) << to_string(s);
+        } else {
+          EXPECT_EQ(mean, 0.0) << to_string(s);
+          EXPECT_EQ(se, 0.0) << to_string(s);
+        }
+        EXPECT_EQ(adaptive_stats.shadow_rays, fixed_stats.shadow_rays) << to_string(s) << ": went wide";
+      }
+    }
+  }
+}
+
+// Penumbra: the t-test against the quadrature, and its power to see 1%.
+void check_penumbra(const std::string& json, double expected, int spp, const std::string& what) {
+  SCOPED_TRACE(what);
+  const Scene scene = scene_from_json(json);
+  RenderStats fixed_stats, adaptive_stats;
+  render(scene, adaptive_options(spp, SamplerType::Independent, 5, false), {}, &fixed_stats);
+  const Image image = render(scene, adaptive_options(spp, SamplerType::Independent, 5), {"stderr"}, &adaptive_stats);
+  Estimate est;
+  est.n = size_t(spp);
+  est.mean = image.at(0, 0, 0);
+  est.stderr_ = image.at(image.channel("stderr.R"), 0, 0);
+  std::printf("  %-22s mean %.7f expected %.7f rel.stderr %.2e shadow rays %.2fx fixed\n", what.c_str(), est.mean,
+              expected, est.stderr_ / expected, double(adaptive_stats.shadow_rays) / double(fixed_stats.shadow_rays));
+  EXPECT_GT(adaptive_stats.shadow_rays, 2 * fixed_stats.shadow_rays) << "the penumbra never went wide";
+  const TTestResult t = render_t_test(est, expected, kAlpha);
+  EXPECT_TRUE(t.passed) << t.report;
+  EXPECT_FALSE(render_t_test(est, expected * 1.01, kAlpha).passed) << "cannot see a 1% error";
+  EXPECT_FALSE(render_t_test(est, expected * 0.99, kAlpha).passed) << "cannot see a 1% error";
+}
+
+TEST(EstimatorCvAdaptive, PenumbraUnderQuadAndSphereLightsIsUnbiased) {
+  check_penumbra(scene_json(lambert(), quad_light(), kPenumbra.x0),
+                 rectangle_reference(lambert().f_cos, kPenumbra.x0), 100000, "quad, lambert");
+  check_penumbra(scene_json(phong(), quad_light(), kPenumbra.x0), rectangle_reference(phong().f_cos, kPenumbra.x0),
+                 100000, "quad, phong");
+  check_penumbra(scene_json(lambert(), sphere_light(), kPenumbra.x0), sphere_reference(lambert().f_cos, kPenumbra.x0),
+                 100000, "sphere, lambert");
+}
+
+// Sobol with replicates: the rule decides from other replicates only, so
+// each sample stays unbiased. Over independent seeds, the mean of the pixel
+// means against the quadrature, with the spread over seeds as the error.
+TEST(EstimatorCvAdaptive, PenumbraUnderSobolReplicatesIsUnbiasedOverSeeds) {
+  const Scene scene = scene_from_json(scene_json(lambert(), quad_light(), kPenumbra.x0));
+  const double expected = rectangle_reference(lambert().f_cos, kPenumbra.x0);
+  constexpr int kSeeds = 40;
+  double sum = 0.0, sum2 = 0.0;
+  for (int seed = 0; seed < kSeeds; ++seed) {
+    const double m = render(scene, adaptive_options(1024, SamplerType::Sobol, 100 + seed), {}).at(0, 0, 0);
+    sum += m;
+    sum2 += m * m;
+  }
+  Estimate est;
+  est.n = kSeeds;
+  est.mean = sum / kSeeds;
+  est.stderr_ = std::sqrt(std::max(0.0, (sum2 - sum * sum / kSeeds) / (kSeeds - 1)) / kSeeds);
+  std::printf("  sobol R=8 over %d seeds: mean %.7f expected %.7f rel.stderr %.2e\n", kSeeds, est.mean, expected,
+              est.stderr_ / expected);
+  EXPECT_TRUE(render_t_test(est, expected, kAlpha).passed) << est.mean << " vs " << expected;
+  EXPECT_FALSE(render_t_test(est, expected * 1.01, kAlpha).passed) << "cannot see a 1% error";
+  EXPECT_FALSE(render_t_test(est, expected * 0.99, kAlpha).passed) << "cannot see a 1% error";
+}
+
+// A box casting a soft shadow under a quad light. At 4x4 pixels a round
+// takes many samples of each pixel and meets the powers of two.
+std::string soft_shadow(int width, int height) {
+  return R"({
+  "camera": {"position": [0, 2.2, 3.2], "look_at": [0, 0.3, 0], "fov_y": 25, "resolution": [)" +
+         std::to_string(width) + ", " + std::to_string(height) + R"(]},
+  "materials": {"floor": {"type": "lambert", "albedo": 0.75}, "box": {"type": "lambert", "albedo": 0.5}},
+  "shapes": [
+    {"type": "quad", "corner": [-2, 0, -2], "edge_u": [0, 0, 4], "edge_v": [4, 0, 0], "material": "floor"},
+    {"type": "quad", "corner": [-0.6, 0.6, -0.3], "edge_u": [0, 0, 0.6], "edge_v": [0.6, 0, 0], "material": "box"}
+  ],
+  "lights": [{"type": "quad", "corner": [-0.5, 1.6, -0.5], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "radiance": 6}]
+})";
+}
+
+bool same_bits(const Film& a, const Film& b) {
+  if (a.pixel_count() != b.pixel_count()) return false;
+  for (size_t i = 0; i < a.pixel_count(); ++i) {
+    const PixelState &p = a.pixel(i), &q = b.pixel(i);
+    if (p.radiance.n != q.radiance.n || std::memcmp(&p.radiance.mean, &q.radiance.mean, sizeof(Vec3d)) != 0 ||
+        std::memcmp(&p.radiance.m2, &q.radiance.m2, sizeof(Vec3d)) != 0 || p.cv_seen != q.cv_seen ||
+        p.cv_snapshot != q.cv_snapshot)
+      return false;
+  }
+  return true;
+}
+
+TEST(EstimatorCvAdaptive, SameImageForAnyThreadCount) {
+  const Scene scene = scene_from_json(soft_shadow(24, 20));  // two tile columns, two rows
+  RenderOptions o = adaptive_options(64, SamplerType::Sobol, 9);
+  o.threads = 1;
+  const Film one = render_film(scene, o, Film(24, 20, {}, 8)).film;
+  for (int threads : {2, 3}) {
+    o.threads = threads;
+    EXPECT_TRUE(same_bits(one, render_film(scene, o, Film(24, 20, {}, 8)).film)) << threads << " threads";
+  }
+  size_t penumbra = 0;
+  for (size_t i = 0; i < one.pixel_count(); ++i) penumbra += one.pixel(i).cv_seen != 0;
+  EXPECT_GT(penumbra, 0u) << "no pixel saw penumbra: the test proves nothing";
+}
+
+// Interrupted after `after` samples of a pass, written as a checkpoint image
+// and read back, then finished: the same bits as one uninterrupted render.
+TEST(EstimatorCvAdaptive, ResumeInsideAPassIsBitExact) {
+  const Scene scene = scene_from_json(soft_shadow(4, 4));
+  for (SamplerType s : {SamplerType::Sobol, SamplerType::Independent}) {
+    SCOPED_TRACE(to_string(s));
+    RenderOptions o = adaptive_options(96, s, 4);
+    o.threads = 1;
+    const int R = effective_replicates(s, o.replicates);
+    const Film whole = render_film(scene, o, Film(4, 4, {}, R)).film;
+    for (uint64_t after : {40u, 300u, 700u}) {
+      SCOPED_TRACE(after);
+      std::atomic<bool> stop{false};
+      RenderControl control;
+      control.interrupt = &stop;
+      control.progress = [&stop, after](double, uint64_t drawn) {
+        if (drawn >= after) stop = true;
+      };
+      const RenderResult cut = render_film(scene, o, Film(4, 4, {}, R), control);
+      ASSERT_EQ(cut.end, RenderEnd::Interrupted);
+      const Image state = cut.film.to_image(true);
+      const Film back = Film::from_image(state, {}, "checkpoint.exr", R);
+      const Film finished = render_film(scene, o, back).film;
+      EXPECT_TRUE(same_bits(whole, finished));
+    }
+  }
+}
+
+// A film without the mask channels (a checkpoint from before them, or one
+// where no pixel saw penumbra) reads back with no bit set.
+TEST(EstimatorCvAdaptive, CheckpointWithoutMasksReadsAsNone) {
+  Film film(2, 1, {}, 8);
+  film.add_sample(0, Rgb(1.0f));
+  Image image = film.to_image(true);
+  EXPECT_LT(image.uint_channel("state.cv_seen.hi"), 0);
+  film.pixel(1).cv_seen = 0x8000000000000001ULL;
+  film.pixel(1).cv_snapshot = 1;
+  image = film.to_image(true);
+  ASSERT_GE(image.uint_channel("state.cv_seen.hi"), 0);
+  const Film back = Film::from_image(image, {}, "k.exr", 8);
+  EXPECT_EQ(back.pixel(1).cv_seen, 0x8000000000000001ULL);
+  EXPECT_EQ(back.pixel(1).cv_snapshot, 1u);
+  EXPECT_EQ(back.pixel(0).cv_seen, 0u);
+}
+
+}  // namespace
+}  // namespace radiant::test
