@@ -189,7 +189,8 @@ TEST(EstimatorCvAdaptive, SameImageForAnyThreadCount) {
 }
 
 // Interrupted after `after` samples of a pass, written as a checkpoint image
-// and read back, then finished: the same bits as one uninterrupted render.
+// and read back, then finished: the same bits as one uninterrupted render;
+// and the same for a render continued to more samples.
 TEST(EstimatorCvAdaptive, ResumeInsideAPassIsBitExact) {
   const Scene scene = scene_from_json(soft_shadow(4, 4));
   for (SamplerType s : {SamplerType::Sobol, SamplerType::Independent}) {
@@ -212,6 +213,16 @@ TEST(EstimatorCvAdaptive, ResumeInsideAPassIsBitExact) {
       const Film back = Film::from_image(state, {}, "checkpoint.exr", R);
       const Film finished = render_film(scene, o, back).film;
       EXPECT_TRUE(same_bits(whole, finished));
+    }
+    // A finished render of fewer samples continued to 96: its rounds fall
+    // elsewhere (3, 4, 8, ... or 5, 8, ... or 40, 56, ... instead of 2, 4, 8,
+    // ..., 32, 48, ...), its pixels the same.
+    for (int spp : {3, 5, 40}) {
+      SCOPED_TRACE(spp);
+      RenderOptions first = o;
+      first.spp = spp;
+      const Image state = render_film(scene, first, Film(4, 4, {}, R)).film.to_image(true);
+      EXPECT_TRUE(same_bits(whole, render_film(scene, o, Film::from_image(state, {}, "checkpoint.exr", R)).film));
     }
   }
 }
