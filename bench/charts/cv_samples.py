@@ -17,6 +17,7 @@ moves the figures much less than wall time would.
 Writes the figures as JSON (default: $RADIANT_BENCH_OUT/cv_samples.json).
 """
 import argparse
+import json
 import os
 import shlex
 import sys
@@ -34,7 +35,27 @@ SCENES = {
                      ["--spp", "512", "--estimator", "auto", "--light-samples", "16"], []),
     "hdr_environment": ("scenes/bench/hdr_environment.json", [256],
                         ["--spp", "2048", "--estimator", "mis", "--light-samples", "4"], []),
+    # mixed_lights with its constant sky alone (the other lights removed):
+    # the per-light probe of auto's choice for an environment on Lambert.
+    "mixed_lights_sky": ("scenes/bench/mixed_lights.json#environment", [256],
+                         ["--spp", "4096", "--estimator", "mis", "--light-samples", "4"], []),
 }
+
+
+def scene_file(path, out):
+    """The scene for `path`; "file#type" is the file with only its lights of
+    that type, written to `out`."""
+    path, _, only = path.partition("#")
+    scene = os.path.join(ROOT, path)
+    if not only:
+        return scene
+    with open(scene) as f:
+        desc = json.loads("".join(line for line in f if not line.lstrip().startswith("//")))
+    desc["lights"] = [light for light in desc["lights"] if light["type"] == only]
+    derived = os.path.join(out, f"{os.path.basename(path)[:-5]}_{only}.json")
+    with open(derived, "w") as f:
+        json.dump(desc, f)
+    return derived
 # n = 2 x light samples per control-variate light (fixed), and the adaptive
 # rule (n = 2, or 8 where the pixel's earlier samples saw penumbra).
 CONFIGS = [
@@ -67,7 +88,7 @@ def main():
     results = {}
     for name in a.scenes.split(","):
         path, spps, ref_flags, extra = SCENES[name]
-        scene = os.path.join(ROOT, path)
+        scene = scene_file(path, out)
         ref = os.path.join(out, f"reference_{name}.exr")
         if not os.path.exists(ref):
             t = radiant_cpu_seconds(["render", scene, "-o", ref, "--quiet", "--seed", "4321", "--threads", "2",

@@ -10,6 +10,7 @@
 
 #include <radiant/math.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -58,9 +59,10 @@ struct PixelState {
   // The count the current pass brings this pixel to (saved with the state,
   // so that a resumed render finishes the pass the checkpoint interrupted).
   uint32_t pass_target = 0;
-  // Adaptive control-variate samples (Film::cv_wide): bit r is set once a
-  // sample of replicate r saw penumbra; the snapshot is its value when the
-  // count last reached a power of two.
+  // Adaptive control-variate samples (Film::cv_wide): bit g R + r is set
+  // once a sample of replicate r saw penumbra from a light of group g (light
+  // k is in group k mod G, G = Film::cv_light_groups()); the snapshot is its
+  // value when the count last reached a power of two.
   uint64_t cv_seen = 0;
   uint64_t cv_snapshot = 0;
 };
@@ -103,16 +105,21 @@ class Film {
   // replicate n % R) to pixel i. A sample that is not finite is counted as 0
   // and never written: the answer is false then.
   bool add_sample(size_t i, Rgb value);
-  // Adaptive control-variate samples (docs/estimators.md). After add_sample:
-  // notes whether that sample saw penumbra, and snapshots what the pixel has
-  // seen when its count reaches a power of two. cv_wide: whether sample s
-  // (s <= the pixel's count, not crossing the next power of two past it:
-  // cv_round_limit) takes the wide n: s >= 2, and the snapshot at the
-  // largest power of two <= s has a replicate other than s's own (with
-  // R = 1, the independent sampler: any) that saw penumbra. A function of
-  // the samples before that power of two alone, however the rounds fell.
-  void note_cv_sample(size_t i, bool penumbra);
-  bool cv_wide(size_t i, uint32_t s) const;
+  // Adaptive control-variate samples (docs/estimators.md). Lights are
+  // named by bit k mod 32 of a light mask. After add_sample, note_cv_sample
+  // notes the lights whose penumbra that sample saw, and snapshots what the
+  // pixel has seen when its count reaches a power of two. cv_wide: the
+  // lights for which sample s (s <= the pixel's count, not crossing the
+  // next power of two past it: cv_round_limit) takes the wide n: none for
+  // s < 2; else those whose group, in the snapshot at the largest power of
+  // two <= s, has a replicate other than s's own (with R = 1, the
+  // independent sampler: any) that saw penumbra. A function of the samples
+  // before that power of two alone, however the rounds fell.
+  void note_cv_sample(size_t i, uint32_t penumbra_lights);
+  uint32_t cv_wide(size_t i, uint32_t s) const;
+  // The light groups the 64 mask bits hold for R replicates: 64 / R (at
+  // least 1); lights k and k + G share one.
+  int cv_light_groups() const { return std::max(1, 64 / m_replicates); }
   // How many samples a round may take from pixel i, from its count n on, so
   // that none of them needs a snapshot not taken yet.
   uint32_t cv_round_limit(size_t i) const;

@@ -12,16 +12,19 @@ namespace radiant {
 // What one pixel of a render holds, in bytes, for the progressive film:
 // - its PixelState (film.h): Welford's RGB mean and squared deviations and
 //   the albedo, normal and depth sums (13 doubles), the sample count and the
-//   pass target (32 bits each), with padding: 120 (a test checks it against
+//   pass target (32 bits each), the two adaptive control-variate masks (64
+//   bits each), with padding: 136 (a test checks it against
 //   sizeof(PixelState));
 // - the output image, 4 bytes (float) per output channel (3 + AOV channels);
 // - the same again for the interleaved buffer the image writer fills;
 // - the checkpoint's state channels: each double as two 32-bit channels,
-//   plus the count and the target, 28 * 4 = 112;
+//   plus the count and the target, and the two masks as two 32-bit
+//   channels each (written only where some pixel saw penumbra under
+//   --cv-samples adaptive), 32 * 4 = 128;
 // - with R > 1 replicates, R RGB sums in double in the film and again in
 //   the checkpoint buffer (kBytesPerReplicate each).
-inline constexpr uint64_t kAccumulatorBytesPerPixel = 120;
-inline constexpr uint64_t kCheckpointBytesPerPixel = 28 * 4;
+inline constexpr uint64_t kAccumulatorBytesPerPixel = 136;
+inline constexpr uint64_t kCheckpointBytesPerPixel = 32 * 4;
 inline constexpr uint64_t kBytesPerOutputChannel = 4;  // float, in the image and again in the write buffer
 // With R > 1 replicates, each pixel also keeps R RGB sums in double, in the
 // film and again in the checkpoint buffer: 2 * 24 * R bytes.

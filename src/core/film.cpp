@@ -97,17 +97,25 @@ void Film::copy_pixel(const Film& other, size_t i) {
     m_replicate_sums[i * m_replicates + r] = other.m_replicate_sums[i * m_replicates + r];
 }
 
-void Film::note_cv_sample(size_t i, bool penumbra) {
+void Film::note_cv_sample(size_t i, uint32_t penumbra_lights) {
   PixelState& p = m_pixels[i];
   const uint32_t n = p.radiance.n;  // the sample was number n - 1
-  if (penumbra) p.cv_seen |= uint64_t(1) << ((n - 1) % uint32_t(m_replicates));
+  const uint32_t R = uint32_t(m_replicates), G = uint32_t(cv_light_groups()), r = (n - 1) % R;
+  for (uint32_t b = 0; b < 32; ++b)
+    if (penumbra_lights & (1u << b)) p.cv_seen |= uint64_t(1) << ((b % G) * R + r);
   if (std::has_single_bit(n)) p.cv_snapshot = p.cv_seen;
 }
 
-bool Film::cv_wide(size_t i, uint32_t s) const {
-  if (s < 2) return false;
-  const uint64_t own = m_replicates > 1 ? uint64_t(1) << (s % uint32_t(m_replicates)) : 0;
-  return (m_pixels[i].cv_snapshot & ~own) != 0;
+uint32_t Film::cv_wide(size_t i, uint32_t s) const {
+  const uint64_t snapshot = m_pixels[i].cv_snapshot;
+  if (s < 2 || snapshot == 0) return 0;
+  const uint32_t R = uint32_t(m_replicates), G = uint32_t(cv_light_groups()), r = s % R;
+  const uint64_t replicates = R >= 64 ? ~uint64_t(0) : (uint64_t(1) << R) - 1;
+  const uint64_t others = R > 1 ? replicates & ~(uint64_t(1) << r) : replicates;
+  uint32_t wide = 0;
+  for (uint32_t b = 0; b < 32; ++b)
+    if ((snapshot >> ((b % G) * R)) & others) wide |= 1u << b;
+  return wide;
 }
 
 uint32_t Film::cv_round_limit(size_t i) const {

@@ -136,7 +136,7 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
 
   // The light samples and their unshadowed values.
   const ShadingPoint sp = hit.shading_point();
-  const int n = deferred && deferred->wants_wide() ? m_samples_wide : m_samples;
+  const int n = deferred && deferred->wants_wide(k) ? m_samples_wide : m_samples;
   // The sampler's points first (one 2D request each, in order; the wide
   // n's dimensions are reserved whatever n is, so that every later request
   // keeps its dimensions), then the light's samples from one set-up for the

@@ -23,12 +23,12 @@ struct ShadowQueue {
   std::vector<uint32_t> samples;  // which sample of the round each belongs to
   uint32_t current = 0;           // the sample being shaded now
   // Adaptive control-variate samples (control_variates.h), per sample of the
-  // round: `wide` (set by the tile renderer before shading) asks for the
-  // larger n; `partial` collects a bit per covered light whose two probe
+  // round: `wide` (set by the tile renderer before shading) has bit k mod 32
+  // set for each light k that takes the larger n; `partial` collects a bit per covered light whose two probe
   // draws disagreed in visibility. A probe ray that is queued goes to
   // `probes` (its index in `rays`, its bit), and the tile renderer flips the
   // sample's bit when the ray is not blocked. Empty outside adaptive renders.
-  std::vector<uint8_t> wide;
+  std::vector<uint32_t> wide;
   std::vector<uint32_t> partial;
   std::vector<std::pair<uint32_t, uint32_t>> probes;
 
@@ -43,7 +43,7 @@ struct ShadowQueue {
     samples.clear();
     probes.clear();
   }
-  bool wants_wide() const { return current < wide.size() && wide[current]; }
+  bool wants_wide(int light) const { return current < wide.size() && (wide[current] >> (unsigned(light) % 32u)) & 1u; }
 };
 
 // Direction samples of the direction technique (uniform, cosine, bsdf, the

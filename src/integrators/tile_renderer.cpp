@@ -72,7 +72,7 @@ bool TileRenderer::plan_round(const Film& film, const TileRect& tile) {
       const size_t i = size_t(y) * film.width() + x;
       if (m_cv_adaptive) take = std::min(take, film.cv_round_limit(i));
       for (uint32_t j = 0; j < take; ++j)
-        m_active.push_back({Pixel(x, y), p.radiance.n + j, m_cv_adaptive && film.cv_wide(i, p.radiance.n + j)});
+        m_active.push_back({Pixel(x, y), p.radiance.n + j, m_cv_adaptive ? film.cv_wide(i, p.radiance.n + j) : 0u});
     }
   return true;
 }
@@ -175,7 +175,7 @@ void TileRenderer::accumulate(Film& film) {
   for (size_t i = 0; i < m_active.size(); ++i) {
     const size_t index = size_t(m_active[i].pixel.y) * film.width() + m_active[i].pixel.x;
     m_nonfinite += !film.add_sample(index, m_values[i]);
-    if (m_cv_adaptive) film.note_cv_sample(index, m_queues.shadows.partial[i] != 0);
+    if (m_cv_adaptive) film.note_cv_sample(index, m_queues.shadows.partial[i]);
     if (!aovs || !m_hits[i]) continue;
     PixelState& p = film.pixel(index);
     const SurfaceHit& hit = *m_hits[i];

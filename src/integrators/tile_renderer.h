@@ -40,7 +40,7 @@ class TileRenderer {
   struct PixelSample {
     Pixel pixel;
     uint32_t index;  // the sample's number in its pixel
-    bool wide;       // it takes the wide control-variate n (adaptive n)
+    uint32_t wide;   // the lights for which it takes the wide control-variate n (Film::cv_wide)
   };
   // This round's samples; false when the tile has none pending.
   bool plan_round(const Film& film, const TileRect& tile);

@@ -251,7 +251,7 @@ TEST(MemoryBudget, RenderBytesArePixelsTimesThePerPixelBudget) {
 
 TEST(MemoryBudget, ProductsThatDoNotFitSaturate) {
   EXPECT_EQ(render_memory_bytes(INT_MAX, INT_MAX, INT_MAX), UINT64_MAX);
-  // 2^31 * 2^31 pixels fit in 64 bits; times 248 bytes they do not.
+  // 2^31 * 2^31 pixels fit in 64 bits; times 288 bytes they do not.
   EXPECT_EQ(render_memory_bytes(INT_MAX, INT_MAX, 0), UINT64_MAX);
   // Just below: exact.
   EXPECT_EQ(render_memory_bytes(1 << 20, 1 << 20, 0), (uint64_t(1) << 40) * per_pixel(0));

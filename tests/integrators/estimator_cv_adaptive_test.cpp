@@ -36,36 +36,43 @@ TEST(CvAdaptiveRule, SnapshotsAtPowersOfTwoAndExcludesTheOwnReplicate) {
   EXPECT_EQ(film.cv_round_limit(0), 2u);
   // Sample 0 (replicate 0) sees penumbra, sample 1 does not.
   film.add_sample(0, Rgb(1.0f));
-  film.note_cv_sample(0, true);
+  film.note_cv_sample(0, 1u);
   EXPECT_EQ(film.cv_round_limit(0), 1u);
   film.add_sample(0, Rgb(1.0f));
-  film.note_cv_sample(0, false);
+  film.note_cv_sample(0, 0u);
   EXPECT_EQ(film.pixel(0).cv_snapshot, 1u);
   EXPECT_EQ(film.cv_round_limit(0), 2u);  // samples 2 and 3, then 4 needs the snapshot at 4
-  EXPECT_FALSE(film.cv_wide(0, 0));
-  EXPECT_FALSE(film.cv_wide(0, 1));
-  EXPECT_TRUE(film.cv_wide(0, 2));   // replicate 2: replicate 0 saw penumbra
-  EXPECT_TRUE(film.cv_wide(0, 3));
+  EXPECT_EQ(film.cv_wide(0, 0), 0u);
+  EXPECT_EQ(film.cv_wide(0, 1), 0u);
+  EXPECT_NE(film.cv_wide(0, 2), 0u);   // replicate 2: replicate 0 saw penumbra
+  EXPECT_NE(film.cv_wide(0, 3), 0u);
   // Sample 2 (replicate 2) sees penumbra: not in the snapshot until 4.
   film.add_sample(0, Rgb(1.0f));
-  film.note_cv_sample(0, true);
+  film.note_cv_sample(0, 1u);
   EXPECT_EQ(film.pixel(0).cv_snapshot, 1u);
   EXPECT_EQ(film.pixel(0).cv_seen, 5u);
   film.add_sample(0, Rgb(1.0f));
-  film.note_cv_sample(0, false);
+  film.note_cv_sample(0, 0u);
   EXPECT_EQ(film.pixel(0).cv_snapshot, 5u);
   EXPECT_EQ(film.cv_round_limit(0), 4u);
-  EXPECT_TRUE(film.cv_wide(0, 4));  // replicate 0: replicate 2 saw penumbra
+  EXPECT_NE(film.cv_wide(0, 4), 0u);  // replicate 0: replicate 2 saw penumbra
   // A pixel where only replicate 0 saw penumbra: its own later samples stay narrow.
   Film one(1, 1, {}, 4);
   one.pixel(0).cv_snapshot = 1;
   one.pixel(0).radiance.n = 8;
-  EXPECT_FALSE(one.cv_wide(0, 8));
-  EXPECT_TRUE(one.cv_wide(0, 9));
+  EXPECT_EQ(one.cv_wide(0, 8), 0u);
+  EXPECT_NE(one.cv_wide(0, 9), 0u);
+  // Per light group (G = 64 / R = 8): light 1's penumbra widens lights 1,
+  // 9, 17 and 25, not light 0.
+  Film lights(1, 1, {}, 8);
+  EXPECT_EQ(lights.cv_light_groups(), 8);
+  lights.pixel(0).cv_snapshot = uint64_t(1) << (1 * 8 + 0);  // light 1, replicate 0
+  EXPECT_EQ(lights.cv_wide(0, 9), (1u << 1) | (1u << 9) | (1u << 17) | (1u << 25));
+  EXPECT_EQ(lights.cv_wide(0, 8), 0u);  // replicate 0's own
   // R = 1 (the independent sampler): its own earlier samples count.
   Film ind(1, 1, {}, 1);
   ind.pixel(0).cv_snapshot = 1;
-  EXPECT_TRUE(ind.cv_wide(0, 2));
+  EXPECT_NE(ind.cv_wide(0, 2), 0u);
 }
 
 // Lit: exact (U) and never wide; shadowed: 0. Quad and sphere lights.

@@ -67,9 +67,10 @@ TEST(TileState, AShortMessageIsARenderError) {
 }
 
 TEST(TileState, BytesPerPixelFollowTheFilmsLayout) {
-  EXPECT_EQ(pixel_state_bytes(Film(2, 2, {}, 1)), 56u);
-  EXPECT_EQ(pixel_state_bytes(Film(2, 2, {}, 8)), 56u + 8u * 24u);
-  EXPECT_EQ(pixel_state_bytes(Film(2, 2, {"albedo", "normal", "depth"}, 1)), 56u + 24u + 24u + 8u);
+  // 56: mean, M2, count, target; 16: the adaptive control-variate masks.
+  EXPECT_EQ(pixel_state_bytes(Film(2, 2, {}, 1)), 72u);
+  EXPECT_EQ(pixel_state_bytes(Film(2, 2, {}, 8)), 72u + 8u * 24u);
+  EXPECT_EQ(pixel_state_bytes(Film(2, 2, {"albedo", "normal", "depth"}, 1)), 72u + 24u + 24u + 8u);
 }
 
 }  // namespace
