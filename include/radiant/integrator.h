@@ -43,7 +43,7 @@ struct RenderOptions {
   // Control-variate samples per covered light (cv, auto): fixed
   // 2 x light_samples, or per pixel sample from the pixel's earlier samples
   // in other replicates (control_variates.h, docs/estimators.md).
-  bool cv_adaptive = true;
+  bool cv_adaptive = false;
   int threads = 0;         // 0: all cores
   bool quiet = false;
   float exposure = 0.0f;   // stops, for the PNG preview

@@ -136,7 +136,9 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
 
   // The light samples and their unshadowed values.
   const ShadingPoint sp = hit.shading_point();
-  const int n = deferred && deferred->wants_wide(k) ? m_samples_wide : m_samples;
+  // Environments keep the narrow n (docs/estimators.md, adaptive n).
+  const bool may_widen = !light.is_environment();
+  const int n = may_widen && deferred && deferred->wants_wide(k) ? m_samples_wide : m_samples;
   // The sampler's points first (one 2D request each, in order; the wide
   // n's dimensions are reserved whatever n is, so that every later request
   // keeps its dimensions), then the light's samples from one set-up for the
@@ -182,7 +184,7 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
   }
   Rgb sum(constant / double(n));
   // Draws 0 and 1 probe the pixel's penumbra when both count (adaptive n).
-  const bool probe = !sh && draws.size() >= 2 && draws[0].valid && draws[1].valid && deferred &&
+  const bool probe = may_widen && !sh && draws.size() >= 2 && draws[0].valid && draws[1].valid && deferred &&
                      deferred->current < deferred->partial.size();
   for (size_t j = 0; j < draws.size(); ++j) {
     const CvDraw& d = draws[j];
