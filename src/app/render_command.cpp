@@ -79,7 +79,7 @@ void declare_render_flags(CommandLine& cli, RenderCommand& cmd, const RenderOpti
       ->default_str(std::to_string(d.bsdf_samples));
   cli.parsed(
          "--cv-samples", f.cv_adaptive, [](const std::string& v) { return parse_cv_samples(v); }, "fixed|adaptive",
-         "Control-variate samples per hit: 2x light samples, or 8x where the pixel saw penumbra")
+         "Control-variate samples per hit: 2x light samples, or 16x where the pixel saw penumbra")
       ->default_str(d.cv_adaptive ? "adaptive" : "fixed");
   cli.integer_pair("--resolution", f.resolution, 1, 32768, "Overrides camera.resolution")->default_str("the camera's");
   cli.parsed("--aov", cmd.aovs, parse_aov_list, "LIST of albedo,normal,depth,stderr", "Extra EXR channels");

@@ -36,7 +36,8 @@ inline constexpr int kSamplesPerLightSample = 2;
 int control_variate_samples(const RenderOptions& options);
 
 // Adaptive n (--cv-samples adaptive, docs/estimators.md): a pixel sample
-// takes the wide n = kWideFactor x control_variate_samples() where the
+// takes the wide n = kWideFactor x control_variate_samples() (measured: 8
+// paid more than 4 on quad_occlusion, the same on the default scene) where the
 // pixel's earlier samples in other replicates (any earlier sample with the
 // independent sampler) saw penumbra, the narrow n elsewhere (Film::cv_wide,
 // decided before the sample is drawn). Every sample reserves the wide n's
@@ -46,7 +47,7 @@ int control_variate_samples(const RenderOptions& options);
 // reports does not depend on its own n. On only with cv or auto, shadows, at
 // least one light sample, and a sampler with independent earlier samples
 // (independent, or R > 1 replicates).
-inline constexpr int kWideFactor = 4;
+inline constexpr int kWideFactor = 8;
 bool adaptive_cv_samples(const RenderOptions& options);
 // The wide n (the narrow one when the rule is off).
 int control_variate_samples_wide(const RenderOptions& options);
