@@ -2,7 +2,9 @@
 // resumed spp give the pixels of 64 in one go; SIGINT and SIGTERM write a
 // checkpoint and exit 128 + signal; a render killed with SIGKILL leaves its
 // last periodic checkpoint, a valid EXR that resumes to the same pixels;
-// --time-limit stops with the state kept; resume mistakes are bad input.
+// --time-limit stops with the state kept; resume mistakes are bad input;
+// adaptive control-variate samples resume exactly, and checkpoints from
+// before them resume with a fixed n.
 #include "app/binary_runner.h"
 
 #include <radiant/checkpoint.h>
@@ -63,6 +65,37 @@ TEST(Checkpoint, ThirtyTwoPlusThirtyTwoResumedGiveSixtyFour) {
   expect_same_pixels(once, resumed);
   // The first run asked to keep the state: the resumed one keeps it too.
   EXPECT_GE(read_image(resumed).uint_channel("state.n"), 0);
+}
+
+// --cv-samples adaptive keeps its masks in the checkpoint: 32 + 32 resumed
+// give the pixels of 64. A checkpoint from before the flag (no cv_samples
+// header) was rendered with a fixed n and resumes as fixed, exactly.
+TEST(Checkpoint, AdaptiveControlVariateSamplesResumeAndOldCheckpointsResumeFixed) {
+  ScratchDir dir;
+  for (const std::string rule : {"adaptive", "fixed"}) {
+    SCOPED_TRACE(rule);
+    const std::string once = (dir / (rule + "_once.exr")).string(), half = (dir / (rule + "_half.exr")).string();
+    auto args = small(once, 64);
+    args.insert(args.end(), {"--estimator", "auto", "--cv-samples", rule});
+    ASSERT_EQ(run_radiant(args).status, 0);
+    args = small(half, 32);
+    args.insert(args.end(), {"--estimator", "auto", "--cv-samples", rule, "--keep-state"});
+    ASSERT_EQ(run_radiant(args).status, 0);
+    Image state = read_image(half);
+    EXPECT_EQ(state.metadata.at("cv_samples"), rule);
+    if (rule == "adaptive") {
+      EXPECT_GE(state.uint_channel("state.cv_seen.hi"), 0) << "no pixel saw penumbra";
+    } else {
+      // As a checkpoint from before the flag: no header, no masks.
+      EXPECT_LT(state.uint_channel("state.cv_seen.hi"), 0);
+      state.metadata.erase("cv_samples");
+      write_image(state, half);
+    }
+    const RunResult r = run_radiant({"render", "--resume", half, "--spp", "64", "--quiet"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    expect_same_pixels(once, half);
+    EXPECT_EQ(read_image(half).metadata.at("cv_samples"), rule);
+  }
 }
 
 TEST(Checkpoint, SigkillLeavesTheLastCheckpointWhichResumes) {
