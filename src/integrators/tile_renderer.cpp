@@ -19,7 +19,8 @@ TileRenderer::TileRenderer(const Scene& scene, const Integrator& integrator, con
       m_sampler(prototype.clone()),
       m_aov_albedo(film.has_aov("albedo")),
       m_aov_normal(film.has_aov("normal")),
-      m_aov_depth(film.has_aov("depth")) {
+      m_aov_depth(film.has_aov("depth")),
+      m_cv_adaptive(m_direct && m_direct->cv_adaptive()) {
   // The queues at their most for a round, so that no round grows them (up
   // to a bound on memory; past it they grow in the first rounds).
   if (!m_direct) return;
@@ -64,23 +65,33 @@ bool TileRenderer::plan_round(const Film& film, const TileRect& tile) {
     for (int x = tile.x0; x < tile.x1; ++x) {
       const PixelState& p = film.pixel(x, y);
       if (p.radiance.n >= p.pass_target) continue;
+      uint32_t left = p.pass_target - p.radiance.n;
+      // Adaptive n: a round stops at the pixel's next power of two, so that
+      // every sample's snapshot exists before it is drawn (Film::cv_wide).
+      if (m_cv_adaptive) left = std::min(left, film.cv_round_limit(size_t(y) * film.width() + x));
       m_active.push_back({Pixel(x, y), p.radiance.n});
-      m_remaining.push_back(p.pass_target - p.radiance.n);
+      m_remaining.push_back(left);
     }
   const size_t pending = m_active.size();
   if (pending == 0) return false;
   const uint32_t per_pixel = static_cast<uint32_t>(std::max<size_t>(1, kRoundSamples / pending));
-  if (per_pixel == 1) return true;
-  // Pixel k takes `take` samples; written from the back, in place, since
-  // pixel k's first entry never lies before its listing.
-  size_t total = 0;
-  for (size_t k = 0; k < pending; ++k) total += std::min(per_pixel, m_remaining[k]);
-  m_active.resize(total);
-  for (size_t k = pending, end = total; k-- > 0;) {
-    const PixelSample first = m_active[k];
-    const uint32_t take = std::min(per_pixel, m_remaining[k]);
-    end -= take;
-    for (uint32_t j = 0; j < take; ++j) m_active[end + j] = {first.pixel, first.index + j};
+  if (per_pixel > 1) {
+    // Pixel k takes `take` samples; written from the back, in place, since
+    // pixel k's first entry never lies before its listing.
+    size_t total = 0;
+    for (size_t k = 0; k < pending; ++k) total += std::min(per_pixel, m_remaining[k]);
+    m_active.resize(total);
+    for (size_t k = pending, end = total; k-- > 0;) {
+      const PixelSample first = m_active[k];
+      const uint32_t take = std::min(per_pixel, m_remaining[k]);
+      end -= take;
+      for (uint32_t j = 0; j < take; ++j) m_active[end + j] = {first.pixel, first.index + j};
+    }
+  }
+  if (m_cv_adaptive) {
+    m_wide.resize(m_active.size());
+    for (size_t i = 0; i < m_active.size(); ++i)
+      m_wide[i] = film.cv_wide(size_t(m_active[i].pixel.y) * film.width() + m_active[i].pixel.x, m_active[i].index);
   }
   return true;
 }
@@ -133,6 +144,11 @@ void TileRenderer::shade() {
   }
   m_delta.shade(m_scene, m_direct->shadows(), m_delta_shadows, m_values);
   const bool extended = m_direct->has_extended_lights();
+  if (m_cv_adaptive) {
+    m_queues.shadows.wide.resize(count);
+    for (size_t i = 0; i < count; ++i) m_queues.shadows.wide[i] = m_wide[i];
+    m_queues.shadows.partial.assign(count, 0);
+  }
   for (size_t i = 0; i < count; ++i) {
     if (!m_found[i] || !m_hits[i].bsdf) {
       m_values[i] = emitted_radiance(m_scene, m_rays[i], hit(i));
@@ -172,6 +188,10 @@ void TileRenderer::trace_shadows() {
     for (size_t j = 0; j < q->rays.size(); ++j)
       if (!m_blocked[j]) m_values[q->samples[j]] += q->contributions[j];
   }
+  // The penumbra probes that reached their light (adaptive n).
+  ShadowQueue& q = m_queues.shadows;
+  for (const auto& probe : q.probes)
+    if (!m_blocked[probe.first]) q.partial[q.samples[probe.first]] ^= probe.second;
 }
 
 // The samples into the pixels' statistics, each pixel's in the order of
@@ -181,6 +201,7 @@ void TileRenderer::accumulate(Film& film) {
   for (size_t i = 0; i < m_active.size(); ++i) {
     const size_t index = size_t(m_active[i].pixel.y) * film.width() + m_active[i].pixel.x;
     m_nonfinite += !film.add_sample(index, m_values[i]);
+    if (m_cv_adaptive) film.note_cv_sample(index, m_queues.shadows.partial[i]);
     const SurfaceHit* h = aovs ? hit(i) : nullptr;
     if (!h) continue;
     PixelState& p = film.pixel(index);

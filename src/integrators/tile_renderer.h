@@ -58,8 +58,10 @@ class TileRenderer {
   const DirectIntegrator* m_direct;
   std::unique_ptr<Sampler> m_sampler;
   bool m_aov_albedo, m_aov_normal, m_aov_depth;
+  bool m_cv_adaptive;  // samples choose their control-variate n (Film::cv_wide)
   uint64_t m_nonfinite = 0;
   std::vector<PixelSample> m_active;
+  std::vector<uint32_t> m_wide;  // per active sample: the lights taking the wide control-variate n (Film::cv_wide)
   std::vector<uint32_t> m_remaining;  // plan_round: per pending pixel, samples left in the pass
   std::vector<Vec2> m_film_points;  // the camera samples' film positions (pixels)
   std::vector<Ray> m_rays;

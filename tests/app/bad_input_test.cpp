@@ -236,7 +236,7 @@ uint64_t per_pixel(int aov_channels) {
 }
 
 TEST(MemoryBudget, RenderBytesArePixelsTimesThePerPixelBudget) {
-  EXPECT_EQ(per_pixel(0), 256u);  // the figures of memory_budget.h: 120 + 112 + 2 * 4 * 3
+  EXPECT_EQ(per_pixel(0), 288u);  // the figures of memory_budget.h: 136 + 128 + 2 * 4 * 3
   EXPECT_EQ(kAccumulatorBytesPerPixel, sizeof(PixelState));
   for (const auto& [w, h, aov] : {std::tuple{1, 1, 0}, {640, 480, 0}, {1920, 1080, 10}, {32768, 32768, 3}}) {
     EXPECT_EQ(render_memory_bytes(w, h, aov), uint64_t(w) * uint64_t(h) * per_pixel(aov)) << w << "x" << h;
@@ -251,7 +251,7 @@ TEST(MemoryBudget, RenderBytesArePixelsTimesThePerPixelBudget) {
 
 TEST(MemoryBudget, ProductsThatDoNotFitSaturate) {
   EXPECT_EQ(render_memory_bytes(INT_MAX, INT_MAX, INT_MAX), UINT64_MAX);
-  // 2^31 * 2^31 pixels fit in 64 bits; times 248 bytes they do not.
+  // 2^31 * 2^31 pixels fit in 64 bits; times 288 bytes they do not.
   EXPECT_EQ(render_memory_bytes(INT_MAX, INT_MAX, 0), UINT64_MAX);
   // Just below: exact.
   EXPECT_EQ(render_memory_bytes(1 << 20, 1 << 20, 0), (uint64_t(1) << 40) * per_pixel(0));
