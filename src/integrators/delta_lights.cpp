@@ -65,14 +65,10 @@ void DeltaLightBatch::shade(const Scene& scene, bool shadows, ShadowQueue& defer
         const Rgb f = reflectance(j, ls.wi, cos_wi);
         if (!is_black(f)) {
           const Rgb contribution = f * ls.li * cos_wi;
-          // visible_now(), inlined: the ray goes from registers into the queue.
-          const Ray ray = shadows ? scene.shadow_ray(sp, ls.wi, ls.dist) : Ray{};
-          if (!shadows || !(ray.tfar > ray.tnear)) {
-            now = contribution;
-          } else {
-            deferred.current = m_receivers[j].sample;
-            deferred.add(ray, contribution);
-          }
+          // visible_now() without its call: the ray goes from registers
+          // into the queue.
+          deferred.current = m_receivers[j].sample;
+          if (!shadows || !deferred.defer(scene.shadow_ray(sp, ls.wi, ls.dist), contribution)) now = contribution;
         }
       }
       sums[m_receivers[j].sample] += now;

@@ -9,11 +9,7 @@ namespace radiant {
 bool visible_now(const Scene& scene, const ShadingPoint& sp, const Vec3& wi, float dist, const Rgb& contribution,
                  ShadowQueue* deferred) {
   if (!deferred) return !scene.occluded(sp, wi, dist);
-  const Ray ray = scene.shadow_ray(sp, wi, dist);
-  // No segment left to test counts as visible, as in occluded().
-  if (!(ray.tfar > ray.tnear)) return true;
-  deferred->add(ray, contribution);
-  return false;
+  return !deferred->defer(scene.shadow_ray(sp, wi, dist), contribution);
 }
 
 bool light_sample_visible(const Scene& scene, const ShadingPoint& sp, const LightSample& ls, int light) {

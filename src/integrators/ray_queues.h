@@ -37,6 +37,14 @@ struct ShadowQueue {
     contributions.push_back(contribution);
     samples.push_back(current);
   }
+  // Queues a shadow ray for the current sample; false, queueing nothing,
+  // when it has no segment left to test (that counts as visible, as in
+  // Scene::occluded()).
+  bool defer(const Ray& ray, const Rgb& contribution) {
+    if (!(ray.tfar > ray.tnear)) return false;
+    add(ray, contribution);
+    return true;
+  }
   void clear() {
     rays.clear();
     contributions.clear();
