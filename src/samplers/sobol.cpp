@@ -82,21 +82,32 @@ uint32_t shuffle_index(uint32_t index, uint32_t seed) {
   return owen_scramble(index, seed);
 }
 
+uint64_t SobolSampler::pixel_key(Pixel pixel) const {
+  // hash_values(x, y, seed, 0x50b0) with its (seed, 0x50b0) part computed
+  // once: hash_values(a, rest...) = mix(hash_values(a) ^ hash_values(rest...) * K).
+  const uint64_t k = 0xbf58476d1ce4e5b9ULL;
+  const uint64_t y_key = mix_bits(hash_values(static_cast<uint32_t>(pixel.y)) ^ (m_seed_key * k));
+  return mix_bits(hash_values(static_cast<uint32_t>(pixel.x)) ^ (y_key * k));
+}
+
 void SobolSampler::start_pixel_sample(Pixel pixel, uint32_t index, uint32_t dimension) {
   m_dimension = dimension;
-  // The same sample again (the render loop resumes it after the camera's
-  // dimensions): its keys are those of the previous call.
-  if (m_has_key && pixel == m_pixel && index == m_sample) return;
-  if (pixel != m_pixel || !m_has_key) {
-    m_pixel_key = hash_values(static_cast<uint32_t>(pixel.x), static_cast<uint32_t>(pixel.y), m_seed, 0x50b0u);
-    m_has_key = true;
+  CachedSample& c = m_cache[(static_cast<uint32_t>(pixel.y) % kCacheSide) * kCacheSide +
+                            static_cast<uint32_t>(pixel.x) % kCacheSide];
+  if (!c.valid || c.pixel != pixel) {
+    c.pixel = pixel;
+    c.pixel_key = pixel_key(pixel);
+    c.valid = true;
+    c.sample = index + 1;  // not yet a sample of this pixel
   }
-  m_pixel = pixel;
-  m_sample = index;
-  const ReplicateIndex ri = replicate_index(index, m_replicates);
-  m_request_base = replicate_key(m_pixel_key, ri.replicate);
-  m_index = ri.index;
-  m_index_reversed = reverse_bits(ri.index);
+  if (c.sample != index) {
+    const ReplicateIndex ri = replicate_index(index, m_replicates);
+    c.sample = index;
+    c.index = ri.index;
+    c.request_base = replicate_key(c.pixel_key, ri.replicate);
+  }
+  m_request_base = c.request_base;
+  m_index_reversed = reverse_bits(c.index);
 }
 
 uint64_t SobolSampler::request_key() const {
@@ -105,7 +116,7 @@ uint64_t SobolSampler::request_key() const {
 }
 
 // The requests below compute owen_scramble(sobol_dimension(shuffle_index(
-// m_index, k0)), k1) with the bit reversals that cancel left out: the
+// index, k0)), k1) with the bit reversals that cancel left out: the
 // shuffled index, reversed, is sobol_dimension0 of it.
 float SobolSampler::get_1d() {
   const uint64_t key = request_key();

@@ -23,6 +23,7 @@
 #include <radiant/sampler.h>
 
 #include <algorithm>
+#include <array>
 
 namespace radiant {
 
@@ -44,7 +45,9 @@ uint32_t shuffle_index(uint32_t index, uint32_t seed);
 class SobolSampler final : public Sampler {
  public:
   explicit SobolSampler(uint64_t seed, int replicates = 1)
-      : m_replicates(static_cast<uint32_t>(std::max(1, replicates))), m_seed(seed) {}
+      : m_replicates(static_cast<uint32_t>(std::max(1, replicates))),
+        m_seed(seed),
+        m_seed_key(hash_values(seed, 0x50b0u)) {}
 
   void start_pixel_sample(Pixel pixel, uint32_t index, uint32_t dimension) override;
   float get_1d() override;
@@ -57,16 +60,28 @@ class SobolSampler final : public Sampler {
 
  private:
   uint64_t request_key() const;
+  uint64_t pixel_key(Pixel pixel) const;
+
+  // The keys of one sample: the tile renderer starts every sample of a
+  // round twice (camera, then shading) with a round's other pixels in
+  // between, so the keys are kept per pixel of a 16 x 16 tile (direct
+  // mapped on the low 4 bits of x and y).
+  struct CachedSample {
+    Pixel pixel{0, 0};
+    uint32_t sample = 0;          // the sample's number in its pixel
+    uint32_t index = 0;           // within the replicate
+    uint64_t pixel_key = 0;       // hash of (pixel, seed)
+    uint64_t request_base = 0;    // the sample's replicate's key
+    bool valid = false;
+  };
+  static constexpr size_t kCacheSide = 16;
 
   uint32_t m_replicates;
   uint64_t m_seed;
-  uint64_t m_pixel_key = 0;    // hash of (pixel, seed), kept while the pixel is
+  uint64_t m_seed_key;  // hash_values(seed, 0x50b0): the pixel key's constant part
+  std::array<CachedSample, kCacheSide * kCacheSide> m_cache{};
   uint64_t m_request_base = 0;  // the current replicate's key
-  bool m_has_key = false;
-  Pixel m_pixel{0, 0};
-  uint32_t m_sample = 0;           // the sample's number in its pixel
-  uint32_t m_index = 0;            // within the replicate
-  uint32_t m_index_reversed = 0;  // reverse_bits(m_index)
+  uint32_t m_index_reversed = 0;  // reverse_bits of the index within the replicate
   uint32_t m_dimension = 0;
 };
 

@@ -6,6 +6,8 @@
 #include <radiant/hash.h>
 #include <radiant/sampler.h>
 
+#include "samplers/sobol.h"
+
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -89,6 +91,35 @@ TEST(SamplerKeyCache, IndependentValuesAreThoseOfTheWholeHash) {
       ASSERT_EQ(s->get_1d(), bits_to_unit_float(bits)) << q.pixel.x << "," << q.pixel.y << " " << q.index;
     }
   }
+}
+
+// The Sobol sampler keeps the keys per pixel of a tile and hashes the pixel
+// key's (seed, tag) part once; its values are still those of the formula
+// written out from the public pieces (sobol.h): the pixel key
+// hash_values(x, y, seed, 0x50b0), the replicate's key, one mix per request
+// with the dimension, a second mix for a 2D request's y.
+TEST(SamplerKeyCache, SobolValuesAreThoseOfTheWholeHash) {
+  for (int replicates : {1, 8})
+    for (uint64_t seed : {0u, 77u}) {
+      auto s = make_sampler(SamplerType::Sobol, 24, seed, replicates);
+      for (const Query& q : queries()) {
+        const uint64_t pixel_key =
+            hash_values(static_cast<uint32_t>(q.pixel.x), static_cast<uint32_t>(q.pixel.y), seed, 0x50b0u);
+        const ReplicateIndex ri = replicate_index(q.index, uint32_t(replicates));
+        const uint64_t base = replicate_key(pixel_key, ri.replicate);
+        s->start_pixel_sample(q.pixel, q.index, q.dimension);
+        for (uint64_t d = q.dimension; d < q.dimension + 6; d += 2) {
+          const uint64_t key = mix_bits(base ^ (0xd1b54a32d192ed03ULL * (d + 1)));
+          const uint64_t key2 = mix_bits(key);
+          const uint32_t index = shuffle_index(ri.index, static_cast<uint32_t>(key));
+          const float x = bits_to_unit_float(owen_scramble(sobol_dimension0(index), static_cast<uint32_t>(key >> 32)));
+          const float y = bits_to_unit_float(owen_scramble(sobol_dimension1(index), static_cast<uint32_t>(key2)));
+          const Vec2 u = s->get_2d();
+          ASSERT_EQ(u.x, x) << q.pixel.x << "," << q.pixel.y << " " << q.index << " d " << d;
+          ASSERT_EQ(u.y, y) << q.pixel.x << "," << q.pixel.y << " " << q.index << " d " << d;
+        }
+      }
+    }
 }
 
 }  // namespace
