@@ -101,7 +101,10 @@ void SobolSampler::start_pixel_sample(Pixel pixel, uint32_t index, uint32_t dime
     c.sample = index + 1;  // not yet a sample of this pixel
   }
   if (c.sample != index) {
-    const ReplicateIndex ri = replicate_index(index, m_replicates);
+    // replicate_index(index, m_replicates), with a shift for 2^k replicates.
+    const ReplicateIndex ri = m_replicate_shift >= 0
+                                  ? ReplicateIndex{index & (m_replicates - 1), index >> m_replicate_shift}
+                                  : replicate_index(index, m_replicates);
     c.sample = index;
     c.index = ri.index;
     c.request_base = replicate_key(c.pixel_key, ri.replicate);

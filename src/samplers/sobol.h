@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 
 namespace radiant {
 
@@ -46,6 +47,7 @@ class SobolSampler final : public Sampler {
  public:
   explicit SobolSampler(uint64_t seed, int replicates = 1)
       : m_replicates(static_cast<uint32_t>(std::max(1, replicates))),
+        m_replicate_shift(std::has_single_bit(m_replicates) ? std::countr_zero(m_replicates) : -1),
         m_seed(seed),
         m_seed_key(hash_values(seed, 0x50b0u)) {}
 
@@ -77,6 +79,7 @@ class SobolSampler final : public Sampler {
   static constexpr size_t kCacheSide = 16;
 
   uint32_t m_replicates;
+  int m_replicate_shift;  // log2 of m_replicates when a power of two (no division), else -1
   uint64_t m_seed;
   uint64_t m_seed_key;  // hash_values(seed, 0x50b0): the pixel key's constant part
   std::array<CachedSample, kCacheSide * kCacheSide> m_cache{};

@@ -58,7 +58,7 @@ std::vector<Query> queries() {
 
 TEST(SamplerKeyCache, ValuesAreBitIdenticalToAFreshSampler) {
   for (SamplerType type : {SamplerType::Independent, SamplerType::Stratified, SamplerType::Sobol})
-    for (int replicates : {1, 8})
+    for (int replicates : {1, 3, 8})
       for (uint64_t seed : {0u, 9u}) {
         const int spp = 24;
         auto reused = make_sampler(type, spp, seed, replicates);
@@ -99,7 +99,7 @@ TEST(SamplerKeyCache, IndependentValuesAreThoseOfTheWholeHash) {
 // hash_values(x, y, seed, 0x50b0), the replicate's key, one mix per request
 // with the dimension, a second mix for a 2D request's y.
 TEST(SamplerKeyCache, SobolValuesAreThoseOfTheWholeHash) {
-  for (int replicates : {1, 8})
+  for (int replicates : {1, 3, 8})
     for (uint64_t seed : {0u, 77u}) {
       auto s = make_sampler(SamplerType::Sobol, 24, seed, replicates);
       for (const Query& q : queries()) {
