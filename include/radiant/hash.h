@@ -17,9 +17,13 @@ inline uint64_t mix_bits(uint64_t v) {
 }
 
 inline uint64_t hash_values(uint64_t a) { return mix_bits(a + 0x9e3779b97f4a7c15ULL); }
+// hash_values(a, rest...) from hash_values(a) and hash_values(rest...): a
+// sampler keeps the hashes of the parts that change less often (the seed,
+// the pixel) and combines only the rest.
+inline uint64_t hash_combine(uint64_t head, uint64_t rest) { return mix_bits(head ^ (rest * 0xbf58476d1ce4e5b9ULL)); }
 template <typename... Rest>
 inline uint64_t hash_values(uint64_t a, Rest... rest) {
-  return mix_bits(hash_values(a) ^ (hash_values(static_cast<uint64_t>(rest)...) * 0xbf58476d1ce4e5b9ULL));
+  return hash_combine(hash_values(a), hash_values(static_cast<uint64_t>(rest)...));
 }
 
 // The top 24 bits of a 32-bit value as a float in [0, 1).

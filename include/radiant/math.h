@@ -33,6 +33,15 @@ inline float sqr(float x) { return x * x; }
 inline float safe_sqrt(float x) { return std::sqrt(std::max(0.0f, x)); }
 inline float safe_acos(float x) { return std::acos(std::clamp(x, -1.0f, 1.0f)); }
 inline float luminance(Rgb c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
+
+// A Vec3 in memory read as three floats. Copied as a Vec3, g++ reads 8 + 4
+// bytes, spills them and reloads the last 8, which the store buffer cannot
+// forward: a stall of about 12 cycles (perf annotate: a third of make_hit on
+// the box scene). For hot paths that read vertices or samples from memory.
+inline Vec3 load_vec3(const Vec3& v) {
+  const float* f = &v.x;
+  return Vec3(f[0], f[1], f[2]);
+}
 inline float max_component(Rgb c) { return std::max(c.x, std::max(c.y, c.z)); }
 inline bool is_black(Rgb c) { return c.x == 0.0f && c.y == 0.0f && c.z == 0.0f; }
 inline bool is_finite(Vec3 v) {

@@ -72,16 +72,6 @@ void Scene::commit() {
   }
 }
 
-namespace {
-// A vertex attribute read as three floats. Copied as a Vec3, g++ reads 8 +
-// 4 bytes, spills them and reloads the last 8, which the store buffer cannot
-// forward: a stall of about 12 cycles per vertex (perf annotate on the box
-// scene: a third of make_hit).
-inline Vec3 load(const Vec3& v) {
-  const float* f = &v.x;
-  return Vec3(f[0], f[1], f[2]);
-}
-}  // namespace
 
 // Built in place (the caller's record), with no square root it can skip:
 // whether a surface has a tangent hint is a squared length against 0.
@@ -108,12 +98,12 @@ void Scene::make_hit(const Ray& ray, const RayHit& rh, SurfaceHit& h, bool tange
     const TriangleMesh& m = *s.mesh;
     const uint32_t* idx = &m.indices[3 * rh.prim_id];
     const float b1 = rh.uv.x, b2 = rh.uv.y, b0 = 1.0f - b1 - b2;
-    const Vec3 v0 = load(m.positions[idx[0]]), v1 = load(m.positions[idx[1]]), v2 = load(m.positions[idx[2]]);
+    const Vec3 v0 = load_vec3(m.positions[idx[0]]), v1 = load_vec3(m.positions[idx[1]]), v2 = load_vec3(m.positions[idx[2]]);
     h.p = b0 * v0 + b1 * v1 + b2 * v2;
     h.ng = h.ng_light = glm::normalize(glm::cross(v1 - v0, v2 - v0));
     h.ns = h.ng;
     if (!m.normals.empty()) {
-      const Vec3 n = b0 * load(m.normals[idx[0]]) + b1 * load(m.normals[idx[1]]) + b2 * load(m.normals[idx[2]]);
+      const Vec3 n = b0 * load_vec3(m.normals[idx[0]]) + b1 * load_vec3(m.normals[idx[1]]) + b2 * load_vec3(m.normals[idx[2]]);
       const float len = glm::length(n);
       if (len > 0.0f) h.ns = n / len;
     }

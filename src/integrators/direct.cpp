@@ -2,16 +2,6 @@
 
 namespace radiant {
 
-namespace {
-// A light sample's direction read as three floats: the sample comes back
-// through memory from a virtual call, and g++'s 8 + 4-byte copy of a Vec3
-// reloads bytes the store buffer cannot forward (src/core/scene.cpp).
-inline Vec3 load3(const Vec3& v) {
-  const float* f = &v.x;
-  return Vec3(f[0], f[1], f[2]);
-}
-}  // namespace
-
 DirectIntegrator::DirectIntegrator(const Scene& scene, const RenderOptions& options)
     : m_scene(scene),
       m_options(options),
@@ -115,7 +105,7 @@ Rgb DirectIntegrator::sample_lights(const SurfaceHit& hit, const Frame& frame, V
       // Sample it and weigh the sample.
       const auto ls = m_scene.lights[k]->sample_li(sp, u, m_strategy);
       if (!ls || !(ls->pdf > 0.0f) || is_black(ls->li)) continue;
-      const Vec3 wi_world = load3(ls->wi);
+      const Vec3 wi_world = load_vec3(ls->wi);
       if (glm::dot(wi_world, sp.ng) <= 0.0f) continue;
       const Vec3 wi = frame.to_local(wi_world);
       const Rgb f = hit.bsdf->eval(wo, wi) * wi.z;

@@ -10,7 +10,7 @@ namespace radiant {
 class IndependentSampler final : public Sampler {
  public:
   explicit IndependentSampler(uint64_t seed)
-      : m_seed(seed), m_seed_term(hash_values(seed) * kHashMultiplier) {}
+      : m_seed(seed), m_seed_hash(hash_values(seed)) {}
 
   // The key is hash_values(pixel.x, pixel.y, index, seed) (hash.h), evaluated
   // from the inside out with the terms of the seed and of the pixel kept
@@ -20,14 +20,13 @@ class IndependentSampler final : public Sampler {
     m_dimension = dimension;
     if (m_has_key && pixel == m_pixel && index == m_index) return;
     if (!m_has_key || pixel != m_pixel) {
-      m_pixel_x_term = hash_values(static_cast<uint32_t>(pixel.x));
-      m_pixel_y_term = hash_values(static_cast<uint32_t>(pixel.y));
+      m_pixel_x_hash = hash_values(static_cast<uint32_t>(pixel.x));
+      m_pixel_y_hash = hash_values(static_cast<uint32_t>(pixel.y));
       m_pixel = pixel;
       m_has_key = true;
     }
     m_index = index;
-    const uint64_t inner = mix_bits(hash_values(index) ^ m_seed_term);
-    m_key = mix_bits(m_pixel_x_term ^ (mix_bits(m_pixel_y_term ^ (inner * kHashMultiplier)) * kHashMultiplier));
+    m_key = hash_combine(m_pixel_x_hash, hash_combine(m_pixel_y_hash, hash_combine(hash_values(index), m_seed_hash)));
   }
   float get_1d() override { return bits_to_unit_float(static_cast<uint32_t>(next_bits())); }
   Vec2 get_2d() override {
@@ -43,11 +42,9 @@ class IndependentSampler final : public Sampler {
  private:
   uint64_t next_bits() { return mix_bits(m_key ^ (0x632be59bd9b4e019ULL * ++m_dimension)); }
 
-  static constexpr uint64_t kHashMultiplier = 0xbf58476d1ce4e5b9ULL;  // hash_values' combining factor
-
   uint64_t m_seed;
-  uint64_t m_seed_term;                          // hash_values(seed) * kHashMultiplier
-  uint64_t m_pixel_x_term = 0, m_pixel_y_term = 0;  // hash_values(pixel.x), hash_values(pixel.y)
+  uint64_t m_seed_hash;                             // hash_values(seed)
+  uint64_t m_pixel_x_hash = 0, m_pixel_y_hash = 0;  // hash_values(pixel.x), hash_values(pixel.y)
   bool m_has_key = false;
   Pixel m_pixel{0, 0};
   uint32_t m_index = 0;

@@ -83,11 +83,9 @@ uint32_t shuffle_index(uint32_t index, uint32_t seed) {
 }
 
 uint64_t SobolSampler::pixel_key(Pixel pixel) const {
-  // hash_values(x, y, seed, 0x50b0) with its (seed, 0x50b0) part computed
-  // once: hash_values(a, rest...) = mix(hash_values(a) ^ hash_values(rest...) * K).
-  const uint64_t k = 0xbf58476d1ce4e5b9ULL;
-  const uint64_t y_key = mix_bits(hash_values(static_cast<uint32_t>(pixel.y)) ^ (m_seed_key * k));
-  return mix_bits(hash_values(static_cast<uint32_t>(pixel.x)) ^ (y_key * k));
+  // hash_values(x, y, seed, 0x50b0) with its (seed, 0x50b0) part computed once.
+  const uint64_t y_key = hash_combine(hash_values(static_cast<uint32_t>(pixel.y)), m_seed_key);
+  return hash_combine(hash_values(static_cast<uint32_t>(pixel.x)), y_key);
 }
 
 void SobolSampler::start_pixel_sample(Pixel pixel, uint32_t index, uint32_t dimension) {
