@@ -191,10 +191,11 @@ std::string replicate_channel(int r, int c) {
   return "state.replicate" + std::to_string(r) + "." + rgb[c];
 }
 
-void put_double_plane(Image& image, const std::string& name, size_t count, const std::function<double(size_t)>& value) {
+// A 64-bit value per pixel as two exact UINT planes "<name>.hi", "<name>.lo".
+void put_u64_plane(Image& image, const std::string& name, size_t count, const std::function<uint64_t(size_t)>& value) {
   std::vector<uint32_t> hi(count), lo(count);
   for (size_t i = 0; i < count; ++i) {
-    const uint64_t bits = std::bit_cast<uint64_t>(value(i));
+    const uint64_t bits = value(i);
     hi[i] = static_cast<uint32_t>(bits >> 32);
     lo[i] = static_cast<uint32_t>(bits);
   }
@@ -202,6 +203,15 @@ void put_double_plane(Image& image, const std::string& name, size_t count, const
   image.uint_planes.push_back(std::move(hi));
   image.uint_channels.push_back(name + ".lo");
   image.uint_planes.push_back(std::move(lo));
+}
+
+// Pixel i's value of the planes put_u64_plane wrote (channel indices hi, lo).
+uint64_t u64_at(const Image& image, int hi, int lo, size_t i) {
+  return (uint64_t(image.uint_planes[hi][i]) << 32) | image.uint_planes[lo][i];
+}
+
+void put_double_plane(Image& image, const std::string& name, size_t count, const std::function<double(size_t)>& value) {
+  put_u64_plane(image, name, count, [&value](size_t i) { return std::bit_cast<uint64_t>(value(i)); });
 }
 
 // Reads the plane `name` written by put_double_plane, calling set(i, v) for
@@ -213,8 +223,7 @@ void get_double_plane(const Image& image, const std::string& name, const std::st
   if (hi < 0 || lo < 0) throw InputError(file + ": channel " + name + ": missing from the checkpoint");
   const size_t count = size_t(image.width) * image.height;
   for (size_t i = 0; i < count; ++i) {
-    const uint64_t bits = (uint64_t(image.uint_planes[hi][i]) << 32) | image.uint_planes[lo][i];
-    const double v = std::bit_cast<double>(bits);
+    const double v = std::bit_cast<double>(u64_at(image, hi, lo, i));
     if (!std::isfinite(v) || (non_negative && v < 0.0))
       throw InputError(file + ": channel " + name + ": invalid value at pixel (" + std::to_string(i % image.width) +
                        ", " + std::to_string(i / image.width) + ")");
@@ -232,17 +241,8 @@ constexpr std::pair<const char*, MaskField> kMaskFields[] = {{"state.cv_seen", &
 void put_mask_planes(Image& image, std::span<const PixelState> pixels) {
   const bool any = std::any_of(pixels.begin(), pixels.end(), [](const PixelState& p) { return p.cv_seen != 0; });
   if (!any) return;
-  for (const auto& field : kMaskFields) {
-    std::vector<uint32_t> hi(pixels.size()), lo(pixels.size());
-    for (size_t i = 0; i < pixels.size(); ++i) {
-      hi[i] = static_cast<uint32_t>(pixels[i].*field.second >> 32);
-      lo[i] = static_cast<uint32_t>(pixels[i].*field.second);
-    }
-    image.uint_channels.push_back(std::string(field.first) + ".hi");
-    image.uint_planes.push_back(std::move(hi));
-    image.uint_channels.push_back(std::string(field.first) + ".lo");
-    image.uint_planes.push_back(std::move(lo));
-  }
+  for (const auto& field : kMaskFields)
+    put_u64_plane(image, field.first, pixels.size(), [&pixels, &field](size_t i) { return pixels[i].*field.second; });
 }
 
 void get_mask_planes(const Image& image, const std::string& file, std::span<PixelState> pixels) {
@@ -252,7 +252,7 @@ void get_mask_planes(const Image& image, const std::string& file, std::span<Pixe
     if (hi < 0 && lo < 0) continue;
     if (hi < 0 || lo < 0) throw InputError(file + ": channel " + name + ": half of it is missing from the checkpoint");
     for (size_t i = 0; i < pixels.size(); ++i)
-      pixels[i].*field.second = (uint64_t(image.uint_planes[hi][i]) << 32) | image.uint_planes[lo][i];
+      pixels[i].*field.second = u64_at(image, hi, lo, i);
   }
 }
 
