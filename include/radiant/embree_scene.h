@@ -40,6 +40,19 @@ struct RayHit {
 enum class TraceMode { Single, Packet8, Packet16, Stream };
 const char* to_string(TraceMode mode);
 
+// The closest hits of one 16-ray packet in structure-of-arrays layout, as
+// Embree's packet query returns them (no RayHit record per ray): lane k is
+// ray k of the packet; geom_id[k] = RayHit::kNoHit where it escaped, and
+// then t, u and v say nothing. The fields are those of RayHit.
+struct HitLanes16 {
+  static constexpr size_t kWidth = 16;
+  alignas(64) float t[kWidth];
+  alignas(64) float u[kWidth];
+  alignas(64) float v[kWidth];
+  alignas(64) unsigned geom_id[kWidth];
+  alignas(64) unsigned prim_id[kWidth];
+};
+
 class EmbreeScene {
  public:
   EmbreeScene();
@@ -73,6 +86,10 @@ class EmbreeScene {
                  bool coherent = false) const;
   // blocked[i] = 1 when something lies on rays[i] within (tnear, tfar).
   void occluded(std::span<const Ray> rays, std::span<uint8_t> blocked, TraceMode mode = TraceMode::Single) const;
+  // Closest hits of rays.size() <= 16 * packets.size() rays in 16-wide
+  // packets (the hits TraceMode::Packet16 gives), ray i in lane i % 16 of
+  // packets[i / 16]; lanes past the last ray report no hit.
+  void intersect(std::span<const Ray> rays, std::span<HitLanes16> packets, bool coherent) const;
   RayHit intersect(const Ray& ray) const;
   // True when anything lies on the ray within (tnear, tfar).
   bool occluded(const Ray& ray) const;

@@ -9,6 +9,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <cstring>
 #include <mutex>
 #include <string>
 #include <type_traits>
@@ -305,6 +306,29 @@ void EmbreeScene::intersect(std::span<const Ray> rays, std::span<RayHit> hits, T
       for (size_t i = 0; i < rays.size(); ++i) hits[i] = from_embree(batch[i]);
       break;
     }
+  }
+  bump(m_impl->slot().closest, rays.size());
+}
+
+void EmbreeScene::intersect(std::span<const Ray> rays, std::span<HitLanes16> packets, bool coherent) const {
+  static_assert(RTC_INVALID_GEOMETRY_ID == RayHit::kNoHit);
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  constexpr size_t W = HitLanes16::kWidth;
+  for (size_t i = 0, j = 0; i < rays.size(); i += W, ++j) {
+    alignas(4 * W) int valid[W];
+    alignas(4 * W) RTCRayHit16 p;
+    load_packet<W>(rays, i, p, valid);
+    rtcIntersect16(valid, m_impl->scene, &context, &p);
+    // Whole arrays (memcpy: u and v of the lanes that missed were never
+    // written).
+    HitLanes16& out = packets[j];
+    std::memcpy(out.t, p.ray.tfar, sizeof(out.t));
+    std::memcpy(out.u, p.hit.u, sizeof(out.u));
+    std::memcpy(out.v, p.hit.v, sizeof(out.v));
+    std::memcpy(out.geom_id, p.hit.geomID, sizeof(out.geom_id));
+    std::memcpy(out.prim_id, p.hit.primID, sizeof(out.prim_id));
   }
   bump(m_impl->slot().closest, rays.size());
 }

@@ -65,6 +65,15 @@ void Scene::commit() {
   }
   m_needs_frame.clear();
   for (const auto& b : bsdfs) m_needs_frame.push_back(!b->constant_value().has_value());
+  m_hit_paths.clear();
+  for (const Surface& s : surfaces) {
+    HitPath path = HitPath::One;
+    if (s.kind == Surface::Kind::Triangles && s.mesh->normals.empty()) {
+      const bool uv_tangent = !s.mesh->uvs.empty() && !(glm::dot(s.tangent, s.tangent) > 0.0f);
+      path = uv_tangent ? HitPath::FourWithoutTangent : HitPath::Four;
+    }
+    m_hit_paths.push_back(path);
+  }
   m_environment_lights.clear();
   for (size_t i = 0; i < lights.size(); ++i) {
     lights[i]->set_scene_bounds(bounds_center, bounds_radius);
@@ -155,16 +164,6 @@ void Scene::intersect(std::span<const Ray> rays, std::span<std::optional<Surface
     } else {
       hits[i].reset();
     }
-  });
-}
-
-void Scene::intersect(std::span<const Ray> rays, std::span<SurfaceHit> hits, std::span<uint8_t> found,
-                      bool all_tangents) const {
-  intersect_chunks(rays, [&](size_t i, const RayHit& rh) {
-    found[i] = rh.hit();
-    if (!rh.hit()) return;
-    const int b = surfaces[rh.geom_id].bsdf_of(rh.prim_id);
-    make_hit(rays[i], rh, hits[i], all_tangents || (b >= 0 && m_needs_frame[b]));
   });
 }
 

@@ -1,0 +1,193 @@
+// The camera hits of a tile round as a batch: Embree's 16-wide packets
+// come back as lanes (HitLanes16, no RayHit per ray), and the hits on
+// triangles without vertex normals, most of a mesh scene's, are built four
+// at a time; the others one at a time by Scene::make_hit.
+//
+// Four at a time means make_hit's operations on four lanes in make_hit's
+// order, as the glm functions it calls form them (glm 0.9.9): b0 =
+// (1 - b1) - b2; p = (b0 v0 + b1 v1) + b2 v2 per axis; cross(e1, e2) =
+// (e1.y e2.z - e2.y e1.z, e1.z e2.x - e2.z e1.x, e1.x e2.y - e2.x e1.y);
+// dot(a, b) = (a.x b.x + a.y b.y) + a.z b.z; normalize(n) = n (1 / sqrt(n.n));
+// negation flips the sign bit. The build has no FMA contraction
+// (-ffp-contract=off where the ISA has FMA, none on the x86-64 baseline) and
+// SSE square roots and divisions are correctly rounded in any width, so
+// every lane is the scalar record to the bit (BatchQueries tests).
+#include <radiant/scene.h>
+
+#include <array>
+#include <cstring>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+namespace radiant {
+
+namespace {
+
+// Hits per chunk: four packets on the stack.
+constexpr size_t kChunkPackets = 4;
+constexpr size_t kChunk = kChunkPackets * HitLanes16::kWidth;
+
+// A hit waiting to be built four at a time: its index in the chunk, its
+// material and whether it needs its tangent.
+struct WideHit {
+  uint32_t index;
+  int bsdf;
+  bool tangent;
+};
+
+#if defined(__SSE2__)
+inline __m128 dot3(const __m128 a[3], const __m128 b[3]) {
+  return _mm_add_ps(_mm_add_ps(_mm_mul_ps(a[0], b[0]), _mm_mul_ps(a[1], b[1])), _mm_mul_ps(a[2], b[2]));
+}
+
+// Four triangle hits (group[0..3], which may repeat a hit) of the chunk
+// whose lanes are `lanes`: make_hit's triangle branch and facing flips.
+void triangle_hits4(const Scene& scene, std::span<const Ray> rays, std::span<const HitLanes16> lanes,
+                    const WideHit* group, std::span<SurfaceHit> hits) {
+  // Gather: the corners, Embree's (u, v) and the ray directions by lane.
+  const Vec3* corner[3][4];
+  float b1[4], b2[4], d[3][4];
+  for (int k = 0; k < 4; ++k) {
+    const uint32_t i = group[k].index;
+    const HitLanes16& packet = lanes[i / HitLanes16::kWidth];
+    const uint32_t lane = i % HitLanes16::kWidth;
+    const TriangleMesh& m = *scene.surfaces[packet.geom_id[lane]].mesh;
+    const uint32_t* idx = &m.indices[3 * size_t(packet.prim_id[lane])];
+    for (int c = 0; c < 3; ++c) corner[c][k] = &m.positions[idx[c]];
+    b1[k] = packet.u[lane];
+    b2[k] = packet.v[lane];
+    const float* dir = &rays[i].d.x;
+    for (int a = 0; a < 3; ++a) d[a][k] = dir[a];
+  }
+  __m128 v[3][3];  // [corner][axis]
+  for (int c = 0; c < 3; ++c)
+    for (int a = 0; a < 3; ++a)
+      v[c][a] = _mm_setr_ps((&corner[c][0]->x)[a], (&corner[c][1]->x)[a], (&corner[c][2]->x)[a],
+                            (&corner[c][3]->x)[a]);
+  const __m128 u1 = _mm_loadu_ps(b1), u2 = _mm_loadu_ps(b2);
+  const __m128 u0 = _mm_sub_ps(_mm_sub_ps(_mm_set1_ps(1.0f), u1), u2);
+  // Point, edges, normal.
+  __m128 p[3], e1[3], e2[3], dir[3];
+  for (int a = 0; a < 3; ++a) {
+    p[a] = _mm_add_ps(_mm_add_ps(_mm_mul_ps(u0, v[0][a]), _mm_mul_ps(u1, v[1][a])), _mm_mul_ps(u2, v[2][a]));
+    e1[a] = _mm_sub_ps(v[1][a], v[0][a]);
+    e2[a] = _mm_sub_ps(v[2][a], v[0][a]);
+    dir[a] = _mm_loadu_ps(d[a]);
+  }
+  __m128 n[3];
+  n[0] = _mm_sub_ps(_mm_mul_ps(e1[1], e2[2]), _mm_mul_ps(e2[1], e1[2]));
+  n[1] = _mm_sub_ps(_mm_mul_ps(e1[2], e2[0]), _mm_mul_ps(e2[2], e1[0]));
+  n[2] = _mm_sub_ps(_mm_mul_ps(e1[0], e2[1]), _mm_mul_ps(e2[0], e1[1]));
+  const __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_sqrt_ps(dot3(n, n)));
+  __m128 ng[3];
+  for (int a = 0; a < 3; ++a) ng[a] = _mm_mul_ps(n[a], inv);
+  // Face the ray: ng against the direction, then ns (= the unflipped ng)
+  // against the flipped ng.
+  const __m128 sign = _mm_set1_ps(-0.0f);
+  const __m128 flip_g = _mm_and_ps(_mm_cmpgt_ps(dot3(ng, dir), _mm_setzero_ps()), sign);
+  __m128 ng_faced[3];
+  for (int a = 0; a < 3; ++a) ng_faced[a] = _mm_xor_ps(ng[a], flip_g);
+  const __m128 flip_s = _mm_and_ps(_mm_cmplt_ps(dot3(ng, ng_faced), _mm_setzero_ps()), sign);
+  alignas(16) float out[4][3][4];  // p, ng, ns, ng_light by axis and lane
+  for (int a = 0; a < 3; ++a) {
+    _mm_store_ps(out[0][a], p[a]);
+    _mm_store_ps(out[1][a], ng_faced[a]);
+    _mm_store_ps(out[2][a], _mm_xor_ps(ng[a], flip_s));
+    _mm_store_ps(out[3][a], ng[a]);
+  }
+  alignas(16) float edge[3][4];
+  for (int a = 0; a < 3; ++a) _mm_store_ps(edge[a], e1[a]);
+  // Scatter into the records.
+  for (int k = 0; k < 4; ++k) {
+    const uint32_t i = group[k].index;
+    const HitLanes16& packet = lanes[i / HitLanes16::kWidth];
+    const uint32_t lane = i % HitLanes16::kWidth;
+    const Surface& s = scene.surfaces[packet.geom_id[lane]];
+    SurfaceHit& h = hits[i];
+    h.p = Vec3(out[0][0][k], out[0][1][k], out[0][2][k]);
+    h.ng = Vec3(out[1][0][k], out[1][1][k], out[1][2][k]);
+    h.ns = Vec3(out[2][0][k], out[2][1][k], out[2][2][k]);
+    h.ng_light = Vec3(out[3][0][k], out[3][1][k], out[3][2][k]);
+    h.t = packet.t[lane];
+    h.surface = packet.geom_id[lane];
+    h.prim = packet.prim_id[lane];
+    h.bary = Vec2(b1[k], b2[k]);
+    h.light = s.light;
+    h.bsdf = group[k].bsdf >= 0 ? scene.bsdfs[group[k].bsdf].get() : nullptr;
+    if (group[k].tangent) {
+      const bool has_tangent = glm::dot(s.tangent, s.tangent) > 0.0f;
+      h.dpdu = has_tangent ? s.tangent : Vec3(edge[0][k], edge[1][k], edge[2][k]);
+    }
+  }
+}
+#endif
+
+}  // namespace
+
+void Scene::build_hits(std::span<const Ray> rays, std::span<const HitLanes16> lanes, std::span<SurfaceHit> hits,
+                       std::span<uint8_t> found, bool all_tangents) const {
+  std::array<WideHit, kChunk> wide;
+  size_t wide_count = 0;
+  for (size_t i = 0; i < rays.size(); ++i) {
+    const HitLanes16& packet = lanes[i / HitLanes16::kWidth];
+    const size_t lane = i % HitLanes16::kWidth;
+    const unsigned geom = packet.geom_id[lane];
+    found[i] = geom != RayHit::kNoHit;
+    if (!found[i]) continue;
+    const int b = surfaces[geom].bsdf_of(packet.prim_id[lane]);
+    const bool tangent = all_tangents || (b >= 0 && m_needs_frame[b]);
+    const HitPath path = m_hit_paths[geom];
+#if defined(__SSE2__)
+    if (path == HitPath::Four || (path == HitPath::FourWithoutTangent && !tangent)) {
+      wide[wide_count++] = {uint32_t(i), b, tangent};
+      continue;
+    }
+#endif
+    RayHit rh;
+    rh.t = packet.t[lane];
+    rh.geom_id = geom;
+    rh.prim_id = packet.prim_id[lane];
+    rh.uv = Vec2(packet.u[lane], packet.v[lane]);
+    make_hit(rays[i], rh, hits[i], tangent);
+  }
+#if defined(__SSE2__)
+  // A last group of fewer than four repeats its last hit.
+  for (size_t g = 0; g < wide_count; g += 4) {
+    for (size_t k = wide_count; k < g + 4; ++k) wide[k] = wide[wide_count - 1];
+    triangle_hits4(*this, rays, lanes, &wide[g], hits);
+  }
+#endif
+}
+
+void Scene::intersect(std::span<const Ray> rays, std::span<SurfaceHit> hits, std::span<uint8_t> found,
+                      bool all_tangents) const {
+  std::array<HitLanes16, kChunkPackets> lanes;
+  for (size_t first = 0; first < rays.size(); first += kChunk) {
+    const size_t n = std::min(kChunk, rays.size() - first);
+    m_accel->intersect(rays.subspan(first, n), lanes, true);
+    build_hits(rays.subspan(first, n), lanes, hits.subspan(first, n), found.subspan(first, n), all_tangents);
+  }
+}
+
+void Scene::surface_hits(std::span<const Ray> rays, std::span<const RayHit> raw, std::span<SurfaceHit> hits,
+                         std::span<uint8_t> found, bool all_tangents) const {
+  std::array<HitLanes16, kChunkPackets> lanes;
+  for (size_t first = 0; first < rays.size(); first += kChunk) {
+    const size_t n = std::min(kChunk, rays.size() - first);
+    for (size_t i = 0; i < n; ++i) {
+      const RayHit& rh = raw[first + i];
+      HitLanes16& packet = lanes[i / HitLanes16::kWidth];
+      const size_t lane = i % HitLanes16::kWidth;
+      packet.t[lane] = rh.t;
+      packet.u[lane] = rh.uv.x;
+      packet.v[lane] = rh.uv.y;
+      packet.geom_id[lane] = rh.geom_id;
+      packet.prim_id[lane] = rh.prim_id;
+    }
+    build_hits(rays.subspan(first, n), lanes, hits.subspan(first, n), found.subspan(first, n), all_tangents);
+  }
+}
+
+}  // namespace radiant
