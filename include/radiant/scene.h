@@ -125,8 +125,8 @@ class Scene {
   // a hit's dpdu is computed only where its material needs a shading frame
   // (Bsdf::constant_value() is empty) and is not written elsewhere: the
   // delta lights of a constant material need only the normals.
-  // Triangle hits without vertex normals (the common case) are built four
-  // at a time (scene_hits.cpp), to the same bits as one at a time.
+  // Triangle hits (the common case) are built four at a time
+  // (scene_hits.cpp), to the same bits as one at a time.
   void intersect(std::span<const Ray> rays, std::span<SurfaceHit> hits, std::span<uint8_t> found,
                  bool all_tangents) const;
   // The hit records of raw hits (trace_closest's, each with its ray), built
@@ -177,8 +177,8 @@ class Scene {
   template <typename Build>
   void intersect_chunks(std::span<const Ray> rays, Build&& build) const;
   // How a surface's hits are built (set by commit()): four at a time for
-  // triangles without vertex normals, except where a tangent is asked of a
-  // mesh whose dpdu comes from its uvs; else one at a time by make_hit.
+  // triangles, except where a tangent is asked of a mesh whose dpdu comes
+  // from its uvs; else (spheres) one at a time by make_hit.
   enum class HitPath : uint8_t { One, Four, FourWithoutTangent };
   // The hit records of up to 64 rays from their packets' lanes.
   void build_hits(std::span<const Ray> rays, std::span<const HitLanes16> lanes, std::span<SurfaceHit> hits,

@@ -68,7 +68,7 @@ void Scene::commit() {
   m_hit_paths.clear();
   for (const Surface& s : surfaces) {
     HitPath path = HitPath::One;
-    if (s.kind == Surface::Kind::Triangles && s.mesh->normals.empty()) {
+    if (s.kind == Surface::Kind::Triangles) {
       const bool uv_tangent = !s.mesh->uvs.empty() && !(glm::dot(s.tangent, s.tangent) > 0.0f);
       path = uv_tangent ? HitPath::FourWithoutTangent : HitPath::Four;
     }
