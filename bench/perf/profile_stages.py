@@ -34,7 +34,7 @@ STAGES = [
     ("Embree traversal", r"^radiant$", r"EmbreeScene::|intersect_packets|occluded_packets|to_embree"),
     ("camera rays", r"^radiant$", r"Camera::"),
     ("sampler", r"^radiant$", r"Sampler|sobol|Sobol|owen|Owen"),
-    ("hit records (make_hit)", r"^radiant$", r"Scene::make_hit|Scene::intersect|Frame::"),
+    ("hit records (make_hit)", r"^radiant$", r"Scene::make_hit|Scene::intersect|Scene::build_hits|Scene::surface_hits|triangle_hits4|gather4|Frame::"),
     ("shadow / spawn ray setup", r"^radiant$", r"Scene::shadow_ray|Scene::spawn_ray|offset_ray"),
     ("BSDF", r"^radiant$", r"Lambert|Phong|Ggx|GGX|Ashikhmin|DiffuseLobe|Bsdf|bsdf|square_to_cosine"),
     ("light sampling", r"^radiant$", r"Light|Spherical|spherical|rectangle_|triangle_|sample_local|light|Distribution"),

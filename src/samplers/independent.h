@@ -13,20 +13,23 @@ class IndependentSampler final : public Sampler {
       : m_seed(seed), m_seed_hash(hash_values(seed)) {}
 
   // The key is hash_values(pixel.x, pixel.y, index, seed) (hash.h), evaluated
-  // from the inside out with the terms of the seed and of the pixel kept
-  // from the previous call: 4 mixes for a new index, none for the same
-  // (pixel, index) again (the render loop starts every sample twice).
+  // from the inside out with the terms kept from the previous call: the
+  // seed's always, the index's while it stays (a full pass draws the same
+  // index in every pixel), the row's while y and the index stay, so a new
+  // pixel of the same row costs two mixes, and the same (pixel, index) again
+  // none (the render loop starts every sample twice).
   void start_pixel_sample(Pixel pixel, uint32_t index, uint32_t dimension) override {
     m_dimension = dimension;
     if (m_has_key && pixel == m_pixel && index == m_index) return;
-    if (!m_has_key || pixel != m_pixel) {
-      m_pixel_x_hash = hash_values(static_cast<uint32_t>(pixel.x));
-      m_pixel_y_hash = hash_values(static_cast<uint32_t>(pixel.y));
-      m_pixel = pixel;
-      m_has_key = true;
-    }
+    const bool new_index = !m_has_key || index != m_index;
+    if (new_index) m_index_key = hash_combine(hash_values(index), m_seed_hash);
+    if (new_index || pixel.y != m_pixel.y)
+      m_row_key = hash_combine(hash_values(static_cast<uint32_t>(pixel.y)), m_index_key);
+    if (!m_has_key || pixel.x != m_pixel.x) m_pixel_x_hash = hash_values(static_cast<uint32_t>(pixel.x));
+    m_pixel = pixel;
     m_index = index;
-    m_key = hash_combine(m_pixel_x_hash, hash_combine(m_pixel_y_hash, hash_combine(hash_values(index), m_seed_hash)));
+    m_has_key = true;
+    m_key = hash_combine(m_pixel_x_hash, m_row_key);
   }
   float get_1d() override { return bits_to_unit_float(static_cast<uint32_t>(next_bits())); }
   Vec2 get_2d() override {
@@ -44,7 +47,9 @@ class IndependentSampler final : public Sampler {
 
   uint64_t m_seed;
   uint64_t m_seed_hash;                             // hash_values(seed)
-  uint64_t m_pixel_x_hash = 0, m_pixel_y_hash = 0;  // hash_values(pixel.x), hash_values(pixel.y)
+  uint64_t m_pixel_x_hash = 0;  // hash_values(pixel.x)
+  uint64_t m_index_key = 0;     // hash_values(index, seed)
+  uint64_t m_row_key = 0;       // hash_values(pixel.y, index, seed)
   bool m_has_key = false;
   Pixel m_pixel{0, 0};
   uint32_t m_index = 0;

@@ -48,6 +48,7 @@ std::vector<Query> queries() {
         q.push_back({p, i, 2 + uint32_t(round)});
         q.push_back({p, i, 2 + uint32_t(round)});  // the same start again
         q.push_back({p + Pixel(1, 0), i, 2});      // same index, next pixel
+        q.push_back({p + Pixel(1, 1), i, 2});      // same index, next row
         q.push_back({p, i, 7});                    // back
       }
   // Indices in reverse and across a pixel's whole range of dimensions.
