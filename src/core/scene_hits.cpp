@@ -17,15 +17,21 @@
 #include <radiant/scene.h>
 
 #include <array>
+#include <cstddef>
 #include <cstring>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#include <xmmintrin.h>
 #endif
 
 namespace radiant {
 
 namespace {
+
+// triangle_hits4 writes p, ng, ns and ng_light as 12 consecutive floats.
+static_assert(offsetof(SurfaceHit, p) == 0 && offsetof(SurfaceHit, ng) == 12 && offsetof(SurfaceHit, ns) == 24 &&
+              offsetof(SurfaceHit, ng_light) == 36 && sizeof(Vec3) == 12);
 
 // Hits per chunk: four packets on the stack.
 constexpr size_t kChunkPackets = 4;
@@ -134,33 +140,35 @@ void triangle_hits4(const Scene& scene, std::span<const Ray> rays, std::span<con
   __m128 ng_faced[3];
   for (int a = 0; a < 3; ++a) ng_faced[a] = _mm_xor_ps(ng[a], flip_g);
   const __m128 flip_s = _mm_and_ps(_mm_cmplt_ps(dot3(ns, ng_faced), _mm_setzero_ps()), sign);
-  alignas(16) float out[5][3][4];  // p, ng, ns, ng_light, e1 by axis and lane
-  for (int a = 0; a < 3; ++a) {
-    _mm_store_ps(out[0][a], p[a]);
-    _mm_store_ps(out[1][a], ng_faced[a]);
-    _mm_store_ps(out[2][a], _mm_xor_ps(ns[a], flip_s));
-    _mm_store_ps(out[3][a], ng[a]);
-    _mm_store_ps(out[4][a], e1[a]);
-  }
+  // Transposed back, lane k's p, ng, ns and ng_light are the record's
+  // first 48 bytes: three 16-byte stores per hit.
+  __m128 head[4] = {p[0], p[1], p[2], ng_faced[0]};
+  __m128 middle[4] = {ng_faced[1], ng_faced[2], _mm_xor_ps(ns[0], flip_s), _mm_xor_ps(ns[1], flip_s)};
+  __m128 tail[4] = {_mm_xor_ps(ns[2], flip_s), ng[0], ng[1], ng[2]};
+  _MM_TRANSPOSE4_PS(head[0], head[1], head[2], head[3]);
+  _MM_TRANSPOSE4_PS(middle[0], middle[1], middle[2], middle[3]);
+  _MM_TRANSPOSE4_PS(tail[0], tail[1], tail[2], tail[3]);
+  alignas(16) float edge[3][4];
+  for (int a = 0; a < 3; ++a) _mm_store_ps(edge[a], e1[a]);
   // Scatter into the records.
-  const auto at = [&](int what, int k) { return Vec3(out[what][0][k], out[what][1][k], out[what][2][k]); };
   for (int k = 0; k < 4; ++k) {
     const uint32_t i = group[k].index;
     const HitLanes16& packet = lanes[i / HitLanes16::kWidth];
     const uint32_t lane = i % HitLanes16::kWidth;
     const Surface& s = scene.surfaces[packet.geom_id[lane]];
     SurfaceHit& h = hits[i];
-    h.p = at(0, k);
-    h.ng = at(1, k);
-    h.ns = at(2, k);
-    h.ng_light = at(3, k);
+    float* front = &h.p.x;
+    _mm_storeu_ps(front, head[k]);
+    _mm_storeu_ps(front + 4, middle[k]);
+    _mm_storeu_ps(front + 8, tail[k]);
     h.t = packet.t[lane];
     h.surface = packet.geom_id[lane];
     h.prim = packet.prim_id[lane];
     h.bary = Vec2(packet.u[lane], packet.v[lane]);
     h.light = s.light;
     h.bsdf = group[k].bsdf >= 0 ? scene.bsdfs[group[k].bsdf].get() : nullptr;
-    if (group[k].tangent) h.dpdu = glm::dot(s.tangent, s.tangent) > 0.0f ? s.tangent : at(4, k);
+    if (group[k].tangent)
+      h.dpdu = glm::dot(s.tangent, s.tangent) > 0.0f ? s.tangent : Vec3(edge[0][k], edge[1][k], edge[2][k]);
   }
 }
 #endif
