@@ -12,13 +12,6 @@ namespace radiant {
 
 namespace {
 
-// Up to four shadow rays by axis and lane (tnear 0, mask all).
-struct ShadowRays4 {
-  alignas(16) float o[3][4];
-  alignas(16) float d[3][4];
-  alignas(16) float tfar[4];
-};
-
 // Scene::shadow_ray(points[k], samples[k].wi, samples[k].dist) for k <
 // count, four at a time: its operations in its order (math.h's
 // offset_ray_origin and max_abs_component, glm's dot and length), with
@@ -91,6 +84,7 @@ void DeltaLightBatch::reserve(size_t receivers) {
   m_receivers.reserve(receivers);
   m_frames.reserve(receivers);
   m_samples.reserve(receivers);
+  m_shadow_rays.reserve((receivers + 3) / 4);
 }
 
 void DeltaLightBatch::clear() {
@@ -137,10 +131,17 @@ void DeltaLightBatch::shade(const Scene& scene, bool shadows, ShadowQueue& defer
     if (!light->is_delta()) continue;
     // One call for the round (a delta light ignores u).
     light->sample_li_batch(m_points, Vec2(0.5f), LightStrategy::Best, m_samples);
+    // Every receiver's shadow ray first, in one loop whose groups do not
+    // wait for each other's square roots and divisions.
+    if (shadows) {
+      m_shadow_rays.resize((m_receivers.size() + 3) / 4);
+      for (size_t first = 0; first < m_receivers.size(); first += 4)
+        shadow_rays4(scene, &m_points[first], &m_samples[first], std::min<size_t>(4, m_receivers.size() - first),
+                     m_shadow_rays[first / 4]);
+    }
     for (size_t first = 0; first < m_receivers.size(); first += 4) {
       const size_t count = std::min<size_t>(4, m_receivers.size() - first);
-      ShadowRays4 rays;
-      if (shadows) shadow_rays4(scene, &m_points[first], &m_samples[first], count, rays);
+      const ShadowRays4* rays = shadows ? &m_shadow_rays[first / 4] : nullptr;
       for (size_t k = 0; k < count; ++k) {
         const size_t j = first + k;
         const LightSample& ls = m_samples[j];
@@ -154,11 +155,11 @@ void DeltaLightBatch::shade(const Scene& scene, bool shadows, ShadowQueue& defer
             // ShadowQueue::defer without a Ray in between: the ray goes
             // from the lanes into the queue.
             deferred.current = m_receivers[j].sample;
-            if (shadows && rays.tfar[k] > 0.0f) {
+            if (rays && rays->tfar[k] > 0.0f) {
               Ray& r = deferred.rays.emplace_back();
-              r.o = Vec3(rays.o[0][k], rays.o[1][k], rays.o[2][k]);
-              r.d = Vec3(rays.d[0][k], rays.d[1][k], rays.d[2][k]);
-              r.tfar = rays.tfar[k];
+              r.o = Vec3(rays->o[0][k], rays->o[1][k], rays->o[2][k]);
+              r.d = Vec3(rays->d[0][k], rays->d[1][k], rays->d[2][k]);
+              r.tfar = rays->tfar[k];
               deferred.contributions.push_back(contribution);
               deferred.samples.push_back(deferred.current);
             } else {
