@@ -31,7 +31,7 @@ from common import load_scene, radiant_binary, write_json  # noqa: E402
 # (stage, shared-object regex, symbol regex); the first match wins.
 STAGES = [
     ("Embree traversal", r"libembree", r""),
-    ("Embree traversal", r"^radiant$", r"EmbreeScene::|intersect_packets|occluded_packets|to_embree"),
+    ("Embree traversal", r"^radiant$", r"EmbreeScene::|intersect_packets|occluded_packets|load_rays|load_packet|to_embree"),
     ("camera rays", r"^radiant$", r"Camera::"),
     ("sampler", r"^radiant$", r"Sampler|sobol|Sobol|owen|Owen"),
     ("hit records (make_hit)", r"^radiant$", r"Scene::make_hit|Scene::intersect|Scene::build_hits|Scene::surface_hits|triangle_hits4|gather4|Frame::"),

@@ -6,6 +6,7 @@
 
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -207,25 +208,37 @@ const char* to_string(TraceMode mode) {
 namespace {
 
 // Packets of W rays in Embree's structure-of-arrays layout; lanes past the
-// end of the batch are switched off in `valid`.
+// end of the batch are switched off in `valid` and repeat the first ray.
+// The fields every lane shares are written as whole arrays (the compiler
+// turns those loops into vector stores); a full packet has no per-lane
+// test. Any-hit queries leave the hit fields alone (load_rays).
+template <int W, typename RayW>
+void load_rays(std::span<const Ray> rays, size_t first, RayW& p, int* valid) {
+  const size_t n = std::min<size_t>(W, rays.size() - first);
+  for (size_t k = 0; k < W; ++k) {
+    const Ray& r = rays[first + (k < n ? k : 0)];
+    p.org_x[k] = r.o.x;
+    p.org_y[k] = r.o.y;
+    p.org_z[k] = r.o.z;
+    p.dir_x[k] = r.d.x;
+    p.dir_y[k] = r.d.y;
+    p.dir_z[k] = r.d.z;
+    p.tnear[k] = r.tnear;
+    p.tfar[k] = r.tfar;
+    p.mask[k] = r.mask;
+  }
+  for (int k = 0; k < W; ++k) {
+    valid[k] = size_t(k) < n ? -1 : 0;
+    p.time[k] = 0.0f;
+    p.id[k] = unsigned(k);
+    p.flags[k] = 0;
+  }
+}
+
 template <int W, typename RayHitW>
 void load_packet(std::span<const Ray> rays, size_t first, RayHitW& p, int* valid) {
+  load_rays<W>(rays, first, p.ray, valid);
   for (int k = 0; k < W; ++k) {
-    const size_t i = first + k;
-    valid[k] = i < rays.size() ? -1 : 0;
-    const Ray& r = rays[i < rays.size() ? i : first];
-    p.ray.org_x[k] = r.o.x;
-    p.ray.org_y[k] = r.o.y;
-    p.ray.org_z[k] = r.o.z;
-    p.ray.dir_x[k] = r.d.x;
-    p.ray.dir_y[k] = r.d.y;
-    p.ray.dir_z[k] = r.d.z;
-    p.ray.tnear[k] = r.tnear;
-    p.ray.tfar[k] = r.tfar;
-    p.ray.time[k] = 0.0f;
-    p.ray.mask[k] = r.mask;
-    p.ray.id[k] = unsigned(k);
-    p.ray.flags[k] = 0;
     p.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
     p.hit.primID[k] = RTC_INVALID_GEOMETRY_ID;
     p.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
@@ -249,6 +262,8 @@ void store_packet(const RayHitW& p, size_t first, std::span<RayHit> hits) {
 // Packets of 8 or 16: the widths differ only in their Embree types and calls.
 template <int W>
 using RayHitPacket = std::conditional_t<W == 8, RTCRayHit8, RTCRayHit16>;
+template <int W>
+using RayPacket = std::conditional_t<W == 8, RTCRay8, RTCRay16>;
 
 template <int W>
 void intersect_packets(RTCScene scene, RTCIntersectContext* context, std::span<const Ray> rays,
@@ -271,14 +286,14 @@ void occluded_packets(RTCScene scene, RTCIntersectContext* context, std::span<co
                       std::span<uint8_t> blocked) {
   for (size_t i = 0; i < rays.size(); i += W) {
     alignas(4 * W) int valid[W];
-    alignas(4 * W) RayHitPacket<W> p;
-    load_packet<W>(rays, i, p, valid);
+    alignas(4 * W) RayPacket<W> p;
+    load_rays<W>(rays, i, p, valid);
     if constexpr (W == 8) {
-      rtcOccluded8(valid, scene, context, &p.ray);
+      rtcOccluded8(valid, scene, context, &p);
     } else {
-      rtcOccluded16(valid, scene, context, &p.ray);
+      rtcOccluded16(valid, scene, context, &p);
     }
-    for (size_t k = 0; k < W && i + k < rays.size(); ++k) blocked[i + k] = p.ray.tfar[k] == -kInfinity;
+    for (size_t k = 0; k < W && i + k < rays.size(); ++k) blocked[i + k] = p.tfar[k] == -kInfinity;
   }
 }
 
