@@ -18,14 +18,6 @@
 
 namespace radiant {
 
-// Up to four shadow rays by axis and lane (tnear 0, mask all), as
-// DeltaLightBatch::shade sets them up.
-struct ShadowRays4 {
-  alignas(16) float o[3][4];
-  alignas(16) float d[3][4];
-  alignas(16) float tfar[4];
-};
-
 class DeltaLightBatch {
  public:
   // Room for `receivers` a round, so that no round allocates.
@@ -60,7 +52,6 @@ class DeltaLightBatch {
   std::vector<Receiver> m_receivers;
   std::vector<Frame> m_frames;
   std::vector<LightSample> m_samples;
-  std::vector<ShadowRays4> m_shadow_rays;  // a light's, four receivers each
   // The last material's constant_value (neighbouring hits mostly share one).
   const Bsdf* m_last_bsdf = nullptr;
   std::optional<Rgb> m_last_constant;
