@@ -10,8 +10,13 @@
 
 #include <algorithm>
 #include <array>
+#include <functional>
+#include <cstddef>
+#include <memory>
+#include <new>
 #include <optional>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 namespace radiant {
@@ -30,7 +35,10 @@ struct CvDraw {
 
 // A hit's n light samples: their square points, the light's samples and
 // their values, on the stack for up to kInline (so that a hit allocates
-// nothing), on the heap past that.
+// nothing), on the heap past that. Only the n in use are constructed: the
+// whole inline arrays, initialised on every call, cost more than the
+// control variate's arithmetic (perf: a rep stos of 900 bytes per light and
+// hit).
 class CvDraws {
  public:
   static constexpr size_t kInline = 16;
@@ -39,11 +47,17 @@ class CvDraws {
       m_u_heap.resize(n);
       m_ls_heap.resize(n);
       m_draws_heap.resize(n);
+      u = m_u_heap;
+      ls = m_ls_heap;
+      draws = m_draws_heap;
+      return;
     }
-    u = n > kInline ? std::span<Vec2>(m_u_heap) : std::span<Vec2>(m_u).first(n);
-    ls = n > kInline ? std::span<std::optional<LightSample>>(m_ls_heap)
-                     : std::span<std::optional<LightSample>>(m_ls).first(n);
-    draws = n > kInline ? std::span<CvDraw>(m_draws_heap) : std::span<CvDraw>(m_draws).first(n);
+    u = std::span<Vec2>(m_u).first(n);
+    // Both types are trivially destructible: nothing to destroy after.
+    std::uninitialized_value_construct_n(reinterpret_cast<std::optional<LightSample>*>(m_ls_bytes), n);
+    std::uninitialized_value_construct_n(reinterpret_cast<CvDraw*>(m_draw_bytes), n);
+    ls = {std::launder(reinterpret_cast<std::optional<LightSample>*>(m_ls_bytes)), n};
+    draws = {std::launder(reinterpret_cast<CvDraw*>(m_draw_bytes)), n};
   }
   CvDraws(const CvDraws&) = delete;
   CvDraws& operator=(const CvDraws&) = delete;
@@ -53,9 +67,10 @@ class CvDraws {
   std::span<CvDraw> draws;
 
  private:
+  static_assert(std::is_trivially_destructible_v<CvDraw> && std::is_trivially_destructible_v<std::optional<LightSample>>);
   std::array<Vec2, kInline> m_u;
-  std::array<std::optional<LightSample>, kInline> m_ls;
-  std::array<CvDraw, kInline> m_draws;
+  alignas(std::optional<LightSample>) std::byte m_ls_bytes[kInline * sizeof(std::optional<LightSample>)];
+  alignas(CvDraw) std::byte m_draw_bytes[kInline * sizeof(CvDraw)];
   std::vector<Vec2> m_u_heap;
   std::vector<std::optional<LightSample>> m_ls_heap;
   std::vector<CvDraw> m_draws_heap;
@@ -76,12 +91,20 @@ ControlVariates::ControlVariates(const Scene& scene, const RenderOptions& option
   const SurfaceHit disagreeing{.ng = Vec3(0.0f), .ns = Vec3(0, 0, 1)};
   for (size_t k = 0; k < lights; ++k) m_check_hemisphere[k] = !closed_form_matches_sampling(*scene.lights[k], disagreeing);
   for (size_t b = 0; b < scene.bsdfs.size(); ++b) {
-    m_row[scene.bsdfs[b].get()] = b;
+    m_row.emplace_back(scene.bsdfs[b].get(), b);
     for (size_t k = 0; k < lights; ++k) {
       m_table.push_back(applies(*scene.lights[k], *scene.bsdfs[b], options.estimator) ? 1 : 0);
       m_forms.emplace_back(*scene.lights[k], *scene.bsdfs[b]);
     }
   }
+  std::sort(m_row.begin(), m_row.end(), [](const auto& a, const auto& b) { return std::less<const Bsdf*>()(a.first, b.first); });
+}
+
+size_t ControlVariates::row_of(const Bsdf* hit_bsdf) const {
+  const auto it = std::lower_bound(m_row.begin(), m_row.end(), hit_bsdf, [](const auto& e, const Bsdf* b) {
+    return std::less<const Bsdf*>()(e.first, b);
+  });
+  return it != m_row.end() && it->first == hit_bsdf ? it->second : kNoRow;
 }
 
 int control_variate_samples(const RenderOptions& options) {
@@ -111,8 +134,8 @@ bool ControlVariates::applies(const Light& light, const Bsdf& bsdf, Estimator es
 
 bool ControlVariates::covers(int k, const SurfaceHit& hit) const {
   if (m_samples <= 0 || !hit.bsdf) return false;
-  const auto row = m_row.find(hit.bsdf);
-  if (row == m_row.end() || !m_table[row->second * m_scene.lights.size() + size_t(k)]) return false;
+  const size_t row = row_of(hit.bsdf);
+  if (row == kNoRow || !m_table[row * m_scene.lights.size() + size_t(k)]) return false;
   return !m_check_hemisphere[size_t(k)] || closed_form_matches_sampling(*m_scene.lights[size_t(k)], hit);
 }
 
@@ -129,7 +152,7 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
                                     Sampler& sampler, ShadowQueue* deferred) const {
   const Light& light = *m_scene.lights[size_t(k)];
   const EnvironmentLight* sh = m_sh[size_t(k)];  // an approximate control G, or the closed form
-  const ClosedForm& form = m_forms[m_row.at(hit.bsdf) * m_scene.lights.size() + size_t(k)];
+  const ClosedForm& form = m_forms[row_of(hit.bsdf) * m_scene.lights.size() + size_t(k)];
   const glm::dvec3 U = sh ? sh_unshadowed_reflection(*sh, hit) : glm::dvec3(form.unshadowed(hit, wo_world));
   // Without shadows every V is 1 and X is U exactly (for G: still sampled).
   if (!m_shadows && !sh) return Rgb(U);
@@ -175,23 +198,29 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
   // X = c_0 + sum_i V_i c_i: with m_j the valid samples other than j,
   // c_0 = (1/n) sum_{j: m_j = 0} (U - H_j) (beta_j = 1) and
   // c_i = (1/n) [F_i + sum_{j != i} (U - H_j) / m_j]  (H = F but for SH).
+  // m_j is valid - 1 or valid: the two reciprocals and 1 / n once, not a
+  // division per term and component (exact for the default n = 2, whose
+  // divisors are 1 and 2).
+  const double inv_n = 1.0 / double(n);
+  const double inv_valid = valid > 0 ? 1.0 / double(valid) : 0.0;
+  const double inv_others = valid > 1 ? 1.0 / double(valid - 1) : 0.0;
   glm::dvec3 share(0.0);  // sum_j (U - H_j) / m_j over the j with m_j > 0
   glm::dvec3 constant(0.0);
   for (const CvDraw& d : draws) {
-    const int m = valid - (d.valid && d.cluster < 0 ? 1 : 0);
-    if (m > 0) share += (U - d.g) / double(m);
+    const bool counted = d.valid && d.cluster < 0;
+    const int m = valid - (counted ? 1 : 0);
+    if (m > 0) share += (U - d.g) * (counted ? inv_others : inv_valid);
     else constant += U - d.g;
   }
-  Rgb sum(constant / double(n));
+  Rgb sum(constant * inv_n);
   // Draws 0 and 1 probe the pixel's penumbra when both count (adaptive n).
   const bool probe = may_widen && !sh && draws.size() >= 2 && draws[0].valid && draws[1].valid && deferred &&
                      deferred->current < deferred->partial.size();
   for (size_t j = 0; j < draws.size(); ++j) {
     const CvDraw& d = draws[j];
     if (!d.valid) continue;
-    const int m = valid - 1;
-    const glm::dvec3 own = m > 0 ? (U - d.g) / double(m) : glm::dvec3(0.0);
-    const Rgb c((d.f + (d.cluster < 0 ? share - own : glm::dvec3(0.0))) / double(n));
+    const glm::dvec3 own = valid > 1 ? (U - d.g) * inv_others : glm::dvec3(0.0);
+    const Rgb c((d.f + (d.cluster < 0 ? share - own : glm::dvec3(0.0))) * inv_n);
     const uint32_t probe_bit = probe && j < 2 ? 1u << (unsigned(k) % 32u) : 0u;
     if (shadow_test(k, sp, *buffers.ls[j], c, deferred, probe_bit)) sum += c;
   }
@@ -199,7 +228,7 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
     std::array<Vec3d, kShClusters> in_cluster{};
     for (const CvDraw& d : draws)
       if (d.valid && d.cluster >= 0) in_cluster[size_t(d.cluster)] += d.f;
-    sum += sh_cluster_estimate(m_scene, m_shadows, *sh, k, hit, in_cluster, n, Rgb(share / double(n)), deferred);
+    sum += sh_cluster_estimate(m_scene, m_shadows, *sh, k, hit, in_cluster, n, Rgb(share * inv_n), deferred);
   }
   return sum;
 }

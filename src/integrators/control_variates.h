@@ -17,7 +17,7 @@
 
 #include "integrators/analytic.h"
 
-#include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace radiant {
@@ -84,8 +84,12 @@ class ControlVariates {
   int m_samples;       // n, per covered light and camera sample
   int m_samples_wide;  // n where the pixel asks for more (adaptive n), else m_samples
   // Per (material, light): whether the pair has a control variate (under
-  // auto: one that pays, docs/estimators.md); row index by BSDF address.
-  std::unordered_map<const Bsdf*, size_t> m_row;
+  // auto: one that pays, docs/estimators.md); the row of a BSDF by its
+  // address, sorted (a few entries: cheaper per hit than a hash lookup).
+  std::vector<std::pair<const Bsdf*, size_t>> m_row;
+  // hit_bsdf's row, or kNoRow for a BSDF not in the scene.
+  static constexpr size_t kNoRow = static_cast<size_t>(-1);
+  size_t row_of(const Bsdf* hit_bsdf) const;
   std::vector<char> m_table;
   std::vector<ClosedForm> m_forms;  // per (material, light), the same rows: U without a type test per hit
   std::vector<char> m_check_hemisphere;  // per light: closed_form_matches_sampling needed where ns != ng
