@@ -5,6 +5,8 @@
 // and the values the tests check.
 #include "integrators/analytic.h"
 
+#include <radiant/trig.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <array>
@@ -53,7 +55,7 @@ Arcs polygon_arcs(std::span<const Vec3d> polygon) {
     if (!(s > 1e-15)) continue;
     Arc& arc = arcs.arc[arcs.n++];
     arc.u = a;
-    arc.theta = std::atan2(s, glm::dot(a, b));
+    arc.theta = portable_atan2(s, glm::dot(a, b));
     arc.gamma = c / s;
     const Vec3d tangent = b - glm::dot(a, b) * a;
     arc.t = tangent / glm::length(tangent);
@@ -79,7 +81,7 @@ double solid_angle(std::span<const Vec3d> polygon) {
   for (size_t i = 1; i + 1 < d.n; ++i) {
     const double num = glm::dot(d.v[0], glm::cross(d.v[i], d.v[i + 1]));
     const double den = 1.0 + glm::dot(d.v[0], d.v[i]) + glm::dot(d.v[i], d.v[i + 1]) + glm::dot(d.v[i + 1], d.v[0]);
-    total += 2.0 * std::atan2(num, den);
+    total += 2.0 * portable_atan2(num, den);
   }
   return std::abs(total);
 }
@@ -241,7 +243,7 @@ double clipped_polygon_irradiance(std::span<const Vec3d> polygon, Vec3d n) {
     const Vec3d c = glm::cross(a, b);
     const double s = glm::length(c);
     if (!(s > 1e-15 * glm::length(a) * glm::length(b))) continue;
-    sum += std::atan2(s, glm::dot(a, b)) * glm::dot(n, c) / s;
+    sum += portable_atan2(s, glm::dot(a, b)) * glm::dot(n, c) / s;
   }
   return 0.5 * std::abs(sum);
 }
