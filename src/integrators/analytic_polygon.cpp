@@ -192,7 +192,7 @@ Polygon clip_polygon(std::span<const Vec3d> polygon, Vec3d plane_normal) {
   Polygon out;
   const size_t n = polygon.size();
   for (size_t i = 0; i < n; ++i) {
-    const Vec3d a = polygon[i], b = polygon[(i + 1) % n];
+    const Vec3d a = polygon[i], b = polygon[i + 1 == n ? 0 : i + 1];
     const double da = glm::dot(plane_normal, a), db = glm::dot(plane_normal, b);
     if (da >= 0.0) out.push(a);
     if ((da >= 0.0) != (db >= 0.0)) {
@@ -237,12 +237,15 @@ double clipped_polygon_irradiance(std::span<const Vec3d> polygon, Vec3d n) {
   // positive in one orientation and negative in the other.
   const size_t count = polygon.size();
   if (count < 3) return 0.0;
+  // Per edge one square root (|a x b|): the degenerate-edge test compares
+  // squares.
   double sum = 0.0;
   for (size_t i = 0; i < count; ++i) {
-    const Vec3d a = polygon[i], b = polygon[(i + 1) % count];
+    const Vec3d a = polygon[i], b = polygon[i + 1 == count ? 0 : i + 1];
     const Vec3d c = glm::cross(a, b);
-    const double s = glm::length(c);
-    if (!(s > 1e-15 * glm::length(a) * glm::length(b))) continue;
+    const double s2 = glm::dot(c, c);
+    if (!(s2 > 1e-30 * glm::dot(a, a) * glm::dot(b, b))) continue;
+    const double s = std::sqrt(s2);
     sum += portable_atan2(s, glm::dot(a, b)) * glm::dot(n, c) / s;
   }
   return 0.5 * std::abs(sum);
