@@ -37,6 +37,7 @@ STAGES = [
     ("hit records (make_hit)", r"^radiant$", r"Scene::make_hit|Scene::intersect|Frame::"),
     ("shadow / spawn ray setup", r"^radiant$", r"Scene::shadow_ray|Scene::spawn_ray|offset_ray"),
     ("BSDF", r"^radiant$", r"Lambert|Phong|Ggx|GGX|Ashikhmin|DiffuseLobe|Bsdf|bsdf|square_to_cosine"),
+    ("control variate (U, coefficients)", r"^radiant$", r"ControlVariates|analytic::|ClosedForm|polygon_reflection|portable_atan2"),
     ("light sampling", r"^radiant$", r"Light|Spherical|spherical|rectangle_|triangle_|sample_local|light|Distribution"),
     ("libm (acos, sincos, ...)", r"^libm", r""),
     ("estimator glue", r"^radiant$", r"Integrator|power_heuristic|reflected|estimat"),
