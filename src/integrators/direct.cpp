@@ -97,6 +97,12 @@ Rgb DirectIntegrator::sample_lights(const SurfaceHit& hit, const Frame& frame, V
       float p_select = 1.0f;
       if (all) {
         k = m_extended[r];
+      } else if (m_extended.size() == 1) {
+        // One light: a certain choice. Its dimension is skipped, not drawn
+        // (the same dimensions after it, the same probability as drawn).
+        sampler.skip(1);
+        k = m_extended[0];
+        p_select = m_selection.probability(0);
       } else {
         k = m_extended[m_selection.sample_discrete(sampler.get_1d(), &p_select)];
       }
