@@ -134,7 +134,8 @@ class Scene {
   // rays) in 16-wide packets: blocked[i] = 1 when something blocks rays[i].
   void occluded(std::span<const Ray> rays, std::span<uint8_t> blocked) const;
   // Closest hits for a batch of incoherent rays (a round's direction
-  // samples), as raw records: the caller builds a SurfaceHit (surface_hit)
+  // samples, in 16-wide packets), as raw records: the caller builds a
+  // SurfaceHit (surface_hit)
   // only where the next stage needs one, and light_of tells which hits are
   // an emitter's surface without building anything.
   void trace_closest(std::span<const Ray> rays, std::span<RayHit> hits) const;

@@ -169,9 +169,11 @@ void Scene::intersect(std::span<const Ray> rays, std::span<SurfaceHit> hits, std
 }
 
 void Scene::trace_closest(std::span<const Ray> rays, std::span<RayHit> hits) const {
-  // One ray at a time inside Embree (what intersect(ray) does, so the hits
-  // are the same to the bit), but one call for the batch.
-  m_accel->intersect(rays, hits, TraceMode::Single, false);
+  // In Embree's 16-wide packets, as the camera rays: twice the single-ray
+  // rate on the ceiling bench's Monte Carlo scenes even for incoherent
+  // rays. The hits agree with intersect(ray)'s (EmbreeScene.TraceModes
+  // tolerances; to the bit in every scene of scenes/, docs/performance.md).
+  m_accel->intersect(rays, hits, TraceMode::Packet16, false);
 }
 
 void Scene::occluded(std::span<const Ray> rays, std::span<uint8_t> blocked) const {
