@@ -5,6 +5,8 @@
 // and the values the tests check.
 #include "integrators/analytic.h"
 
+#include <radiant/trig.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <array>
@@ -53,7 +55,7 @@ Arcs polygon_arcs(std::span<const Vec3d> polygon) {
     if (!(s > 1e-15)) continue;
     Arc& arc = arcs.arc[arcs.n++];
     arc.u = a;
-    arc.theta = std::atan2(s, glm::dot(a, b));
+    arc.theta = portable_atan2(s, glm::dot(a, b));
     arc.gamma = c / s;
     const Vec3d tangent = b - glm::dot(a, b) * a;
     arc.t = tangent / glm::length(tangent);
@@ -79,7 +81,7 @@ double solid_angle(std::span<const Vec3d> polygon) {
   for (size_t i = 1; i + 1 < d.n; ++i) {
     const double num = glm::dot(d.v[0], glm::cross(d.v[i], d.v[i + 1]));
     const double den = 1.0 + glm::dot(d.v[0], d.v[i]) + glm::dot(d.v[i], d.v[i + 1]) + glm::dot(d.v[i + 1], d.v[0]);
-    total += 2.0 * std::atan2(num, den);
+    total += 2.0 * portable_atan2(num, den);
   }
   return std::abs(total);
 }
@@ -190,7 +192,7 @@ Polygon clip_polygon(std::span<const Vec3d> polygon, Vec3d plane_normal) {
   Polygon out;
   const size_t n = polygon.size();
   for (size_t i = 0; i < n; ++i) {
-    const Vec3d a = polygon[i], b = polygon[(i + 1) % n];
+    const Vec3d a = polygon[i], b = polygon[i + 1 == n ? 0 : i + 1];
     const double da = glm::dot(plane_normal, a), db = glm::dot(plane_normal, b);
     if (da >= 0.0) out.push(a);
     if ((da >= 0.0) != (db >= 0.0)) {
@@ -235,13 +237,16 @@ double clipped_polygon_irradiance(std::span<const Vec3d> polygon, Vec3d n) {
   // positive in one orientation and negative in the other.
   const size_t count = polygon.size();
   if (count < 3) return 0.0;
+  // Per edge one square root (|a x b|): the degenerate-edge test compares
+  // squares.
   double sum = 0.0;
   for (size_t i = 0; i < count; ++i) {
-    const Vec3d a = polygon[i], b = polygon[(i + 1) % count];
+    const Vec3d a = polygon[i], b = polygon[i + 1 == count ? 0 : i + 1];
     const Vec3d c = glm::cross(a, b);
-    const double s = glm::length(c);
-    if (!(s > 1e-15 * glm::length(a) * glm::length(b))) continue;
-    sum += std::atan2(s, glm::dot(a, b)) * glm::dot(n, c) / s;
+    const double s2 = glm::dot(c, c);
+    if (!(s2 > 1e-30 * glm::dot(a, a) * glm::dot(b, b))) continue;
+    const double s = std::sqrt(s2);
+    sum += portable_atan2(s, glm::dot(a, b)) * glm::dot(n, c) / s;
   }
   return 0.5 * std::abs(sum);
 }
