@@ -1,7 +1,8 @@
 // A file's bytes, read once for everything that needs them. An OBJ used to be
 // read four times on its way into a scene (the resume digest, the line
-// checks, the MTL list, tinyobjloader); now it is mapped once and all of
-// them work on the same bytes (docs/performance.md, "Start-up and load").
+// checks, the MTL list, tinyobjloader); now it is read once into memory and
+// all of them work on the same bytes (docs/performance.md, "Start-up and
+// load").
 #pragma once
 
 #include <string>
@@ -12,7 +13,7 @@ namespace radiant {
 class FileBytes {
  public:
   // Throws InputError "<where>: <path>: cannot open: <reason>" (or "read
-  // error: ...").
+  // error: ...", among them a file whose size changed while it was read).
   FileBytes(const std::string& path, const std::string& where);
   ~FileBytes();
   FileBytes(const FileBytes&) = delete;
@@ -22,11 +23,15 @@ class FileBytes {
   std::string_view view() const { return {m_data, m_size}; }
 
  private:
-  // Linux: a read-only private mapping, populated in one call (no copy, and
-  // no page fault per page). Elsewhere, and for an empty file: m_copy.
+  void release() noexcept;
+
+  // Linux, a regular file: one block of its size (allocate_large: huge
+  // pages, a fault per 2 MiB), filled by pread. Elsewhere, and for an empty
+  // file or one that is not regular: m_copy.
   const char* m_data = nullptr;
   size_t m_size = 0;
-  void* m_map = nullptr;
+  char* m_block = nullptr;
+  size_t m_block_size = 0;
   std::string m_copy;
 };
 

@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,21 @@ TEST(FileBytes, HoldsTheFileAndSplitsLinesAsTheObjChecksCountThem) {
   EXPECT_EQ(lines_of("a\nb\n"), (std::vector<std::string>{"a", "b"}));
   const FileBytes empty(dir.write("empty.obj", "").string(), "test");
   EXPECT_TRUE(empty.view().empty());
+}
+
+// The bytes are the process's own once read: another process truncating or
+// rewriting the file afterwards changes nothing (a mapping of the file would
+// turn the next access past the new end into SIGBUS, a crash).
+TEST(FileBytes, KeepsItsBytesWhenTheFileIsTruncatedAfterwards) {
+  ScratchDir dir;
+  std::string text;
+  for (int i = 0; text.size() < (size_t(6) << 20); ++i) text += "v " + std::to_string(i) + " 0.5 -1\n";
+  const auto path = dir.write("big.obj", text);
+  const FileBytes bytes(path.string(), "test");
+  std::filesystem::resize_file(path, 0);
+  dir.write("big.obj", "f 1 2 3\n");
+  ASSERT_EQ(bytes.view().size(), text.size());
+  EXPECT_TRUE(bytes.view() == text);
 }
 
 TEST(FileBytes, AMissingFileNamesWhereAndTheFile) {
