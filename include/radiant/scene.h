@@ -142,9 +142,9 @@ class Scene {
   void occluded(std::span<const Ray> rays, std::span<uint8_t> blocked) const;
   // Closest hits for a batch of incoherent rays (a round's direction
   // samples, in 16-wide packets), as raw records: the caller builds a
-  // SurfaceHit (surface_hit)
-  // only where the next stage needs one, and light_of tells which hits are
-  // an emitter's surface without building anything.
+  // SurfaceHit (surface_hit) only where the next stage needs one, and
+  // light_of tells which hits are an emitter's surface without building
+  // anything.
   void trace_closest(std::span<const Ray> rays, std::span<RayHit> hits) const;
   SurfaceHit surface_hit(const Ray& ray, const RayHit& hit) const;
   int light_of(const RayHit& hit) const { return surfaces[hit.geom_id].light; }

@@ -10,8 +10,8 @@
 
 #include <algorithm>
 #include <array>
-#include <functional>
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <new>
 #include <optional>
@@ -199,8 +199,9 @@ Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& f
   // c_0 = (1/n) sum_{j: m_j = 0} (U - H_j) (beta_j = 1) and
   // c_i = (1/n) [F_i + sum_{j != i} (U - H_j) / m_j]  (H = F but for SH).
   // m_j is valid - 1 or valid: the two reciprocals and 1 / n once, not a
-  // division per term and component (exact for the default n = 2, whose
-  // divisors are 1 and 2).
+  // division per term and component (exact where the divisors are 1, 2 or
+  // 4: the default n = 2 with a closed form; the SH control's extra probe
+  // makes them 2 and 3).
   const double inv_n = 1.0 / double(n);
   const double inv_valid = valid > 0 ? 1.0 / double(valid) : 0.0;
   const double inv_others = valid > 1 ? 1.0 / double(valid - 1) : 0.0;

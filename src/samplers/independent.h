@@ -9,8 +9,7 @@ namespace radiant {
 
 class IndependentSampler final : public Sampler {
  public:
-  explicit IndependentSampler(uint64_t seed)
-      : m_seed(seed), m_seed_hash(hash_values(seed)) {}
+  explicit IndependentSampler(uint64_t seed) : m_seed_hash(hash_values(seed)) {}
 
   // The key is hash_values(pixel.x, pixel.y, index, seed) (hash.h), evaluated
   // from the inside out with the terms kept from the previous call: the
@@ -45,7 +44,6 @@ class IndependentSampler final : public Sampler {
  private:
   uint64_t next_bits() { return mix_bits(m_key ^ (0x632be59bd9b4e019ULL * ++m_dimension)); }
 
-  uint64_t m_seed;
   uint64_t m_seed_hash;                             // hash_values(seed)
   uint64_t m_pixel_x_hash = 0;  // hash_values(pixel.x)
   uint64_t m_index_key = 0;     // hash_values(index, seed)
