@@ -133,26 +133,31 @@ bool ControlVariates::applies(const Light& light, const Bsdf& bsdf, Estimator es
 }
 
 bool ControlVariates::covers(int k, const SurfaceHit& hit) const {
-  if (m_samples <= 0 || !hit.bsdf) return false;
-  const size_t row = row_of(hit.bsdf);
-  if (row == kNoRow || !m_table[row * m_scene.lights.size() + size_t(k)]) return false;
+  return hit.bsdf && covers_in_row(row_of(hit.bsdf), k, hit);
+}
+
+bool ControlVariates::covers_in_row(size_t row, int k, const SurfaceHit& hit) const {
+  if (m_samples <= 0 || row == kNoRow || !m_table[row * m_scene.lights.size() + size_t(k)]) return false;
   return !m_check_hemisphere[size_t(k)] || closed_form_matches_sampling(*m_scene.lights[size_t(k)], hit);
 }
 
 Rgb ControlVariates::estimate(const SurfaceHit& hit, const Frame& frame, Vec3 wo, Vec3 wo_world, Sampler& sampler,
                               ShadowQueue* deferred) const {
   Rgb sum(0.0f);
+  if (!hit.bsdf) return sum;
+  const size_t row = row_of(hit.bsdf);
   for (size_t k = 0; k < m_scene.lights.size(); ++k) {
-    if (covers(int(k), hit)) sum += light_estimate(int(k), hit, frame, wo, wo_world, sampler, deferred);
+    if (covers_in_row(row, int(k), hit))
+      sum += light_estimate(row, int(k), hit, frame, wo, wo_world, sampler, deferred);
   }
   return sum;
 }
 
-Rgb ControlVariates::light_estimate(int k, const SurfaceHit& hit, const Frame& frame, Vec3 wo, Vec3 wo_world,
-                                    Sampler& sampler, ShadowQueue* deferred) const {
+Rgb ControlVariates::light_estimate(size_t row, int k, const SurfaceHit& hit, const Frame& frame, Vec3 wo,
+                                    Vec3 wo_world, Sampler& sampler, ShadowQueue* deferred) const {
   const Light& light = *m_scene.lights[size_t(k)];
   const EnvironmentLight* sh = m_sh[size_t(k)];  // an approximate control G, or the closed form
-  const ClosedForm& form = m_forms[row_of(hit.bsdf) * m_scene.lights.size() + size_t(k)];
+  const ClosedForm& form = m_forms[row * m_scene.lights.size() + size_t(k)];
   const glm::dvec3 U = sh ? sh_unshadowed_reflection(*sh, hit) : glm::dvec3(form.unshadowed(hit, wo_world));
   // Without shadows every V is 1 and X is U exactly (for G: still sampled).
   if (!m_shadows && !sh) return Rgb(U);

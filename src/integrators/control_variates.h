@@ -71,8 +71,11 @@ class ControlVariates {
                ShadowQueue* deferred) const;
 
  private:
-  Rgb light_estimate(int k, const SurfaceHit& hit, const Frame& frame, Vec3 wo, Vec3 wo_world, Sampler& sampler,
-                     ShadowQueue* deferred) const;
+  // covers() and X for the material's row (row_of(hit.bsdf)), which
+  // estimate() looks up once per hit for all the lights.
+  bool covers_in_row(size_t row, int k, const SurfaceHit& hit) const;
+  Rgb light_estimate(size_t row, int k, const SurfaceHit& hit, const Frame& frame, Vec3 wo, Vec3 wo_world,
+                     Sampler& sampler, ShadowQueue* deferred) const;
   // Light sample ls's shadow test, carrying c: true when c counts now (else
   // it went to `deferred`). A nonzero probe_bit records the draw as one of
   // the sample's two penumbra probes for the light (ShadowQueue::partial).
