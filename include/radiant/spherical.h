@@ -13,10 +13,6 @@
 
 namespace radiant {
 
-namespace rectangle_bound {
-struct Terms;  // src/core/rectangle_bound.h
-}
-
 // Solid angle below which the spherical warps are replaced by area sampling
 // (their solid angle, a difference of angle sums, loses its relative
 // accuracy), and above which the triangle warp is (a triangle close to a
@@ -102,9 +98,6 @@ class SphericalRectangleF {
   // out[j] = sample(u[j]) for every j, point for point, with the map's set-up
   // (the interior angles and edge planes, in float or in double) made once.
   void sample_n(std::span<const Vec2> u, std::span<Vec3> out) const;
-  // For tests: what the float map's accuracy bound is made of at u
-  // (rectangle_bound.h); valid() must hold.
-  void float_sample_terms(Vec2 u, rectangle_bound::Terms* terms) const;
 
  private:
   Vec3 sample_double(Vec2 u) const;
@@ -116,9 +109,6 @@ class SphericalRectangleF {
   // The same and the extents in float, in units of m_unit (metres): the
   // largest of them, so that the float map neither overflows nor underflows.
   float m_x0 = 0, m_y0 = 0, m_h = 0, m_w = 0, m_l = 0, m_unit = 1;
-  // The distances to the corners (x0, y0) and (x0, y0 + l), in that unit:
-  // the solid angle's, kept for sampling.
-  float m_ra = 0, m_rd = 0;
   float m_solid_angle = 0;
 };
 

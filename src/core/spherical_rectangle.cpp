@@ -5,7 +5,7 @@
 // for solid angles below kMinFloatRectangleSolidAngle.
 #include <radiant/spherical.h>
 
-#include "core/rectangle_bound.h"
+#include "core/float_quotient.h"
 
 #include <glm/geometric.hpp>
 
@@ -41,10 +41,8 @@ T edge_sine_term(T y0, T y1, T l, T q2, T ra, T rd) {
   return y1 * ra - y0 * rd;
 }
 
-// The set-up's offsets and extents, with the corner distances ra and rd
-// given (the float map keeps them from its solid angle).
 template <typename T>
-RectangleSetup<T> make_setup(T x0, T y0, T h, T w, T l, T ra, T rd) {
+RectangleSetup<T> make_setup(T x0, T y0, T h, T w, T l) {
   RectangleSetup<T> r{};
   r.x0 = x0;
   r.x1 = x0 + w;
@@ -53,15 +51,10 @@ RectangleSetup<T> make_setup(T x0, T y0, T h, T w, T l, T ra, T rd) {
   r.h = h;
   r.w = w;
   r.l = l;
-  r.ra = ra;
-  r.rd = rd;
+  const T h2 = h * h, x0_2 = x0 * x0;
+  r.ra = std::sqrt(x0_2 + y0 * y0 + h2);
+  r.rd = std::sqrt(x0_2 + r.y1 * r.y1 + h2);
   return r;
-}
-
-template <typename T>
-RectangleSetup<T> make_setup(T x0, T y0, T h, T w, T l) {
-  const T h2 = h * h, x0_2 = x0 * x0, y1 = y0 + l;
-  return make_setup(x0, y0, h, w, l, std::sqrt(x0_2 + y0 * y0 + h2), std::sqrt(x0_2 + y1 * y1 + h2));
 }
 
 // Solid angle: the triangles ABC plus ACD of the corners A (x0, y0),
@@ -100,13 +93,19 @@ void add_sampling(RectangleSetup<T>& r) {
   r.h_over_a0 = h / a0;
 }
 
-// The local point (x, y) the square point u maps to, and (float map) what
-// the bound on its rounding error is made of (rectangle_bound.h): the
+// The float map's accuracy threshold on the bound below: tolerance 2^24
+// (exact, a power-of-two scaling), so that bound 2^-24 <= tolerance is
+// bound <= kBoundLimit.
+constexpr float kBoundLimit = kFloatSampleTolerance * 0x1p24f;
+
+// The local point (x, y) the square point u maps to. Returns whether (for
+// the float map) a first-order bound on its rounding error, as a fraction
+// of the rectangle's extents in units of 2^-24, is within
+// kFloatSampleTolerance (else the float path falls back to double): the
 // cancellations are in f's numerator, in f^2 - (h / a0)^2 and in the
 // interpolated sine hv near +-1.
 template <typename T>
-void sample_local(const RectangleSetup<T>& r, T ux, T uy, T* x_out, T* y_out,
-                  rectangle_bound::Terms* terms = nullptr) {
+bool sample_local(const RectangleSetup<T>& r, T ux, T uy, T* x_out, T* y_out) {
   // x: the sub-rectangle [x0, x] x [y0, y1] has solid angle u.x Omega, i.e.
   // g0 + g1 = k + delta there: cos and sin of k + delta by angle addition.
   const T delta = ux * r.solid_angle;
@@ -127,7 +126,20 @@ void sample_local(const RectangleSetup<T>& r, T ux, T uy, T* x_out, T* y_out,
   *x_out = x;
   *y_out = std::clamp(y, r.y0, r.y1);
   if constexpr (std::is_same_v<T, float>) {
-    if (terms) *terms = {num, sin_au, f, q, r.b0, r.b1, x, y, h0, h1, d, d2, den, root, r.w, r.l};
+    const T rel_f = T(2) * (std::abs(r.b0) + std::abs(r.b1)) / std::abs(num) + T(1) / std::abs(sin_au);
+    const T err_x = (rel_f * f * f / q + T(1)) * std::abs(x);
+    const T err_y = T(2) * (std::abs(h0) + std::abs(h1)) * d / (den * root) + std::abs(y * x) / d2 * err_x + std::abs(y);
+    // max(err_x / w, err_y / l) 2^-24 <= tolerance, NaN rejected, as
+    // std::max orders it: a NaN err_x / w fails, a NaN err_y / l is
+    // passed over (max returns its first argument). w and l are positive
+    // unless they underflowed; then the quotients are formed.
+    const bool x_within = r.w > T(0) ? float_quotient_at_most(err_x, r.w, kBoundLimit)  //
+                                     : err_x / r.w <= kBoundLimit;
+    const bool y_beyond = r.l > T(0) ? err_y == err_y && !float_quotient_at_most(err_y, r.l, kBoundLimit)
+                                     : err_y / r.l > kBoundLimit;
+    return q > T(0) && den > T(0) && x_within && !y_beyond;
+  } else {
+    return true;
   }
 }
 
@@ -136,17 +148,6 @@ void sample_local(const RectangleSetup<T>& r, T ux, T uy, T* x_out, T* y_out,
 RectangleSetup<double> double_setup(double x0, double y0, double h, double w, double l) {
   auto r = make_setup<double>(x0, y0, h, w, l);
   r.solid_angle = setup_solid_angle(r);
-  add_sampling(r);
-  return r;
-}
-
-// The float map's set-up for sampling from the viewpoint's offsets, the
-// corner distances and the solid angle its constructor computed: the
-// interior angles and the edge planes on top.
-RectangleSetup<float> float_setup(float x0, float y0, float h, float w, float l, float ra, float rd,
-                                  float solid_angle) {
-  auto r = make_setup<float>(x0, y0, h, w, l, ra, rd);
-  r.solid_angle = solid_angle;
   add_sampling(r);
   return r;
 }
@@ -186,28 +187,19 @@ SphericalRectangleF::SphericalRectangleF(const RectangleFrame& frame, Vec3 origi
   m_h = float(m_hd * inv);
   m_w = float(double(frame.width) * inv);
   m_l = float(double(frame.height) * inv);
-  const RectangleSetup<float> r = make_setup<float>(m_x0, m_y0, m_h, m_w, m_l);
-  m_ra = r.ra;
-  m_rd = r.rd;
-  m_solid_angle = setup_solid_angle(r);
+  m_solid_angle = setup_solid_angle(make_setup<float>(m_x0, m_y0, m_h, m_w, m_l));
 }
 
 Vec3 SphericalRectangleF::sample(Vec2 u, bool* in_double) const {
   if (in_double) *in_double = true;
   if (samples_in_double()) return sample_double(u);
-  const RectangleSetup<float> r = float_setup(m_x0, m_y0, m_h, m_w, m_l, m_ra, m_rd, m_solid_angle);
+  auto r = make_setup<float>(m_x0, m_y0, m_h, m_w, m_l);
+  r.solid_angle = m_solid_angle;
+  add_sampling(r);
   float x, y;
-  rectangle_bound::Terms terms;
-  sample_local<float>(r, u.x, u.y, &x, &y, &terms);
-  if (!rectangle_bound::within(terms)) return sample_double(u);
+  if (!sample_local<float>(r, u.x, u.y, &x, &y)) return sample_double(u);
   if (in_double) *in_double = false;
   return on_rectangle((x - m_x0) * m_unit, (y - m_y0) * m_unit);
-}
-
-void SphericalRectangleF::float_sample_terms(Vec2 u, rectangle_bound::Terms* terms) const {
-  const RectangleSetup<float> r = float_setup(m_x0, m_y0, m_h, m_w, m_l, m_ra, m_rd, m_solid_angle);
-  float x, y;
-  sample_local<float>(r, u.x, u.y, &x, &y, terms);
 }
 
 Vec3 SphericalRectangleF::sample_double(Vec2 u) const {
@@ -231,13 +223,13 @@ void SphericalRectangleF::sample_n(std::span<const Vec2> u, std::span<Vec3> out)
     return;
   }
   // The float map's set-up once; each sample as in sample().
-  const RectangleSetup<float> r = float_setup(m_x0, m_y0, m_h, m_w, m_l, m_ra, m_rd, m_solid_angle);
+  auto r = make_setup<float>(m_x0, m_y0, m_h, m_w, m_l);
+  r.solid_angle = m_solid_angle;
+  add_sampling(r);
   for (size_t j = 0; j < u.size(); ++j) {
     float x, y;
-    rectangle_bound::Terms terms;
-    sample_local<float>(r, u[j].x, u[j].y, &x, &y, &terms);
-    out[j] = rectangle_bound::within(terms) ? on_rectangle((x - m_x0) * m_unit, (y - m_y0) * m_unit)
-                                            : sample_in_double(u[j]);
+    const bool accurate = sample_local<float>(r, u[j].x, u[j].y, &x, &y);
+    out[j] = accurate ? on_rectangle((x - m_x0) * m_unit, (y - m_y0) * m_unit) : sample_in_double(u[j]);
   }
 }
 
