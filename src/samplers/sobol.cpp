@@ -105,11 +105,10 @@ void SobolSampler::start_pixel_sample(Pixel pixel, uint32_t index, uint32_t dime
                                   : replicate_index(index, m_replicates);
     c.sample = index;
     c.index = ri.index;
-    c.index_reversed = reverse_bits(ri.index);
     c.request_base = replicate_key(c.pixel_key, ri.replicate);
   }
   m_request_base = c.request_base;
-  m_index_reversed = c.index_reversed;
+  m_index_reversed = reverse_bits(c.index);
 }
 
 uint64_t SobolSampler::request_key() const {

@@ -72,7 +72,6 @@ class SobolSampler final : public Sampler {
     Pixel pixel{0, 0};
     uint32_t sample = 0;          // the sample's number in its pixel
     uint32_t index = 0;           // within the replicate
-    uint32_t index_reversed = 0;  // reverse_bits(index)
     uint64_t pixel_key = 0;       // hash of (pixel, seed)
     uint64_t request_base = 0;    // the sample's replicate's key
     bool valid = false;
