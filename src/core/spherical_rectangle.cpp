@@ -128,13 +128,13 @@ bool sample_local(const RectangleSetup<T>& r, T ux, T uy, T* x_out, T* y_out) {
   if constexpr (std::is_same_v<T, float>) {
     const T rel_f = T(2) * (std::abs(r.b0) + std::abs(r.b1)) / std::abs(num) + T(1) / std::abs(sin_au);
     const T err_x = (rel_f * f * f / q + T(1)) * std::abs(x);
-    const T err_y = T(2) * (std::abs(h0) + std::abs(h1)) * d / (den * root) + std::abs(y * x) / d2 * err_x + std::abs(y);
+    const T err_y =
+        T(2) * (std::abs(h0) + std::abs(h1)) * d / (den * root) + std::abs(y * x) / d2 * err_x + std::abs(y);
     // max(err_x / w, err_y / l) 2^-24 <= tolerance, NaN rejected, as
     // std::max orders it: a NaN err_x / w fails, a NaN err_y / l is
     // passed over (max returns its first argument). w and l are positive
     // unless they underflowed; then the quotients are formed.
-    const bool x_within = r.w > T(0) ? float_quotient_at_most(err_x, r.w, kBoundLimit)  //
-                                     : err_x / r.w <= kBoundLimit;
+    const bool x_within = r.w > T(0) ? float_quotient_at_most(err_x, r.w, kBoundLimit) : err_x / r.w <= kBoundLimit;
     const bool y_beyond = r.l > T(0) ? err_y == err_y && !float_quotient_at_most(err_y, r.l, kBoundLimit)
                                      : err_y / r.l > kBoundLimit;
     return q > T(0) && den > T(0) && x_within && !y_beyond;
