@@ -29,6 +29,9 @@ enum class LightSelection { All, Uniform, Power };
 // --replicates lies in [1, kMaxReplicates].
 inline constexpr int kMaxReplicates = 64;
 
+// The control-variate sample rule (RenderOptions::cv_samples).
+enum class CvSamples : uint8_t { Fixed, Adaptive, Auto };
+
 struct RenderOptions {
   int spp = 16;
   Estimator estimator = Estimator::Auto;
@@ -41,9 +44,11 @@ struct RenderOptions {
   int light_samples = 1;   // per hit and selected light
   int bsdf_samples = 1;    // per hit
   // Control-variate samples per covered light (cv, auto): fixed
-  // 2 x light_samples, or per pixel sample from the pixel's earlier samples
-  // in other replicates (control_variates.h, docs/estimators.md).
-  bool cv_adaptive = false;
+  // 2 x light_samples, adaptive per pixel sample from the pixel's earlier
+  // samples in other replicates, or auto: adaptive where one light of the
+  // scene can take the wide n, fixed otherwise (control_variates.h,
+  // docs/estimators.md).
+  CvSamples cv_samples = CvSamples::Auto;
   int threads = 0;         // 0: all cores
   bool quiet = false;
   float exposure = 0.0f;   // stops, for the PNG preview
@@ -57,9 +62,10 @@ LightSelection parse_light_selection(const std::string& name);
 std::vector<std::string> estimator_names();
 std::vector<std::string> shading_mode_names();
 std::vector<std::string> light_selection_names();
-// "fixed" -> false, "adaptive" -> true (RenderOptions::cv_adaptive); throws
+// "fixed", "adaptive", "auto" (RenderOptions::cv_samples); throws
 // InputError otherwise.
-bool parse_cv_samples(const std::string& name);
+CvSamples parse_cv_samples(const std::string& name);
+std::string to_string(CvSamples c);
 std::string to_string(Estimator e);
 std::string to_string(ShadingMode m);
 std::string to_string(LightSelection s);

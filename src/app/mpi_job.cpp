@@ -28,7 +28,7 @@ mpi::Bytes encode(const JobSpec& s) {
   w.put<int32_t>(s.code).put_string(s.scene_path).put_string(s.scene_digest).put_string(s.scene_files);
   w.put<int32_t>(o.spp).put(o.estimator).put(o.sampler).put<int32_t>(o.replicates).put<uint64_t>(o.seed);
   w.put<uint8_t>(o.shadows).put(o.shading).put(o.light_selection).put<int32_t>(o.light_samples);
-  w.put<int32_t>(o.bsdf_samples).put<int32_t>(o.threads).put<uint8_t>(s.strict_energy).put<uint8_t>(o.cv_adaptive);
+  w.put<int32_t>(o.bsdf_samples).put<int32_t>(o.threads).put<uint8_t>(s.strict_energy).put(o.cv_samples);
   return w.bytes;
 }
 
@@ -53,7 +53,7 @@ JobSpec decode_job(const mpi::Bytes& bytes) {
   o.bsdf_samples = r.get<int32_t>();
   o.threads = r.get<int32_t>();
   s.strict_energy = r.get<uint8_t>() != 0;
-  o.cv_adaptive = r.get<uint8_t>() != 0;
+  o.cv_samples = r.get<CvSamples>();
   return s;
 }
 

@@ -78,9 +78,9 @@ void declare_render_flags(CommandLine& cli, RenderCommand& cmd, const RenderOpti
   cli.integer("--bsdf-samples", f.bsdf_samples, 0, 4096, "BSDF samples per hit")
       ->default_str(std::to_string(d.bsdf_samples));
   cli.parsed(
-         "--cv-samples", f.cv_adaptive, [](const std::string& v) { return parse_cv_samples(v); }, "fixed|adaptive",
-         "Control-variate samples per hit: 2x light samples, or 16x where the pixel saw penumbra")
-      ->default_str(d.cv_adaptive ? "adaptive" : "fixed");
+         "--cv-samples", f.cv_samples, [](const std::string& v) { return parse_cv_samples(v); }, "fixed|adaptive|auto",
+         "Control-variate samples per hit: 2x light samples, 16x where the pixel saw penumbra, or auto (adaptive with one such light)")
+      ->default_str(to_string(d.cv_samples));
   cli.integer_pair("--resolution", f.resolution, 1, 32768, "Overrides camera.resolution")->default_str("the camera's");
   cli.parsed("--aov", cmd.aovs, parse_aov_list, "LIST of albedo,normal,depth,stderr", "Extra EXR channels");
   cli.number<float>("--exposure", f.exposure, "The PNG is scaled by 2^STOPS (the EXR never is)")
@@ -152,7 +152,7 @@ RenderOptions merge_options(const RenderCommand& cmd, const SceneDescription& de
     if (given.selection) options.light_selection = flags.light_selection;
     if (given.light_samples) options.light_samples = flags.light_samples;
     if (given.bsdf_samples) options.bsdf_samples = flags.bsdf_samples;
-    if (given.cv_samples) options.cv_adaptive = flags.cv_adaptive;
+    if (given.cv_samples) options.cv_samples = flags.cv_samples;
     options.resolution = flags.resolution;
   }
   if (given.exposure) options.exposure = flags.exposure;

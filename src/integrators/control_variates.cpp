@@ -82,7 +82,7 @@ ControlVariates::ControlVariates(const Scene& scene, const RenderOptions& option
     : m_scene(scene),
       m_shadows(options.shadows),
       m_samples(control_variate_samples(options)),
-      m_samples_wide(control_variate_samples_wide(options)) {
+      m_samples_wide(control_variate_samples_wide(scene, options)) {
   const size_t lights = scene.lights.size();
   m_check_hemisphere.assign(lights, 0);
   for (size_t k = 0; k < lights; ++k) m_sh.push_back(sh_control_variate(*scene.lights[k]));
@@ -111,18 +111,31 @@ int control_variate_samples(const RenderOptions& options) {
   return kSamplesPerLightSample * std::max(options.light_samples, 0);
 }
 
-int control_variate_samples_wide(const RenderOptions& options) {
-  return adaptive_cv_samples(options) ? kWideFactor * control_variate_samples(options)
-                                      : control_variate_samples(options);
+int control_variate_samples_wide(const Scene& scene, const RenderOptions& options) {
+  return adaptive_cv_samples(scene, options) ? kWideFactor * control_variate_samples(options)
+                                             : control_variate_samples(options);
 }
 
-bool adaptive_cv_samples(const RenderOptions& options) {
+int wide_cv_lights(const Scene& scene, Estimator estimator) {
+  int count = 0;
+  for (const auto& light : scene.lights) {
+    if (light->is_delta() || light->is_environment()) continue;
+    bool any = false;
+    for (const auto& bsdf : scene.bsdfs) any = any || ControlVariates::applies(*light, *bsdf, estimator);
+    count += any;
+  }
+  return count;
+}
+
+bool adaptive_cv_samples(const Scene& scene, const RenderOptions& options) {
+  if (options.cv_samples == CvSamples::Fixed) return false;
   const bool cv = options.estimator == Estimator::Cv || options.estimator == Estimator::Auto;
   // One randomisation of a quasi-random sampler has no independent earlier
   // samples to decide from (docs/estimators.md): fixed n there.
   const bool independent_peers =
       options.sampler == SamplerType::Independent || effective_replicates(options.sampler, options.replicates) > 1;
-  return options.cv_adaptive && cv && options.shadows && options.light_samples > 0 && independent_peers;
+  if (!cv || !options.shadows || options.light_samples <= 0 || !independent_peers) return false;
+  return options.cv_samples == CvSamples::Adaptive || wide_cv_lights(scene, options.estimator) == 1;
 }
 
 bool ControlVariates::applies(const Light& light, const Bsdf& bsdf, Estimator estimator) {
@@ -268,9 +281,10 @@ std::string light_estimators(const Scene& scene, const RenderOptions& options) {
       bool any = false;
       for (const auto& bsdf : scene.bsdfs) any = any || ControlVariates::applies(light, *bsdf, options.estimator);
       const bool lambert_only = options.estimator == Estimator::Auto && light.is_environment();
+      // Environments keep the narrow n (light_estimate).
       const std::string n = "n = " + std::to_string(control_variate_samples(options)) +
-                            (adaptive_cv_samples(options)
-                                 ? ", " + std::to_string(control_variate_samples_wide(options)) + " in penumbra"
+                            (adaptive_cv_samples(scene, options) && !light.is_environment()
+                                 ? ", " + std::to_string(control_variate_samples_wide(scene, options)) + " in penumbra"
                                  : "");
       method = !any || options.light_samples <= 0 ? "mis"
                : sh_control_variate(light)        ? "cv (order-2 spherical harmonics, " + n + ") on lambert, else mis"

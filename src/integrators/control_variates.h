@@ -46,11 +46,18 @@ int control_variate_samples(const RenderOptions& options);
 // dimensions and the same light samples whatever n is, so what a sample
 // reports does not depend on its own n. On only with cv or auto, shadows, at
 // least one light sample, and a sampler with independent earlier samples
-// (independent, or R > 1 replicates).
+// (independent, or R > 1 replicates); under CvSamples::Auto (the default)
+// only where exactly one light of the scene can take the wide n
+// (wide_cv_lights). Measured (docs/estimators.md): with one such light the
+// wide n paid (quad_occlusion 4.0x mis against 1.2x, the default scene 1.7x
+// against 1.5x), with two (mixed_lights) it lost (0.45x against 0.73x).
 inline constexpr int kWideFactor = 8;
-bool adaptive_cv_samples(const RenderOptions& options);
+bool adaptive_cv_samples(const Scene& scene, const RenderOptions& options);
+// The lights that can take the wide n: extended, not environments, with a
+// control variate on some material of the scene.
+int wide_cv_lights(const Scene& scene, Estimator estimator);
 // The wide n (the narrow one when the rule is off).
-int control_variate_samples_wide(const RenderOptions& options);
+int control_variate_samples_wide(const Scene& scene, const RenderOptions& options);
 
 class ControlVariates {
  public:

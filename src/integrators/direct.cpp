@@ -20,7 +20,7 @@ DirectIntegrator::DirectIntegrator(const Scene& scene, const RenderOptions& opti
 
 size_t DirectIntegrator::max_queued_shadow_rays() const {
   // A reserve per light: twice mis's light samples, or the control variate's n.
-  const int cv = m_cv ? control_variate_samples_wide(m_options) : 0;
+  const int cv = m_cv ? control_variate_samples_wide(m_scene, m_options) : 0;
   return m_extended.size() * size_t(std::max(2 * std::max(m_options.light_samples, 0), cv));
 }
 

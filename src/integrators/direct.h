@@ -44,7 +44,7 @@ class DirectIntegrator final : public Integrator {
   bool has_extended_lights() const { return !m_extended.empty(); }
   bool shadows() const { return m_options.shadows; }
   // Whether pixel samples choose their control-variate n (adaptive_cv_samples).
-  bool cv_adaptive() const { return m_cv && adaptive_cv_samples(m_options); }
+  bool cv_adaptive() const { return m_cv && adaptive_cv_samples(m_scene, m_options); }
 
   // At most how many rays one camera sample queues (each extended light's
   // light samples, twice that under a control variate; its direction

@@ -61,10 +61,14 @@ std::string name_of(const std::array<std::pair<const char*, T>, N>& table, T val
 }  // namespace
 
 Estimator parse_estimator(const std::string& name) { return parse_name(kEstimators, name, "estimator"); }
-bool parse_cv_samples(const std::string& name) {
-  if (name != "fixed" && name != "adaptive")
-    throw InputError("unknown control-variate sample rule '" + name + "' (expected fixed, adaptive)");
-  return name == "adaptive";
+CvSamples parse_cv_samples(const std::string& name) {
+  if (name == "fixed") return CvSamples::Fixed;
+  if (name == "adaptive") return CvSamples::Adaptive;
+  if (name == "auto") return CvSamples::Auto;
+  throw InputError("unknown control-variate sample rule '" + name + "' (expected fixed, adaptive, auto)");
+}
+std::string to_string(CvSamples c) {
+  return c == CvSamples::Fixed ? "fixed" : c == CvSamples::Adaptive ? "adaptive" : "auto";
 }
 ShadingMode parse_shading_mode(const std::string& name) { return parse_name(kShadingModes, name, "shading mode"); }
 LightSelection parse_light_selection(const std::string& name) {

@@ -2,6 +2,7 @@
 #include <radiant/render.h>
 
 #include "integrators/classic.h"
+#include "integrators/control_variates.h"
 #include "integrators/pass_executor.h"
 #include "integrators/pass_plan.h"
 #include "integrators/stop_policy.h"
@@ -187,7 +188,7 @@ std::map<std::string, std::string> render_metadata(const Scene& scene, const Ren
       {"light_selection", to_string(options.light_selection)},
       {"light_samples", std::to_string(options.light_samples)},
       {"bsdf_samples", std::to_string(options.bsdf_samples)},
-      {"cv_samples", options.cv_adaptive ? "adaptive" : "fixed"},
+      {"cv_samples", adaptive_cv_samples(scene, options) ? "adaptive" : "fixed"},  // auto resolved
       {"render_time_seconds", format_double(stats.seconds)},
       {"mean_relative_stderr", format_double(stats.mean_relative_stderr)},
       {"nonfinite_samples", std::to_string(stats.nonfinite_samples)},

@@ -220,8 +220,9 @@ Checkpoint read_state(const Image& image, const std::string& path) {
   o.light_selection = h.named("light_selection", parse_light_selection);
   o.light_samples = static_cast<int>(h.integer("light_samples", 4096));
   o.bsdf_samples = static_cast<int>(h.integer("bsdf_samples", 4096));
-  // Checkpoints from before adaptive control-variate samples had a fixed n.
-  o.cv_adaptive = image.metadata.count("cv_samples") && h.named("cv_samples", parse_cv_samples);
+  // Checkpoints from before adaptive control-variate samples had a fixed n;
+  // the header records the rule a render used (auto resolved).
+  o.cv_samples = image.metadata.count("cv_samples") ? h.named("cv_samples", parse_cv_samples) : CvSamples::Fixed;
   o.exposure = static_cast<float>(h.number("exposure"));
   o.resolution = std::make_pair(image.width, image.height);
   s.aovs = h.named("aovs", [](const std::string& v) { return v == "none" ? std::vector<std::string>{} : parse_aov_list(v); });

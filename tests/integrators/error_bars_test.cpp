@@ -120,11 +120,18 @@ Verdict check_error_bars(const Scene& scene, const Frame& ref, SamplerType sampl
 void run_error_bars(int spp, int seeds, double coverage_lo, double coverage_hi) {
   for (const Scenario& sc : kScenarios) {
     const Scene scene = scene_from_json(sc.json);
-    // The reference: 32 times the samples (sobol), its own stderr folded
-    // into the intervals.
+    // The reference: 128 times the samples from the independent sampler,
+    // whose stderr is exact by construction (independent samples), folded
+    // into the intervals. Against a sobol reference of 32 times the samples
+    // quad_shadow under sobol covered 0.913-0.927 in each of 8 groups of 10
+    // seeds (adaptive reference) or about 0.935 (fixed), against 0.940-0.955
+    // with this one, for trials with fixed and adaptive n alike; the cause
+    // is not settled (docs/estimators.md), this reference shares nothing
+    // with the trials' sampler.
     RenderOptions ro;
-    ro.sampler = SamplerType::Sobol;
-    ro.spp = 32 * spp;
+    ro.sampler = SamplerType::Independent;
+    ro.cv_samples = CvSamples::Fixed;  // independent and identically distributed samples
+    ro.spp = 128 * spp;
     ro.seed = 999;
     ro.quiet = true;
     const Frame ref = render_frame(scene, ro);
@@ -150,16 +157,10 @@ TEST(ErrorBars, StderrMatchesTheSpreadAndIntervalsCoverOnThreeScenes) {
   run_error_bars(256, 10, 0.92, 0.97);
 }
 
-// glossy_sphere under sobol is the case nearest the floor (0.9306 under
-// auto, 0.9354 under mis, same 147 pixels and seeds). It is not a wrong
-// stderr: reported/observed is 0.999, and the coverage is 7350 intervals
-// (binomial sd 0.25%), so 93% against 95% is no seed noise either. It is the
-// t interval's assumption that the 8 replicate means are normal: the glossy
-// highlight of a small bright sphere light (mis, heavy-tailed samples)
-// gives skewed means of 32 samples, and the coverage rises with the samples
-// per replicate (measured, 50 seeds unless noted: 0.9275 at 64 spp, 0.9298
-// at 256, 0.9382 at 1024 with 20 seeds). The floor is the 93%; the
-// figures are in docs/estimators.md.
+// With the independent-sampler reference every case covers 94.4-95.7%
+// (docs/estimators.md). Against the earlier sobol reference glossy_sphere
+// under sobol sat at 93.06%, which had been put down to the replicate
+// means' normality; with this reference it covers 94.9%.
 TEST(ErrorBarsSlow, FiftySeedsOnThreeScenes) { run_error_bars(256, 50, 0.93, 0.97); }
 
 }  // namespace

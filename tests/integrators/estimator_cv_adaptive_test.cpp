@@ -5,11 +5,13 @@
 // and over seeds with sobol replicates), exact where fully lit, the same
 // image for any thread count, and the same bits after an interruption inside
 // a pass and a resume through the checkpoint's state channels.
+#include <radiant/error.h>
 #include <radiant/film.h>
 #include <radiant/render.h>
 
 #include <gtest/gtest.h>
 
+#include "integrators/control_variates.h"
 #include "integrators/cv_receiver.h"
 #include "integrators/estimator_support.h"
 
@@ -24,8 +26,53 @@ constexpr double kAlpha = 1e-4;
 
 RenderOptions adaptive_options(int spp, SamplerType sampler, uint64_t seed, bool adaptive = true) {
   RenderOptions o = estimator_options(Estimator::Auto, spp, sampler, seed);
-  o.cv_adaptive = adaptive;
+  o.cv_samples = adaptive ? CvSamples::Adaptive : CvSamples::Fixed;
   return o;
+}
+
+// The default rule, auto: adaptive where exactly one light of the scene can
+// take the wide n (extended, not an environment, with a control variate on
+// some material), fixed otherwise; fixed and adaptive as asked; and neither
+// where the adaptive rule cannot run (mis, no shadows, one sobol replicate).
+TEST(CvSamplesAuto, AdaptiveWhereOneLightCanWidenFixedOtherwise) {
+  const std::string sky = R"({"type": "environment", "radiance": 1})";
+  const std::string point = R"({"type": "point", "position": [0, 1, 0], "intensity": 1})";
+  const Scene quad = scene_from_json(scene_json(lambert(), quad_light(), kPenumbra.x0));
+  const Scene quad_sky_point = scene_from_json(scene_json(lambert(), quad_light() + ", " + sky + ", " + point, kPenumbra.x0));
+  const Scene quad_sphere = scene_from_json(scene_json(lambert(), quad_light() + ", " + sphere_light(), kPenumbra.x0));
+  const Scene sky_only = scene_from_json(scene_json(lambert(), sky, kPenumbra.x0));
+  EXPECT_EQ(wide_cv_lights(quad, Estimator::Auto), 1);
+  EXPECT_EQ(wide_cv_lights(quad_sky_point, Estimator::Auto), 1);
+  EXPECT_EQ(wide_cv_lights(quad_sphere, Estimator::Auto), 2);
+  EXPECT_EQ(wide_cv_lights(sky_only, Estimator::Cv), 0);
+
+  RenderOptions o = estimator_options(Estimator::Auto, 4, SamplerType::Sobol, 1);
+  ASSERT_EQ(o.cv_samples, CvSamples::Auto);
+  EXPECT_TRUE(adaptive_cv_samples(quad, o));
+  EXPECT_TRUE(adaptive_cv_samples(quad_sky_point, o));
+  EXPECT_FALSE(adaptive_cv_samples(quad_sphere, o));
+  EXPECT_FALSE(adaptive_cv_samples(sky_only, o));
+  EXPECT_EQ(control_variate_samples_wide(quad, o), 16);
+  EXPECT_EQ(control_variate_samples_wide(quad_sphere, o), 2);
+  o.cv_samples = CvSamples::Adaptive;
+  EXPECT_TRUE(adaptive_cv_samples(quad_sphere, o));
+  o.cv_samples = CvSamples::Fixed;
+  EXPECT_FALSE(adaptive_cv_samples(quad, o));
+  o.cv_samples = CvSamples::Auto;
+  RenderOptions off = o;
+  off.estimator = Estimator::Mis;
+  EXPECT_FALSE(adaptive_cv_samples(quad, off));
+  off = o;
+  off.shadows = false;
+  EXPECT_FALSE(adaptive_cv_samples(quad, off));
+  off = o;
+  off.replicates = 1;
+  EXPECT_FALSE(adaptive_cv_samples(quad, off));
+  off.sampler = SamplerType::Independent;
+  EXPECT_TRUE(adaptive_cv_samples(quad, off));
+  EXPECT_EQ(parse_cv_samples("auto"), CvSamples::Auto);
+  EXPECT_EQ(to_string(CvSamples::Auto), "auto");
+  EXPECT_THROW(parse_cv_samples("wide"), InputError);
 }
 
 // The rule on a film (Film::cv_wide, cv_round_limit): narrow for samples 0

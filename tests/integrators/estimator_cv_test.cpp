@@ -198,7 +198,8 @@ TEST(EstimatorCv, AutoTakesTwoControlVariateSamplesPerLightSample) {
     EXPECT_EQ(a.mean, c.mean);
     EXPECT_EQ(a.stderr_, c.stderr_);
     EXPECT_NE(a.mean, pixel(quad, Estimator::Auto, 2 * k).mean);
-    const std::string n = "n = " + std::to_string(2 * k);
+    // One light that can widen: the default rule (auto) is adaptive.
+    const std::string n = "n = " + std::to_string(2 * k) + ", " + std::to_string(16 * k) + " in penumbra";
     EXPECT_EQ(a.header, "lights[0] quad: cv (" + n + ") where the material has a closed form, else mis");
     EXPECT_EQ(c.header, a.header);
   }
@@ -206,7 +207,7 @@ TEST(EstimatorCv, AutoTakesTwoControlVariateSamplesPerLightSample) {
   const Pixel a = pixel(sphere, Estimator::Auto, 1), m = pixel(sphere, Estimator::Mis, 1);
   EXPECT_EQ(a.mean, m.mean) << "mis's lights under auto keep light_samples";
   EXPECT_EQ(a.stderr_, m.stderr_);
-  EXPECT_EQ(a.header, "lights[0] sphere: cv (n = 2) where the material has a closed form, else mis");
+  EXPECT_EQ(a.header, "lights[0] sphere: cv (n = 2, 16 in penumbra) where the material has a closed form, else mis");
 }
 
 TEST(EstimatorCv, AutoIsTheDefaultAndTheHeaderNamesEachLightsMethod) {
@@ -219,13 +220,24 @@ TEST(EstimatorCv, AutoIsTheDefaultAndTheHeaderNamesEachLightsMethod) {
   RenderOptions o = estimator_options(Estimator::Auto, 1);
   const Image image = render(scene, o, {});
   EXPECT_EQ(image.metadata.at("estimator"), "auto");
+  // One light that can take the wide n (the quad; environments never do):
+  // the default rule resolves to adaptive, and the header says so.
+  EXPECT_EQ(RenderOptions{}.cv_samples, CvSamples::Auto);
+  EXPECT_EQ(image.metadata.at("cv_samples"), "adaptive");
   EXPECT_EQ(image.metadata.at("light_estimators"),
-            "lights[0] quad: cv (n = 2) where the material has a closed form, else mis; lights[1] point: exact; "
-            "lights[2] environment: cv (n = 2) on lambert, else mis");
+            "lights[0] quad: cv (n = 2, 16 in penumbra) where the material has a closed form, else mis; "
+            "lights[1] point: exact; lights[2] environment: cv (n = 2) on lambert, else mis");
   o.estimator = Estimator::Cv;
   EXPECT_EQ(render(scene, o, {}).metadata.at("light_estimators"),
+            "lights[0] quad: cv (n = 2, 16 in penumbra) where the material has a closed form, else mis; "
+            "lights[1] point: exact; lights[2] environment: cv (n = 2) where the material has a closed form, else mis");
+  o.cv_samples = CvSamples::Fixed;
+  const Image fixed = render(scene, o, {});
+  EXPECT_EQ(fixed.metadata.at("cv_samples"), "fixed");
+  EXPECT_EQ(fixed.metadata.at("light_estimators"),
             "lights[0] quad: cv (n = 2) where the material has a closed form, else mis; lights[1] point: exact; "
             "lights[2] environment: cv (n = 2) where the material has a closed form, else mis");
+  o.cv_samples = CvSamples::Auto;
   o.estimator = Estimator::Mis;
   EXPECT_EQ(render(scene, o, {}).metadata.at("light_estimators"),
             "lights[0] quad: mis; lights[1] point: exact; lights[2] environment: mis");

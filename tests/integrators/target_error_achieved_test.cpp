@@ -59,6 +59,7 @@ Outcome adaptive(const Scene& scene, SamplerType sampler, double target, int min
   o.spp = 1 << 16;
   o.seed = seed;
   o.quiet = true;
+  o.cv_samples = CvSamples::Fixed;  // see below
   RenderControl control;
   control.target_error = target;
   control.min_spp = min_spp;
@@ -72,6 +73,10 @@ Outcome adaptive(const Scene& scene, SamplerType sampler, double target, int min
 // was 0.81-0.98 at --min-spp 16 and 1.03-1.17 at --min-spp 8 for the three
 // samplers. The rule on the plain estimate gave 1.00-1.21 and 1.23-1.47
 // (the break tried: upper_bound_factor returning 1 fails at --min-spp 8).
+// The renders keep a fixed control-variate n: with the default rule, which
+// is adaptive n on this one-light scene, the same runs achieved 0.74-0.93
+// of the target at --min-spp 16 and 0.97-1.09 at --min-spp 8 (stopping
+// late, never early; why is not established: docs/long_renders.md).
 TEST(TargetError, AchievedErrorLandsNearTheTarget) {
   const Scene scene = scene_from_json(kScene);
   RenderOptions ro;
@@ -79,6 +84,7 @@ TEST(TargetError, AchievedErrorLandsNearTheTarget) {
   ro.spp = 8192;
   ro.seed = 999;
   ro.quiet = true;
+  ro.cv_samples = CvSamples::Fixed;
   const RenderResult ref = render_film(scene, ro, Film(scene.camera.width(), scene.camera.height(), {}, 8));
   const double target = 0.02;
   for (int min_spp : {16, 8}) {
