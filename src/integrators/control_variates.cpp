@@ -5,6 +5,7 @@
 #include "integrators/sh_control_variate.h"
 
 #include "bsdfs/lambert.h"
+#include "bsdfs/phong.h"
 
 #include <glm/vec3.hpp>
 
@@ -142,6 +143,8 @@ bool ControlVariates::applies(const Light& light, const Bsdf& bsdf, Estimator es
   if (sh_control_variate_applies(light, bsdf)) return estimator == Estimator::Cv;  // SH: cv only (measured)
   if (light.is_delta() || !has_closed_form(light, bsdf)) return false;
   if (estimator == Estimator::Auto && light.is_environment()) return dynamic_cast<const Lambert*>(&bsdf) != nullptr;
+  const auto* phong = dynamic_cast<const Phong*>(&bsdf);
+  if (estimator == Estimator::Auto && phong && phong->exponent() > float(kAutoMaxPhongExponent)) return false;
   return true;
 }
 

@@ -59,6 +59,13 @@ int wide_cv_lights(const Scene& scene, Estimator estimator);
 // The wide n (the narrow one when the rule is off).
 int control_variate_samples_wide(const Scene& scene, const RenderOptions& options);
 
+// The largest Phong exponent auto gives a control variate: the polygon
+// closed forms' moments (Arvo 1995) take time proportional to the exponent.
+// Measured (docs/estimators.md) on the hostile Phong floor under a quad
+// light at 16 spp, auto over mis in efficiency: 1.75x at exponent 16, 1.23x
+// at 64, 0.89x at 256, 0.41x at 1024, and 180x slower at 1e5.
+inline constexpr int kAutoMaxPhongExponent = 128;
+
 class ControlVariates {
  public:
   ControlVariates(const Scene& scene, const RenderOptions& options);
@@ -66,7 +73,8 @@ class ControlVariates {
   // Whether light k gets a control variate on this material wherever the
   // closed form matches the estimators' domain (cv: it has a closed form;
   // auto: also not an environment on a glossy material, where light
-  // sampling is a poor match for the lobe).
+  // sampling is a poor match for the lobe; and not a Phong lobe sharper
+  // than kAutoMaxPhongExponent).
   static bool applies(const Light& light, const Bsdf& bsdf, Estimator estimator);
 
   // Whether light k (an index into scene.lights) is estimated here at this

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "integrators/control_variates.h"
 #include "integrators/cv_receiver.h"
 #include "integrators/estimator_support.h"
 #include "support/closed_forms.h"
@@ -283,6 +284,23 @@ TEST(EstimatorCvSlow, AutoAgreesWithMisOnTheDefaultScene) {
   EXPECT_GT(std::abs(z_1pc), 4.0);
   EXPECT_LE(outliers, 1);
   EXPECT_GT(compared, a.width * a.height / 2);
+}
+
+// auto leaves Phong lobes sharper than kAutoMaxPhongExponent to mis (their
+// closed forms cost time in proportion to the exponent); cv keeps them.
+TEST(EstimatorCv, AutoLeavesSharpPhongLobesToMis) {
+  const auto scene_with = [](int exponent) {
+    return scene_from_json(R"({"camera": {"position": [0, 1, 2], "look_at": [0, 0, 0], "fov_y": 40, "resolution": [4, 4]},
+      "materials": {"m": {"type": "phong", "diffuse": 0.2, "specular": 0.5, "exponent": )" + std::to_string(exponent) + R"(}},
+      "shapes": [{"type": "quad", "corner": [-1, 0, -1], "edge_u": [0, 0, 2], "edge_v": [2, 0, 0], "material": "m"}],
+      "lights": [{"type": "quad", "corner": [-0.4, 1, -0.4], "edge_u": [0.8, 0, 0], "edge_v": [0, 0, 0.8], "radiance": 4}]})");
+  };
+  const Scene at_limit = scene_with(kAutoMaxPhongExponent), sharper = scene_with(kAutoMaxPhongExponent + 1);
+  EXPECT_TRUE(ControlVariates::applies(*at_limit.lights[0], *at_limit.bsdfs[0], Estimator::Auto));
+  EXPECT_FALSE(ControlVariates::applies(*sharper.lights[0], *sharper.bsdfs[0], Estimator::Auto));
+  EXPECT_TRUE(ControlVariates::applies(*sharper.lights[0], *sharper.bsdfs[0], Estimator::Cv));
+  RenderOptions o = estimator_options(Estimator::Auto, 1);
+  EXPECT_EQ(render(sharper, o, {}).metadata.at("light_estimators"), "lights[0] quad: mis");
 }
 
 }  // namespace
