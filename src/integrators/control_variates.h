@@ -46,11 +46,25 @@ int control_variate_samples(const RenderOptions& options);
 // dimensions and the same light samples whatever n is, so what a sample
 // reports does not depend on its own n. On only with cv or auto, shadows, at
 // least one light sample, and a sampler with independent earlier samples
-// (independent, or R > 1 replicates).
+// (independent, or R > 1 replicates); under CvSamples::Auto (the default)
+// only where exactly one light of the scene can take the wide n
+// (wide_cv_lights). Measured (docs/estimators.md): with one such light the
+// wide n paid (quad_occlusion 4.0x mis against 1.2x, the default scene 1.7x
+// against 1.5x), with two (mixed_lights) it lost (0.45x against 0.73x).
 inline constexpr int kWideFactor = 8;
-bool adaptive_cv_samples(const RenderOptions& options);
+bool adaptive_cv_samples(const Scene& scene, const RenderOptions& options);
+// The lights that can take the wide n: extended, not environments, with a
+// control variate on some material of the scene.
+int wide_cv_lights(const Scene& scene, Estimator estimator);
 // The wide n (the narrow one when the rule is off).
-int control_variate_samples_wide(const RenderOptions& options);
+int control_variate_samples_wide(const Scene& scene, const RenderOptions& options);
+
+// The largest Phong exponent auto gives a control variate: the polygon
+// closed forms' moments (Arvo 1995) take time proportional to the exponent.
+// Measured (docs/estimators.md) on the hostile Phong floor under a quad
+// light at 16 spp, auto over mis in efficiency: 1.75x at exponent 16, 1.23x
+// at 64, 0.89x at 256, 0.41x at 1024, and 180x slower at 1e5.
+inline constexpr int kAutoMaxPhongExponent = 128;
 
 class ControlVariates {
  public:
@@ -59,7 +73,8 @@ class ControlVariates {
   // Whether light k gets a control variate on this material wherever the
   // closed form matches the estimators' domain (cv: it has a closed form;
   // auto: also not an environment on a glossy material, where light
-  // sampling is a poor match for the lobe).
+  // sampling is a poor match for the lobe; and not a Phong lobe sharper
+  // than kAutoMaxPhongExponent).
   static bool applies(const Light& light, const Bsdf& bsdf, Estimator estimator);
 
   // Whether light k (an index into scene.lights) is estimated here at this

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "integrators/control_variates.h"
 #include "integrators/cv_receiver.h"
 #include "integrators/estimator_support.h"
 #include "support/closed_forms.h"
@@ -198,7 +199,8 @@ TEST(EstimatorCv, AutoTakesTwoControlVariateSamplesPerLightSample) {
     EXPECT_EQ(a.mean, c.mean);
     EXPECT_EQ(a.stderr_, c.stderr_);
     EXPECT_NE(a.mean, pixel(quad, Estimator::Auto, 2 * k).mean);
-    const std::string n = "n = " + std::to_string(2 * k);
+    // One light that can widen: the default rule (auto) is adaptive.
+    const std::string n = "n = " + std::to_string(2 * k) + ", " + std::to_string(16 * k) + " in penumbra";
     EXPECT_EQ(a.header, "lights[0] quad: cv (" + n + ") where the material has a closed form, else mis");
     EXPECT_EQ(c.header, a.header);
   }
@@ -206,7 +208,7 @@ TEST(EstimatorCv, AutoTakesTwoControlVariateSamplesPerLightSample) {
   const Pixel a = pixel(sphere, Estimator::Auto, 1), m = pixel(sphere, Estimator::Mis, 1);
   EXPECT_EQ(a.mean, m.mean) << "mis's lights under auto keep light_samples";
   EXPECT_EQ(a.stderr_, m.stderr_);
-  EXPECT_EQ(a.header, "lights[0] sphere: cv (n = 2) where the material has a closed form, else mis");
+  EXPECT_EQ(a.header, "lights[0] sphere: cv (n = 2, 16 in penumbra) where the material has a closed form, else mis");
 }
 
 TEST(EstimatorCv, AutoIsTheDefaultAndTheHeaderNamesEachLightsMethod) {
@@ -219,13 +221,24 @@ TEST(EstimatorCv, AutoIsTheDefaultAndTheHeaderNamesEachLightsMethod) {
   RenderOptions o = estimator_options(Estimator::Auto, 1);
   const Image image = render(scene, o, {});
   EXPECT_EQ(image.metadata.at("estimator"), "auto");
+  // One light that can take the wide n (the quad; environments never do):
+  // the default rule resolves to adaptive, and the header says so.
+  EXPECT_EQ(RenderOptions{}.cv_samples, CvSamples::Auto);
+  EXPECT_EQ(image.metadata.at("cv_samples"), "adaptive");
   EXPECT_EQ(image.metadata.at("light_estimators"),
-            "lights[0] quad: cv (n = 2) where the material has a closed form, else mis; lights[1] point: exact; "
-            "lights[2] environment: cv (n = 2) on lambert, else mis");
+            "lights[0] quad: cv (n = 2, 16 in penumbra) where the material has a closed form, else mis; "
+            "lights[1] point: exact; lights[2] environment: cv (n = 2) on lambert, else mis");
   o.estimator = Estimator::Cv;
   EXPECT_EQ(render(scene, o, {}).metadata.at("light_estimators"),
+            "lights[0] quad: cv (n = 2, 16 in penumbra) where the material has a closed form, else mis; "
+            "lights[1] point: exact; lights[2] environment: cv (n = 2) where the material has a closed form, else mis");
+  o.cv_samples = CvSamples::Fixed;
+  const Image fixed = render(scene, o, {});
+  EXPECT_EQ(fixed.metadata.at("cv_samples"), "fixed");
+  EXPECT_EQ(fixed.metadata.at("light_estimators"),
             "lights[0] quad: cv (n = 2) where the material has a closed form, else mis; lights[1] point: exact; "
             "lights[2] environment: cv (n = 2) where the material has a closed form, else mis");
+  o.cv_samples = CvSamples::Auto;
   o.estimator = Estimator::Mis;
   EXPECT_EQ(render(scene, o, {}).metadata.at("light_estimators"),
             "lights[0] quad: mis; lights[1] point: exact; lights[2] environment: mis");
@@ -271,6 +284,23 @@ TEST(EstimatorCvSlow, AutoAgreesWithMisOnTheDefaultScene) {
   EXPECT_GT(std::abs(z_1pc), 4.0);
   EXPECT_LE(outliers, 1);
   EXPECT_GT(compared, a.width * a.height / 2);
+}
+
+// auto leaves Phong lobes sharper than kAutoMaxPhongExponent to mis (their
+// closed forms cost time in proportion to the exponent); cv keeps them.
+TEST(EstimatorCv, AutoLeavesSharpPhongLobesToMis) {
+  const auto scene_with = [](int exponent) {
+    return scene_from_json(R"({"camera": {"position": [0, 1, 2], "look_at": [0, 0, 0], "fov_y": 40, "resolution": [4, 4]},
+      "materials": {"m": {"type": "phong", "diffuse": 0.2, "specular": 0.5, "exponent": )" + std::to_string(exponent) + R"(}},
+      "shapes": [{"type": "quad", "corner": [-1, 0, -1], "edge_u": [0, 0, 2], "edge_v": [2, 0, 0], "material": "m"}],
+      "lights": [{"type": "quad", "corner": [-0.4, 1, -0.4], "edge_u": [0.8, 0, 0], "edge_v": [0, 0, 0.8], "radiance": 4}]})");
+  };
+  const Scene at_limit = scene_with(kAutoMaxPhongExponent), sharper = scene_with(kAutoMaxPhongExponent + 1);
+  EXPECT_TRUE(ControlVariates::applies(*at_limit.lights[0], *at_limit.bsdfs[0], Estimator::Auto));
+  EXPECT_FALSE(ControlVariates::applies(*sharper.lights[0], *sharper.bsdfs[0], Estimator::Auto));
+  EXPECT_TRUE(ControlVariates::applies(*sharper.lights[0], *sharper.bsdfs[0], Estimator::Cv));
+  RenderOptions o = estimator_options(Estimator::Auto, 1);
+  EXPECT_EQ(render(sharper, o, {}).metadata.at("light_estimators"), "lights[0] quad: mis");
 }
 
 }  // namespace
