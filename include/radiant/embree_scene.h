@@ -53,6 +53,35 @@ struct HitLanes16 {
   alignas(64) unsigned prim_id[kWidth];
 };
 
+// Sixteen rays in Embree's 16-wide packet layout (RTCRay16, field for field:
+// src/accel/embree_scene.cpp checks it), written lane by lane where they are
+// made (the delta lights' shadow rays) and traced with no copy into a packet
+// (EmbreeScene::occluded below). time, id and flags are set once, by the
+// constructor (0, the lane, 0), and never change.
+struct RayLanes16 {
+  static constexpr size_t kWidth = 16;
+  alignas(64) float org_x[kWidth];
+  float org_y[kWidth], org_z[kWidth], tnear[kWidth];
+  float dir_x[kWidth], dir_y[kWidth], dir_z[kWidth], time[kWidth];
+  float tfar[kWidth];
+  unsigned mask[kWidth], id[kWidth], flags[kWidth];
+
+  RayLanes16();
+  void set(size_t lane, const Ray& r) {
+    org_x[lane] = r.o.x;
+    org_y[lane] = r.o.y;
+    org_z[lane] = r.o.z;
+    dir_x[lane] = r.d.x;
+    dir_y[lane] = r.d.y;
+    dir_z[lane] = r.d.z;
+    tnear[lane] = r.tnear;
+    tfar[lane] = r.tfar;
+    mask[lane] = r.mask;
+  }
+  // The ray in `lane` (tfar as the last query left it).
+  Ray ray(size_t lane) const;
+};
+
 class EmbreeScene {
  public:
   EmbreeScene();
@@ -90,6 +119,13 @@ class EmbreeScene {
   // packets (the hits TraceMode::Packet16 gives), ray i in lane i % 16 of
   // packets[i / 16]; lanes past the last ray report no hit.
   void intersect(std::span<const Ray> rays, std::span<HitLanes16> packets, bool coherent) const;
+  // blocked[i] = 1 when something blocks ray i of the first `count` rays of
+  // `packets` (ray i in lane i % 16 of packets[i / 16]): the rays
+  // TraceMode::Packet16 would trace, with the same answers, without loading
+  // them into packets. Lanes past `count` in the last packet are given its
+  // first ray and switched off, as occluded(rays, ...) does; the tfar of a
+  // blocked ray becomes -infinity (Embree's mark).
+  void occluded(std::span<RayLanes16> packets, size_t count, std::span<uint8_t> blocked) const;
   RayHit intersect(const Ray& ray) const;
   // True when anything lies on the ray within (tnear, tfar).
   bool occluded(const Ray& ray) const;

@@ -6,6 +6,8 @@
 
 #include <radiant/math.h>
 
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <span>
@@ -20,6 +22,33 @@ struct ShadingPoint {
   Vec3 p{0.0f};
   Vec3 n{0, 0, 1};
   Vec3 ng{0, 0, 1};
+};
+
+// The receivers of a batch read where they lie (the tile renderer's hit
+// records, in place): receiver k is the record index[k] of an array of
+// records `stride` bytes apart, each with its position at offset 0 and its
+// shading and geometric normals at n_offset and ng_offset (a ShadingPoint's
+// p, n, ng). of() views an array of ShadingPoints.
+struct ReceiverPoints {
+  const std::byte* base = nullptr;
+  size_t stride = sizeof(ShadingPoint);
+  size_t n_offset = offsetof(ShadingPoint, n);
+  size_t ng_offset = offsetof(ShadingPoint, ng);
+  std::span<const uint32_t> index;
+
+  static ReceiverPoints of(std::span<const ShadingPoint> points, std::span<const uint32_t> index) {
+    return {reinterpret_cast<const std::byte*>(points.data()), sizeof(ShadingPoint), offsetof(ShadingPoint, n),
+            offsetof(ShadingPoint, ng), index};
+  }
+  size_t size() const { return index.size(); }
+  // Receiver k's position, or one of its normals, as three floats.
+  Vec3 p(size_t k) const { return at(k, 0); }
+  ShadingPoint point(size_t k) const { return {at(k, 0), at(k, n_offset), at(k, ng_offset)}; }
+
+ private:
+  Vec3 at(size_t k, size_t offset) const {
+    return load_vec3(*reinterpret_cast<const Vec3*>(base + size_t(index[k]) * stride + offset));
+  }
 };
 
 // A light sample. li is the incident radiance (or, for a delta light, the
@@ -70,12 +99,13 @@ class Light {
   virtual void sample_li_n(const ShadingPoint& sp, std::span<const Vec2> u, LightStrategy strategy,
                            std::span<std::optional<LightSample>> out) const;
   // sample_li for a batch of receivers with the same u (the tile
-  // renderer's delta lights: one call per light for a round of hits):
-  // out[i] is what sample_li(points[i], u, strategy) returns, or a sample
-  // with li = 0 where it returns nothing. out is as long as points. The
-  // default loops over sample_li; the delta lights override it with a loop
-  // the compiler sees through (no virtual call per receiver).
-  virtual void sample_li_batch(std::span<const ShadingPoint> points, Vec2 u, LightStrategy strategy,
+  // renderer's delta lights: one call per light for a round of hits, read
+  // in place): out[k] is what sample_li(points.point(k), u, strategy)
+  // returns, or a sample with li = 0 where it returns nothing. out is as
+  // long as points. The default loops over sample_li; the delta lights
+  // override it with a loop the compiler sees through (no virtual call per
+  // receiver), reading only the positions.
+  virtual void sample_li_batch(const ReceiverPoints& points, Vec2 u, LightStrategy strategy,
                                std::span<LightSample> out) const;
   // Solid-angle density with which sample_li would have produced wi reaching
   // the point `hit` on the light; 0 for delta lights.

@@ -9,6 +9,7 @@
 #include <radiant/light.h>
 #include <radiant/math.h>
 
+#include <cstddef>
 #include <memory>
 #include <optional>
 #include <span>
@@ -73,6 +74,13 @@ struct SurfaceHit {
   ShadingPoint shading_point() const { return {p, ns, ng}; }
   LightHit light_hit() const { return {p, ng_light, t, static_cast<int>(prim)}; }
 };
+
+// The receivers hits[index[k]], read in place by Light::sample_li_batch.
+inline ReceiverPoints receiver_points(std::span<const SurfaceHit> hits, std::span<const uint32_t> index) {
+  static_assert(offsetof(SurfaceHit, p) == 0);
+  return {reinterpret_cast<const std::byte*>(hits.data()), sizeof(SurfaceHit), offsetof(SurfaceHit, ns),
+          offsetof(SurfaceHit, ng), index};
+}
 
 enum class AmbientMode { None, Constant, Auto };
 struct Ambient {
@@ -140,6 +148,9 @@ class Scene {
   // Any-hit queries for a batch of rays (the render loop's deferred shadow
   // rays) in 16-wide packets: blocked[i] = 1 when something blocks rays[i].
   void occluded(std::span<const Ray> rays, std::span<uint8_t> blocked) const;
+  // The same for rays already in packet layout (EmbreeScene::occluded):
+  // the first `count` rays of `packets`.
+  void occluded(std::span<RayLanes16> packets, size_t count, std::span<uint8_t> blocked) const;
   // Closest hits for a batch of incoherent rays (a round's direction
   // samples, in 16-wide packets), as raw records: the caller builds a
   // SurfaceHit (surface_hit) only where the next stage needs one, and

@@ -10,6 +10,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <cstddef>
 #include <cstring>
 #include <mutex>
 #include <string>
@@ -371,6 +372,57 @@ void EmbreeScene::occluded(std::span<const Ray> rays, std::span<uint8_t> blocked
     }
   }
   bump(m_impl->slot().occluded, rays.size());
+}
+
+// RayLanes16 is RTCRay16 field for field, so a packet is traced as it is.
+static_assert(sizeof(RayLanes16) == sizeof(RTCRay16) && alignof(RayLanes16) >= alignof(RTCRay16));
+static_assert(offsetof(RayLanes16, org_x) == offsetof(RTCRay16, org_x) &&
+              offsetof(RayLanes16, org_y) == offsetof(RTCRay16, org_y) &&
+              offsetof(RayLanes16, org_z) == offsetof(RTCRay16, org_z) &&
+              offsetof(RayLanes16, tnear) == offsetof(RTCRay16, tnear) &&
+              offsetof(RayLanes16, dir_x) == offsetof(RTCRay16, dir_x) &&
+              offsetof(RayLanes16, dir_y) == offsetof(RTCRay16, dir_y) &&
+              offsetof(RayLanes16, dir_z) == offsetof(RTCRay16, dir_z) &&
+              offsetof(RayLanes16, time) == offsetof(RTCRay16, time) &&
+              offsetof(RayLanes16, tfar) == offsetof(RTCRay16, tfar) &&
+              offsetof(RayLanes16, mask) == offsetof(RTCRay16, mask) &&
+              offsetof(RayLanes16, id) == offsetof(RTCRay16, id) &&
+              offsetof(RayLanes16, flags) == offsetof(RTCRay16, flags));
+
+RayLanes16::RayLanes16() {
+  for (size_t k = 0; k < kWidth; ++k) {
+    set(k, Ray{});
+    time[k] = 0.0f;
+    id[k] = unsigned(k);
+    flags[k] = 0;
+  }
+}
+
+Ray RayLanes16::ray(size_t lane) const {
+  Ray r;
+  r.o = Vec3(org_x[lane], org_y[lane], org_z[lane]);
+  r.d = Vec3(dir_x[lane], dir_y[lane], dir_z[lane]);
+  r.tnear = tnear[lane];
+  r.tfar = tfar[lane];
+  r.mask = mask[lane];
+  return r;
+}
+
+void EmbreeScene::occluded(std::span<RayLanes16> packets, size_t count, std::span<uint8_t> blocked) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  constexpr size_t W = RayLanes16::kWidth;
+  for (size_t i = 0, j = 0; i < count; i += W, ++j) {
+    RayLanes16& p = packets[j];
+    const size_t n = std::min(W, count - i);
+    alignas(4 * W) int valid[W];
+    for (size_t k = 0; k < W; ++k) valid[k] = k < n ? -1 : 0;
+    for (size_t k = n; k < W; ++k) p.set(k, p.ray(0));
+    rtcOccluded16(valid, m_impl->scene, &context, reinterpret_cast<RTCRay16*>(&p));
+    for (size_t k = 0; k < n; ++k) blocked[i + k] = p.tfar[k] == -kInfinity;
+  }
+  bump(m_impl->slot().occluded, count);
 }
 
 bool EmbreeScene::occluded(const Ray& ray) const {

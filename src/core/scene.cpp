@@ -179,6 +179,10 @@ void Scene::occluded(std::span<const Ray> rays, std::span<uint8_t> blocked) cons
   m_accel->occluded(rays, blocked, TraceMode::Packet16);
 }
 
+void Scene::occluded(std::span<RayLanes16> packets, size_t count, std::span<uint8_t> blocked) const {
+  m_accel->occluded(packets, count, blocked);
+}
+
 RayCounts Scene::ray_counts() const { return m_accel->ray_counts(); }
 
 double Scene::build_seconds() const { return m_accel->build_seconds(); }

@@ -7,6 +7,7 @@
 // allocates.
 #pragma once
 
+#include <radiant/embree_scene.h>
 #include <radiant/math.h>
 
 #include <cstdint>
@@ -52,6 +53,34 @@ struct ShadowQueue {
     probes.clear();
   }
   bool wants_wide(int light) const { return current < wide.size() && (wide[current] >> (unsigned(light) % 32u)) & 1u; }
+};
+
+// Shadow rays written straight into Embree's packet layout (the delta
+// lights'), with what each adds to its sample when clear: ray k is lane
+// k % 16 of packets[k / 16]. The packets are kept across rounds (and only
+// grow), so that their constant fields are written once.
+struct ShadowPackets {
+  std::vector<RayLanes16> packets;
+  std::vector<Rgb> contributions;
+  std::vector<uint32_t> samples;
+
+  size_t size() const { return samples.size(); }
+  void reserve(size_t rays) {
+    packets.reserve((rays + RayLanes16::kWidth - 1) / RayLanes16::kWidth);
+    contributions.reserve(rays);
+    samples.reserve(rays);
+  }
+  void clear() {
+    contributions.clear();
+    samples.clear();
+  }
+  void add(const Ray& ray, const Rgb& contribution, uint32_t sample) {
+    const size_t k = samples.size();
+    if (k / RayLanes16::kWidth == packets.size()) packets.emplace_back();
+    packets[k / RayLanes16::kWidth].set(k % RayLanes16::kWidth, ray);
+    contributions.push_back(contribution);
+    samples.push_back(sample);
+  }
 };
 
 // Direction samples of the direction technique (uniform, cosine, bsdf, the

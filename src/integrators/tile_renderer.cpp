@@ -28,9 +28,7 @@ TileRenderer::TileRenderer(const Scene& scene, const Integrator& integrator, con
   const size_t delta_lights = size_t(std::count_if(scene.lights.begin(), scene.lights.end(),
                                                    [](const auto& light) { return light->is_delta(); }));
   m_delta.reserve(kRoundSamples);
-  m_delta_shadows.rays.reserve(kRoundSamples * delta_lights);
-  m_delta_shadows.contributions.reserve(kRoundSamples * delta_lights);
-  m_delta_shadows.samples.reserve(kRoundSamples * delta_lights);
+  m_delta_shadows.reserve(kRoundSamples * delta_lights);
   const size_t shadows = std::min(kRoundSamples * (m_direct->max_queued_shadow_rays() + delta_lights), kMaxReserved);
   const size_t directions = std::min(kRoundSamples * m_direct->max_queued_direction_rays(), kMaxReserved);
   m_queues.shadows.rays.reserve(shadows);
@@ -136,13 +134,9 @@ void TileRenderer::shade() {
     }
     return;
   }
-  m_delta.clear();
   m_delta_shadows.clear();
-  for (size_t i = 0; i < count; ++i) {
-    m_values[i] = Rgb(0.0f);
-    if (m_found[i] && m_hits[i].bsdf) m_delta.add(m_hits[i], -m_rays[i].d, static_cast<uint32_t>(i));
-  }
-  m_delta.shade(m_scene, m_direct->shadows(), m_delta_shadows, m_values);
+  std::fill(m_values.begin(), m_values.end(), Rgb(0.0f));
+  m_delta.shade(m_scene, m_rays, m_hits, m_found, m_direct->shadows(), m_delta_shadows, m_values);
   const bool extended = m_direct->has_extended_lights();
   if (m_cv_adaptive) {
     m_queues.shadows.wide.resize(count);
@@ -182,14 +176,18 @@ void TileRenderer::trace_directions() {
 // lights' in light order, then its extended lights' in queue order, the
 // order in which li() adds them.
 void TileRenderer::trace_shadows() {
-  for (const ShadowQueue* q : {&m_delta_shadows, &m_queues.shadows}) {
-    m_blocked.resize(q->rays.size());
-    m_scene.occluded(q->rays, m_blocked);
-    for (size_t j = 0; j < q->rays.size(); ++j)
-      if (!m_blocked[j]) m_values[q->samples[j]] += q->contributions[j];
-  }
-  // The penumbra probes that reached their light (adaptive n).
+  // The delta lights' rays, already in packets.
+  const ShadowPackets& d = m_delta_shadows;
+  m_blocked.resize(d.size());
+  m_scene.occluded(m_delta_shadows.packets, d.size(), m_blocked);
+  for (size_t j = 0; j < d.size(); ++j)
+    if (!m_blocked[j]) m_values[d.samples[j]] += d.contributions[j];
   ShadowQueue& q = m_queues.shadows;
+  m_blocked.resize(q.rays.size());
+  m_scene.occluded(q.rays, m_blocked);
+  for (size_t j = 0; j < q.rays.size(); ++j)
+    if (!m_blocked[j]) m_values[q.samples[j]] += q.contributions[j];
+  // The penumbra probes that reached their light (adaptive n).
   for (const auto& probe : q.probes)
     if (!m_blocked[probe.first]) q.partial[q.samples[probe.first]] ^= probe.second;
 }

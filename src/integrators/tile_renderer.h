@@ -74,7 +74,7 @@ class TileRenderer {
   std::vector<uint8_t> m_blocked;
   RayQueues m_queues;
   DeltaLightBatch m_delta;
-  ShadowQueue m_delta_shadows;  // the delta lights' rays, light by light
+  ShadowPackets m_delta_shadows;  // the delta lights' rays, light by light
   std::vector<RayHit> m_direction_hits;
   std::vector<Rgb> m_direction_sums;  // per sample: its direction technique's sum
 };

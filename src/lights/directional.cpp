@@ -24,9 +24,9 @@ std::optional<LightSample> DirectionalLight::sample_li(const ShadingPoint& sp, V
   return sample_at(sp.p);
 }
 
-void DirectionalLight::sample_li_batch(std::span<const ShadingPoint> points, Vec2, LightStrategy,
+void DirectionalLight::sample_li_batch(const ReceiverPoints& points, Vec2, LightStrategy,
                                        std::span<LightSample> out) const {
-  for (size_t i = 0; i < points.size(); ++i) out[i] = sample_at(points[i].p);
+  for (size_t i = 0; i < points.size(); ++i) out[i] = sample_at(points.p(i));
 }
 
 }  // namespace radiant

@@ -9,10 +9,10 @@ void Light::sample_li_n(const ShadingPoint& sp, std::span<const Vec2> u, LightSt
   for (size_t j = 0; j < u.size(); ++j) out[j] = sample_li(sp, u[j], strategy);
 }
 
-void Light::sample_li_batch(std::span<const ShadingPoint> points, Vec2 u, LightStrategy strategy,
+void Light::sample_li_batch(const ReceiverPoints& points, Vec2 u, LightStrategy strategy,
                             std::span<LightSample> out) const {
   for (size_t i = 0; i < points.size(); ++i) {
-    const auto s = sample_li(points[i], u, strategy);
+    const auto s = sample_li(points.point(i), u, strategy);
     out[i] = s ? *s : LightSample{};
   }
 }

@@ -43,7 +43,7 @@ std::optional<LightSample> PointLight::sample_li(const ShadingPoint& sp, Vec2, L
   return s;
 }
 
-void PointLight::sample_li_batch(std::span<const ShadingPoint> points, Vec2, LightStrategy,
+void PointLight::sample_li_batch(const ReceiverPoints& points, Vec2, LightStrategy,
                                  std::span<LightSample> out) const {
   size_t i = 0;
 #if defined(__SSE2__)
@@ -53,13 +53,13 @@ void PointLight::sample_li_batch(std::span<const ShadingPoint> points, Vec2, Lig
   // to the bit. A group with a point at the light goes one at a time.
   const __m128 zero = _mm_setzero_ps();
   for (; i + 4 <= points.size(); i += 4) {
-    const ShadingPoint* q = &points[i];
+    const Vec3 q[4] = {points.p(i), points.p(i + 1), points.p(i + 2), points.p(i + 3)};
     __m128 d[3];
     for (int c = 0; c < 3; ++c)
-      d[c] = _mm_sub_ps(_mm_set1_ps(m_position[c]), _mm_setr_ps(q[0].p[c], q[1].p[c], q[2].p[c], q[3].p[c]));
+      d[c] = _mm_sub_ps(_mm_set1_ps(m_position[c]), _mm_setr_ps(q[0][c], q[1][c], q[2][c], q[3][c]));
     const __m128 r2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(d[0], d[0]), _mm_mul_ps(d[1], d[1])), _mm_mul_ps(d[2], d[2]));
     if (_mm_movemask_ps(_mm_cmpgt_ps(r2, zero)) != 0xf) {
-      for (int k = 0; k < 4; ++k) out[i + k] = sample_at(q[k].p);
+      for (int k = 0; k < 4; ++k) out[i + k] = sample_at(q[k]);
       continue;
     }
     const __m128 r = _mm_sqrt_ps(r2);
@@ -80,7 +80,7 @@ void PointLight::sample_li_batch(std::span<const ShadingPoint> points, Vec2, Lig
     }
   }
 #endif
-  for (; i < points.size(); ++i) out[i] = sample_at(points[i].p);
+  for (; i < points.size(); ++i) out[i] = sample_at(points.p(i));
 }
 
 }  // namespace radiant

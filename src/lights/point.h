@@ -16,7 +16,7 @@ class PointLight final : public Light {
   static std::unique_ptr<Light> create(const ParamSet& params);
 
   std::optional<LightSample> sample_li(const ShadingPoint& sp, Vec2 u, LightStrategy strategy) const override;
-  void sample_li_batch(std::span<const ShadingPoint> points, Vec2 u, LightStrategy strategy,
+  void sample_li_batch(const ReceiverPoints& points, Vec2 u, LightStrategy strategy,
                        std::span<LightSample> out) const override;
   float pdf_li(const ShadingPoint&, Vec3, const LightHit&, LightStrategy) const override { return 0.0f; }
   bool is_delta() const override { return true; }

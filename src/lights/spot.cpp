@@ -61,9 +61,9 @@ std::optional<LightSample> SpotLight::sample_li(const ShadingPoint& sp, Vec2, Li
   return s;
 }
 
-void SpotLight::sample_li_batch(std::span<const ShadingPoint> points, Vec2, LightStrategy,
+void SpotLight::sample_li_batch(const ReceiverPoints& points, Vec2, LightStrategy,
                                 std::span<LightSample> out) const {
-  for (size_t i = 0; i < points.size(); ++i) out[i] = sample_at(points[i].p);
+  for (size_t i = 0; i < points.size(); ++i) out[i] = sample_at(points.p(i));
 }
 
 }  // namespace radiant

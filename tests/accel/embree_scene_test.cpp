@@ -81,6 +81,38 @@ INSTANTIATE_TEST_SUITE_P(EmbreeScene, TraceModes,
                                            TraceMode::Stream),
                          [](const auto& info) { return std::string(to_string(info.param)); });
 
+// Rays written into packets (RayLanes16) trace as the same rays through
+// occluded(rays): an odd count, so the last packet is partly empty; its
+// unused lanes report nothing, and the rays are counted once.
+TEST(EmbreeScene, OccludedPacketsMatchRays) {
+  const Scene scene = traced_scene();
+  const std::vector<Ray> rays = ray_mix(scene);
+  ASSERT_NE(rays.size() % RayLanes16::kWidth, 0u);
+  std::vector<RayLanes16> packets((rays.size() + RayLanes16::kWidth - 1) / RayLanes16::kWidth);
+  for (size_t i = 0; i < rays.size(); ++i) packets[i / 16].set(i % 16, rays[i]);
+  std::vector<uint8_t> expected(rays.size()), blocked(rays.size() + 20, 7);
+  scene.accel().occluded(rays, expected, TraceMode::Single);
+  const RayCounts before = scene.accel().ray_counts();
+  scene.accel().occluded(packets, rays.size(), blocked);
+  EXPECT_EQ(scene.accel().ray_counts().occluded - before.occluded, rays.size());
+  size_t n = 0;
+  for (size_t i = 0; i < rays.size(); ++i) {
+    ASSERT_EQ(blocked[i], expected[i]) << "ray " << i;
+    n += expected[i];
+  }
+  for (size_t i = rays.size(); i < blocked.size(); ++i) EXPECT_EQ(blocked[i], 7) << i;
+  EXPECT_GT(n, rays.size() / 4);
+  EXPECT_LT(n, rays.size() * 9 / 10);
+  // What a ray reads back is what was written, and the constant fields.
+  const Ray r = packets[2].ray(5);
+  EXPECT_EQ(r.o, rays[37].o);
+  EXPECT_EQ(r.d, rays[37].d);
+  EXPECT_EQ(r.mask, rays[37].mask);
+  EXPECT_EQ(packets[2].id[5], 5u);
+  EXPECT_EQ(packets[2].time[5], 0.0f);
+  EXPECT_EQ(packets[2].flags[5], 0u);
+}
+
 TEST(EmbreeSceneCounts, CountQueriesPerKind) {
   const Scene scene = traced_scene();
   const std::vector<Ray> rays = ray_mix(scene);

@@ -51,6 +51,19 @@ Hits camera_hits(const Scene& scene) {
 // Bitwise equal (Rgb is a Vec3).
 bool same(Vec3 a, Vec3 b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
 
+// A batch's sample against sample_li's (li = 0 where it gives none).
+void check_sample(const LightSample& out, const std::optional<LightSample>& s, size_t k) {
+  if (!s) {
+    EXPECT_TRUE(is_black(out.li)) << k;
+    return;
+  }
+  EXPECT_TRUE(same(out.li, s->li)) << k;
+  EXPECT_TRUE(same(out.wi, s->wi)) << k;
+  EXPECT_EQ(out.pdf, s->pdf) << k;
+  EXPECT_EQ(out.dist, s->dist) << k;
+  EXPECT_EQ(out.delta, s->delta) << k;
+}
+
 TEST(DeltaLightBatch, SameSumsAndShadowRaysAsPerHit) {
   const Scene scene = scene_from_json(kDeltaScene);
   const Hits h = camera_hits(scene);
@@ -58,12 +71,19 @@ TEST(DeltaLightBatch, SameSumsAndShadowRaysAsPerHit) {
   for (bool shadows : {false, true}) {
     SCOPED_TRACE(shadows ? "shadows" : "no shadows");
     DeltaLightBatch batch;
-    ShadowQueue batch_queue;
+    ShadowPackets batch_queue;
     std::vector<Rgb> sums(h.hits.size(), Rgb(0.0f));
-    for (size_t i = 0; i < h.hits.size(); ++i) batch.add(h.hits[i], -h.rays[i].d, uint32_t(i));
-    batch.shade(scene, shadows, batch_queue, sums);
+    // Some hits marked as misses: they receive nothing.
+    std::vector<uint8_t> found(h.hits.size(), 1);
+    for (size_t i = 3; i < found.size(); i += 7) found[i] = 0;
+    batch.shade(scene, h.rays, h.hits, found, shadows, batch_queue, sums);
     size_t queued = 0, lit = 0;
     for (size_t i = 0; i < h.hits.size(); ++i) {
+      if (!found[i]) {
+        EXPECT_TRUE(same(sums[i], Rgb(0.0f))) << i;
+        for (size_t j = 0; j < batch_queue.size(); ++j) EXPECT_NE(batch_queue.samples[j], i);
+        continue;
+      }
       // The per-hit path, with its own queue.
       const SurfaceHit& hit = h.hits[i];
       ShadowQueue reference_queue;
@@ -74,12 +94,15 @@ TEST(DeltaLightBatch, SameSumsAndShadowRaysAsPerHit) {
       lit += !is_black(reference);
       // This sample's rays in the batch's queue, in their order.
       size_t k = 0;
-      for (size_t j = 0; j < batch_queue.rays.size(); ++j) {
+      for (size_t j = 0; j < batch_queue.size(); ++j) {
         if (batch_queue.samples[j] != i) continue;
         ASSERT_LT(k, reference_queue.rays.size()) << i;
-        EXPECT_TRUE(same(batch_queue.rays[j].o, reference_queue.rays[k].o)) << i;
-        EXPECT_TRUE(same(batch_queue.rays[j].d, reference_queue.rays[k].d)) << i;
-        EXPECT_EQ(batch_queue.rays[j].tfar, reference_queue.rays[k].tfar) << i;
+        const Ray ray = batch_queue.packets[j / 16].ray(j % 16);
+        EXPECT_TRUE(same(ray.o, reference_queue.rays[k].o)) << i;
+        EXPECT_TRUE(same(ray.d, reference_queue.rays[k].d)) << i;
+        EXPECT_EQ(ray.tfar, reference_queue.rays[k].tfar) << i;
+        EXPECT_EQ(ray.tnear, reference_queue.rays[k].tnear) << i;
+        EXPECT_EQ(ray.mask, reference_queue.rays[k].mask) << i;
         EXPECT_TRUE(same(batch_queue.contributions[j], reference_queue.contributions[k])) << i;
         ++k;
       }
@@ -96,9 +119,12 @@ TEST(DeltaLightBatch, SameSumsAndShadowRaysAsPerHit) {
   }
 }
 
+// Both views of the receivers: ShadingPoints, and the hit records in place
+// (receiver_points, as the tile renderer reads them), each by an index that
+// skips and reorders receivers.
 TEST(LightBatch, SampleLiBatchIsSampleLi) {
   const Scene scene = scene_from_json(kDeltaScene);
-  const Hits h = camera_hits(scene);
+  Hits h = camera_hits(scene);
   std::vector<ShadingPoint> points;
   for (const SurfaceHit& hit : h.hits) points.push_back(hit.shading_point());
   // A receiver at the point light itself: no sample (li = 0); once inside
@@ -107,22 +133,33 @@ TEST(LightBatch, SampleLiBatchIsSampleLi) {
   const ShadingPoint at_light{Vec3(0.5f, 1.5f, 1.0f), Vec3(0, 1, 0), Vec3(0, 1, 0)};
   points.insert(points.begin() + 1, at_light);
   points.push_back(at_light);
-  std::vector<LightSample> out(points.size());
-  for (const auto& light : scene.lights) {
-    SCOPED_TRACE(light->name());
-    const Vec2 u(0.3f, 0.7f);
-    light->sample_li_batch(points, u, LightStrategy::Best, out);
-    for (size_t i = 0; i < points.size(); ++i) {
-      const auto s = light->sample_li(points[i], u, LightStrategy::Best);
-      if (!s) {
-        EXPECT_TRUE(is_black(out[i].li)) << i;
-        continue;
+  SurfaceHit hit_at_light;
+  hit_at_light.p = at_light.p;
+  hit_at_light.ns = at_light.n;
+  hit_at_light.ng = Vec3(1, 0, 0);  // differs from ns: the view must tell them apart
+  h.hits.insert(h.hits.begin() + 1, hit_at_light);
+  h.hits.push_back(hit_at_light);
+  // Every receiver once, backwards, and every third twice.
+  std::vector<uint32_t> index;
+  for (size_t i = points.size(); i-- > 0;) {
+    index.push_back(uint32_t(i));
+    if (i % 3 == 0) index.push_back(uint32_t(i));
+  }
+  std::vector<LightSample> out(index.size());
+  for (bool in_place : {false, true}) {
+    SCOPED_TRACE(in_place ? "hit records" : "shading points");
+    const ReceiverPoints view =
+        in_place ? receiver_points(h.hits, index) : ReceiverPoints::of(points, index);
+    for (const auto& light : scene.lights) {
+      SCOPED_TRACE(light->name());
+      const Vec2 u(0.3f, 0.7f);
+      light->sample_li_batch(view, u, LightStrategy::Best, out);
+      for (size_t k = 0; k < index.size(); ++k) {
+        const size_t i = index[k];
+        const ShadingPoint sp = in_place ? h.hits[i].shading_point() : points[i];
+        const auto s = light->sample_li(sp, u, LightStrategy::Best);
+        check_sample(out[k], s, k);
       }
-      EXPECT_TRUE(same(out[i].li, s->li)) << i;
-      EXPECT_TRUE(same(out[i].wi, s->wi)) << i;
-      EXPECT_EQ(out[i].pdf, s->pdf) << i;
-      EXPECT_EQ(out[i].dist, s->dist) << i;
-      EXPECT_EQ(out[i].delta, s->delta) << i;
     }
   }
 }
