@@ -104,8 +104,16 @@ class Film {
 
   // Adds the pixel's next sample (number pixel(i).radiance.n, so of
   // replicate n % R) to pixel i. A sample that is not finite is counted as 0
-  // and never written: the answer is false then.
-  bool add_sample(size_t i, Rgb value);
+  // and never written: the answer is false then. Inline: the tile renderer
+  // calls it once per sample.
+  bool add_sample(size_t i, Rgb value) {
+    const bool finite = is_finite(value);
+    if (!finite) value = Rgb(0.0f);
+    PixelStats& s = m_pixels[i].radiance;
+    if (m_replicates > 1) m_replicate_sums[i * m_replicates + s.n % uint32_t(m_replicates)] += Vec3d(value);
+    s.add(value);
+    return finite;
+  }
   // Adaptive control-variate samples (docs/estimators.md). Lights are
   // named by bit k mod 32 of a light mask. After add_sample, note_cv_sample
   // notes the lights whose penumbra that sample saw, and snapshots what the

@@ -41,15 +41,6 @@ Film::Film(int width, int height, std::vector<std::string> aovs, int replicates)
   if (m_replicates > 1) m_replicate_sums.assign(m_pixels.size() * size_t(m_replicates), Vec3d(0.0));
 }
 
-bool Film::add_sample(size_t i, Rgb value) {
-  const bool finite = is_finite(value);
-  if (!finite) value = Rgb(0.0f);
-  PixelStats& s = m_pixels[i].radiance;
-  if (m_replicates > 1) m_replicate_sums[i * m_replicates + s.n % uint32_t(m_replicates)] += Vec3d(value);
-  s.add(value);
-  return finite;
-}
-
 Vec3d Film::standard_error(size_t i) const {
   const PixelStats& s = m_pixels[i].radiance;
   if (!error_known(i)) return Vec3d(std::numeric_limits<double>::infinity());

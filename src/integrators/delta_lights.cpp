@@ -35,15 +35,22 @@ void DeltaLightBatch::shade(const Scene& scene, std::span<const Ray> rays, std::
                             std::span<const uint8_t> found, bool shadows, ShadowPackets& deferred,
                             std::span<Rgb> sums) {
   gather(rays, hits, found);
-  m_samples.resize(m_receivers.size());
+  const size_t n = m_receivers.size();
+  m_samples.resize(n);
   const ReceiverPoints points = receiver_points(hits, m_receivers);
+  // The loop reads and writes through local pointers: the compiler cannot
+  // tell the members from what the loop writes, and would reload them.
+  const uint32_t* receivers = m_receivers.data();
+  const uint32_t* frame_of = m_frame_of.data();
+  const LightSample* samples = m_samples.data();
   for (const auto& light : scene.lights) {
     if (!light->is_delta()) continue;
     // One call for the round (a delta light ignores u).
     light->sample_li_batch(points, Vec2(0.5f), LightStrategy::Best, m_samples);
-    for (size_t j = 0; j < m_receivers.size(); ++j) {
-      const LightSample& ls = m_samples[j];
-      const uint32_t i = m_receivers[j];
+    deferred.make_room(n);
+    for (size_t j = 0; j < n; ++j) {
+      const LightSample& ls = samples[j];
+      const uint32_t i = receivers[j];
       const SurfaceHit& h = hits[i];
       // Below the geometric horizon nothing arrives (SPEC.md).
       if (is_black(ls.li) || !(glm::dot(ls.wi, h.ng) > 0.0f)) continue;
@@ -51,11 +58,11 @@ void DeltaLightBatch::shade(const Scene& scene, std::span<const Ray> rays, std::
       // dot(w, ns) whatever the tangents.
       Rgb f(0.0f);
       float cos_wi;
-      if (m_frame_of[j] == kConstant) {
+      if (frame_of[j] == kConstant) {
         cos_wi = glm::dot(ls.wi, h.ns);
         if (glm::dot(-rays[i].d, h.ns) > 0.0f && cos_wi > 0.0f) f = *constant_of(h.bsdf);
       } else {
-        const Framed& fr = m_frames[m_frame_of[j]];
+        const Framed& fr = m_frames[frame_of[j]];
         const Vec3 wi = fr.frame.to_local(ls.wi);
         cos_wi = wi.z;
         f = h.bsdf->eval(fr.wo, wi);

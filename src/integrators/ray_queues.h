@@ -56,30 +56,32 @@ struct ShadowQueue {
 };
 
 // Shadow rays written straight into Embree's packet layout (the delta
-// lights'), with what each adds to its sample when clear: ray k is lane
-// k % 16 of packets[k / 16]. The packets are kept across rounds (and only
-// grow), so that their constant fields are written once.
+// lights'), with what each adds to its sample when clear: ray k < size() is
+// lane k % 16 of packets[k / 16]. The arrays only grow (make_room), so that
+// the packets' constant fields are written once and a round's writes need
+// no capacity test.
 struct ShadowPackets {
   std::vector<RayLanes16> packets;
   std::vector<Rgb> contributions;
   std::vector<uint32_t> samples;
+  size_t count = 0;
 
-  size_t size() const { return samples.size(); }
-  void reserve(size_t rays) {
-    packets.reserve((rays + RayLanes16::kWidth - 1) / RayLanes16::kWidth);
-    contributions.reserve(rays);
-    samples.reserve(rays);
+  size_t size() const { return count; }
+  void clear() { count = 0; }
+  // Room for `more` rays past size().
+  void make_room(size_t more) {
+    const size_t need = count + more;
+    if (contributions.size() >= need) return;
+    contributions.resize(need);
+    samples.resize(need);
+    packets.resize((need + RayLanes16::kWidth - 1) / RayLanes16::kWidth);
   }
-  void clear() {
-    contributions.clear();
-    samples.clear();
-  }
+  // Appends a ray (after make_room).
   void add(const Ray& ray, const Rgb& contribution, uint32_t sample) {
-    const size_t k = samples.size();
-    if (k / RayLanes16::kWidth == packets.size()) packets.emplace_back();
-    packets[k / RayLanes16::kWidth].set(k % RayLanes16::kWidth, ray);
-    contributions.push_back(contribution);
-    samples.push_back(sample);
+    packets[count / RayLanes16::kWidth].set(count % RayLanes16::kWidth, ray);
+    contributions[count] = contribution;
+    samples[count] = sample;
+    ++count;
   }
 };
 

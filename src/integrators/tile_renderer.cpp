@@ -28,7 +28,7 @@ TileRenderer::TileRenderer(const Scene& scene, const Integrator& integrator, con
   const size_t delta_lights = size_t(std::count_if(scene.lights.begin(), scene.lights.end(),
                                                    [](const auto& light) { return light->is_delta(); }));
   m_delta.reserve(kRoundSamples);
-  m_delta_shadows.reserve(kRoundSamples * delta_lights);
+  m_delta_shadows.make_room(kRoundSamples * delta_lights);
   const size_t shadows = std::min(kRoundSamples * (m_direct->max_queued_shadow_rays() + delta_lights), kMaxReserved);
   const size_t directions = std::min(kRoundSamples * m_direct->max_queued_direction_rays(), kMaxReserved);
   m_queues.shadows.rays.reserve(shadows);
@@ -57,19 +57,29 @@ uint64_t TileRenderer::render(Film& film, const TileRect& tile, StopPolicy& stop
 // One scan of the tile lists the pending pixels; that list is the round
 // when each takes one sample (every full pass), else it is expanded.
 bool TileRenderer::plan_round(const Film& film, const TileRect& tile) {
-  m_active.clear();
-  m_remaining.clear();
-  for (int y = tile.y0; y < tile.y1; ++y)
+  // Written through pointers into arrays of the tile's size (kept across
+  // rounds), then cut to the pending pixels.
+  m_active.resize(size_t(tile.x1 - tile.x0) * size_t(tile.y1 - tile.y0));
+  m_remaining.resize(m_active.size());
+  PixelSample* active = m_active.data();
+  uint32_t* remaining = m_remaining.data();
+  size_t listed = 0;
+  for (int y = tile.y0; y < tile.y1; ++y) {
+    const PixelState* row = &film.pixel(0, y);
     for (int x = tile.x0; x < tile.x1; ++x) {
-      const PixelState& p = film.pixel(x, y);
-      if (p.radiance.n >= p.pass_target) continue;
-      uint32_t left = p.pass_target - p.radiance.n;
+      const PixelState& p = row[x];
+      const uint32_t n = p.radiance.n;
+      if (n >= p.pass_target) continue;
+      uint32_t left = p.pass_target - n;
       // Adaptive n: a round stops at the pixel's next power of two, so that
       // every sample's snapshot exists before it is drawn (Film::cv_wide).
       if (m_cv_adaptive) left = std::min(left, film.cv_round_limit(size_t(y) * film.width() + x));
-      m_active.push_back({Pixel(x, y), p.radiance.n});
-      m_remaining.push_back(left);
+      active[listed] = {Pixel(x, y), n};
+      remaining[listed] = left;
+      ++listed;
     }
+  }
+  m_active.resize(listed);
   const size_t pending = m_active.size();
   if (pending == 0) return false;
   const uint32_t per_pixel = static_cast<uint32_t>(std::max<size_t>(1, kRoundSamples / pending));
