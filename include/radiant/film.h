@@ -55,11 +55,13 @@ struct Image {
 // What a render accumulates per pixel.
 struct PixelState {
   PixelStats radiance;
-  Vec3d albedo{0.0}, normal{0.0};  // sums over the samples
-  double depth = 0.0;              // sum over the samples
   // The count the current pass brings this pixel to (saved with the state,
   // so that a resumed render finishes the pass the checkpoint interrupted).
+  // Beside radiance.n: the pass planner's sweeps of the film read the two
+  // from one cache line.
   uint32_t pass_target = 0;
+  Vec3d albedo{0.0}, normal{0.0};  // sums over the samples
+  double depth = 0.0;              // sum over the samples
   // Adaptive control-variate samples (Film::cv_wide): bit g R + r is set
   // once a sample of replicate r saw penumbra from a light of group g (light
   // k is in group k mod G, G = Film::cv_light_groups()); the snapshot is its
@@ -156,8 +158,14 @@ class Film {
   // unknown, 0 when every pixel is black.
   double mean_relative_error() const;
   uint64_t total_samples() const;
-  uint32_t min_samples() const;
-  uint32_t max_samples() const;
+  uint32_t min_samples() const { return sample_range().min; }
+  uint32_t max_samples() const { return sample_range().max; }
+  // The fewest and most samples of a held pixel, in one sweep of the film
+  // (0 and 0 when it holds none).
+  struct SampleRange {
+    uint32_t min, max;
+  };
+  SampleRange sample_range() const;
 
   // The image: R, G, B (each pixel's mean) and the requested AOVs (means of
   // the AOV samples, stderr the standard error of the mean, -1 where it is

@@ -138,19 +138,14 @@ uint64_t Film::total_samples() const {
   return n;
 }
 
-// 0 when the film holds no pixel (a shard without tiles).
-uint32_t Film::min_samples() const {
-  uint32_t n = UINT32_MAX;
+Film::SampleRange Film::sample_range() const {
+  uint32_t lo = UINT32_MAX, hi = 0;
   for (size_t i = 0; i < m_pixels.size(); ++i)
-    if (holds(i)) n = std::min(n, m_pixels[i].radiance.n);
-  return n == UINT32_MAX ? 0 : n;
-}
-
-uint32_t Film::max_samples() const {
-  uint32_t n = 0;
-  for (size_t i = 0; i < m_pixels.size(); ++i)
-    if (holds(i)) n = std::max(n, m_pixels[i].radiance.n);
-  return n;
+    if (holds(i)) {
+      lo = std::min(lo, m_pixels[i].radiance.n);
+      hi = std::max(hi, m_pixels[i].radiance.n);
+    }
+  return {lo == UINT32_MAX ? 0 : lo, hi};
 }
 
 namespace {

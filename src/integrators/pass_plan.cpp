@@ -93,10 +93,11 @@ bool plan_adaptive_pass(Film& film, const RenderOptions& options, const RenderCo
 bool plan_next_pass(Film& film, const RenderOptions& options, const RenderControl& control) {
   if (control.target_error > 0.0) return plan_adaptive_pass(film, options, control);
   const uint32_t cap = static_cast<uint32_t>(options.spp);
-  const uint32_t reached = film.max_samples();
+  const Film::SampleRange range = film.sample_range();
+  const uint32_t reached = range.max;
   const uint32_t step = std::max(1u, std::min(reached, std::max(64u, reached / 4)));
   // Pixels a stopped pass left behind first catch up with the others.
-  const uint64_t next = film.min_samples() < reached ? uint64_t(reached) : uint64_t(reached) + step;
+  const uint64_t next = range.min < reached ? uint64_t(reached) : uint64_t(reached) + step;
   const uint32_t level = static_cast<uint32_t>(std::min<uint64_t>(cap, next));
   bool any = false;
   for (size_t i = 0; i < film.pixel_count(); ++i) {

@@ -134,8 +134,11 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
                          }};
 
   RenderEnd end = RenderEnd::Complete;
+  // After a pass that nothing paused no pixel is pending, and the sweep of
+  // the film that would say so is skipped.
+  bool pass_done = false;
   for (;;) {
-    if (!pass_pending(film) && !plan_next_pass(film, options, control)) break;
+    if ((pass_done || !pass_pending(film)) && !plan_next_pass(film, options, control)) break;
     progress.begin_pass(film);
     const PassTiles pass = pass_tiles(film, control.executor ? control.executor->total_threads() : workers);
     stop.begin_pass(film.min_samples() > 0);
@@ -149,6 +152,7 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
       });
     }
     const Pause why = stop.pause();
+    pass_done = why == Pause::None;
     if (why == Pause::Interrupt || why == Pause::TimeLimit) {
       end = why == Pause::Interrupt ? RenderEnd::Interrupted : RenderEnd::TimeLimit;
       break;
