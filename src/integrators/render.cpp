@@ -141,7 +141,8 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
     if ((pass_done || !pass_pending(film)) && !plan_next_pass(film, options, control)) break;
     progress.begin_pass(film);
     const PassTiles pass = pass_tiles(film, control.executor ? control.executor->total_threads() : workers);
-    stop.begin_pass(film.min_samples() > 0);
+    // (Without a time limit the answer is not needed: no sweep of the film.)
+    stop.begin_pass(control.time_limit_seconds > 0.0 && film.min_samples() > 0);
     if (control.executor) {
       control.executor->run_pass(film, pass, stop, local);
     } else {
