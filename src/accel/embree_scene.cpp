@@ -418,6 +418,11 @@ void EmbreeScene::occluded(std::span<RayLanes16> packets, size_t count, std::spa
     const size_t n = std::min(W, count - i);
     alignas(4 * W) int valid[W];
     for (size_t k = 0; k < W; ++k) valid[k] = k < n ? -1 : 0;
+    // The unused lanes get a real ray, not just a cleared valid flag: the
+    // pinned AVX2 device has no native 16-wide kernels (rtcOccluded16's
+    // documentation) and traces the packet through its stream path, which
+    // was seen to trace every lane (OccludedPacketsMatchRays still passed
+    // with all lanes switched off); their answers are dropped.
     for (size_t k = n; k < W; ++k) p.set(k, p.ray(0));
     rtcOccluded16(valid, m_impl->scene, &context, reinterpret_cast<RTCRay16*>(&p));
     for (size_t k = 0; k < n; ++k) blocked[i + k] = p.tfar[k] == -kInfinity;

@@ -101,6 +101,13 @@ TEST(EmbreeScene, OccludedPacketsMatchRays) {
     n += expected[i];
   }
   for (size_t i = rays.size(); i < blocked.size(); ++i) EXPECT_EQ(blocked[i], 7) << i;
+  // Every lane of a packet carries blocked rays and clear ones.
+  for (size_t lane = 0; lane < RayLanes16::kWidth; ++lane) {
+    size_t in_lane = 0, lane_blocked = 0;
+    for (size_t i = lane; i < rays.size(); i += RayLanes16::kWidth, ++in_lane) lane_blocked += expected[i];
+    EXPECT_GT(lane_blocked, 0u) << lane;
+    EXPECT_LT(lane_blocked, in_lane) << lane;
+  }
   EXPECT_GT(n, rays.size() / 4);
   EXPECT_LT(n, rays.size() * 9 / 10);
   // What a ray reads back is what was written, and the constant fields.
