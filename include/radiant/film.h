@@ -55,11 +55,13 @@ struct Image {
 // What a render accumulates per pixel.
 struct PixelState {
   PixelStats radiance;
-  Vec3d albedo{0.0}, normal{0.0};  // sums over the samples
-  double depth = 0.0;              // sum over the samples
   // The count the current pass brings this pixel to (saved with the state,
   // so that a resumed render finishes the pass the checkpoint interrupted).
+  // Beside radiance.n: the pass planner's sweeps of the film read the two
+  // from one cache line.
   uint32_t pass_target = 0;
+  Vec3d albedo{0.0}, normal{0.0};  // sums over the samples
+  double depth = 0.0;              // sum over the samples
   // Adaptive control-variate samples (Film::cv_wide): bit g R + r is set
   // once a sample of replicate r saw penumbra from a light of group g (light
   // k is in group k mod G, G = Film::cv_light_groups()); the snapshot is its
@@ -104,8 +106,16 @@ class Film {
 
   // Adds the pixel's next sample (number pixel(i).radiance.n, so of
   // replicate n % R) to pixel i. A sample that is not finite is counted as 0
-  // and never written: the answer is false then.
-  bool add_sample(size_t i, Rgb value);
+  // and never written: the answer is false then. Inline: the tile renderer
+  // calls it once per sample.
+  bool add_sample(size_t i, Rgb value) {
+    const bool finite = is_finite(value);
+    if (!finite) value = Rgb(0.0f);
+    PixelStats& s = m_pixels[i].radiance;
+    if (m_replicates > 1) m_replicate_sums[i * m_replicates + s.n % uint32_t(m_replicates)] += Vec3d(value);
+    s.add(value);
+    return finite;
+  }
   // Adaptive control-variate samples (docs/estimators.md). Lights are
   // named by bit k mod 32 of a light mask. After add_sample, note_cv_sample
   // notes the lights whose penumbra that sample saw, and snapshots what the
@@ -148,8 +158,14 @@ class Film {
   // unknown, 0 when every pixel is black.
   double mean_relative_error() const;
   uint64_t total_samples() const;
-  uint32_t min_samples() const;
-  uint32_t max_samples() const;
+  uint32_t min_samples() const { return sample_range().min; }
+  uint32_t max_samples() const { return sample_range().max; }
+  // The fewest and most samples of a held pixel, in one sweep of the film
+  // (0 and 0 when it holds none).
+  struct SampleRange {
+    uint32_t min, max;
+  };
+  SampleRange sample_range() const;
 
   // The image: R, G, B (each pixel's mean) and the requested AOVs (means of
   // the AOV samples, stderr the standard error of the mean, -1 where it is

@@ -41,15 +41,6 @@ Film::Film(int width, int height, std::vector<std::string> aovs, int replicates)
   if (m_replicates > 1) m_replicate_sums.assign(m_pixels.size() * size_t(m_replicates), Vec3d(0.0));
 }
 
-bool Film::add_sample(size_t i, Rgb value) {
-  const bool finite = is_finite(value);
-  if (!finite) value = Rgb(0.0f);
-  PixelStats& s = m_pixels[i].radiance;
-  if (m_replicates > 1) m_replicate_sums[i * m_replicates + s.n % uint32_t(m_replicates)] += Vec3d(value);
-  s.add(value);
-  return finite;
-}
-
 Vec3d Film::standard_error(size_t i) const {
   const PixelStats& s = m_pixels[i].radiance;
   if (!error_known(i)) return Vec3d(std::numeric_limits<double>::infinity());
@@ -147,19 +138,14 @@ uint64_t Film::total_samples() const {
   return n;
 }
 
-// 0 when the film holds no pixel (a shard without tiles).
-uint32_t Film::min_samples() const {
-  uint32_t n = UINT32_MAX;
+Film::SampleRange Film::sample_range() const {
+  uint32_t lo = UINT32_MAX, hi = 0;
   for (size_t i = 0; i < m_pixels.size(); ++i)
-    if (holds(i)) n = std::min(n, m_pixels[i].radiance.n);
-  return n == UINT32_MAX ? 0 : n;
-}
-
-uint32_t Film::max_samples() const {
-  uint32_t n = 0;
-  for (size_t i = 0; i < m_pixels.size(); ++i)
-    if (holds(i)) n = std::max(n, m_pixels[i].radiance.n);
-  return n;
+    if (holds(i)) {
+      lo = std::min(lo, m_pixels[i].radiance.n);
+      hi = std::max(hi, m_pixels[i].radiance.n);
+    }
+  return {lo == UINT32_MAX ? 0 : lo, hi};
 }
 
 namespace {

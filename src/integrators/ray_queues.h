@@ -7,6 +7,7 @@
 // allocates.
 #pragma once
 
+#include <radiant/embree_scene.h>
 #include <radiant/math.h>
 
 #include <cstdint>
@@ -52,6 +53,36 @@ struct ShadowQueue {
     probes.clear();
   }
   bool wants_wide(int light) const { return current < wide.size() && (wide[current] >> (unsigned(light) % 32u)) & 1u; }
+};
+
+// Shadow rays written straight into Embree's packet layout (the delta
+// lights'), with what each adds to its sample when clear: ray k < size() is
+// lane k % 16 of packets[k / 16]. The arrays only grow (make_room), so that
+// the packets' constant fields are written once and a round's writes need
+// no capacity test.
+struct ShadowPackets {
+  std::vector<RayLanes16> packets;
+  std::vector<Rgb> contributions;
+  std::vector<uint32_t> samples;
+  size_t count = 0;
+
+  size_t size() const { return count; }
+  void clear() { count = 0; }
+  // Room for `more` rays past size().
+  void make_room(size_t more) {
+    const size_t need = count + more;
+    if (contributions.size() >= need) return;
+    contributions.resize(need);
+    samples.resize(need);
+    packets.resize((need + RayLanes16::kWidth - 1) / RayLanes16::kWidth);
+  }
+  // Appends a ray (after make_room).
+  void add(const Ray& ray, const Rgb& contribution, uint32_t sample) {
+    packets[count / RayLanes16::kWidth].set(count % RayLanes16::kWidth, ray);
+    contributions[count] = contribution;
+    samples[count] = sample;
+    ++count;
+  }
 };
 
 // Direction samples of the direction technique (uniform, cosine, bsdf, the

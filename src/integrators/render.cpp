@@ -135,11 +135,15 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
                          }};
 
   RenderEnd end = RenderEnd::Complete;
+  // After a pass that nothing paused no pixel is pending, and the sweep of
+  // the film that would say so is skipped.
+  bool pass_done = false;
   for (;;) {
-    if (!pass_pending(film) && !plan_next_pass(film, options, control)) break;
+    if ((pass_done || !pass_pending(film)) && !plan_next_pass(film, options, control)) break;
     progress.begin_pass(film);
     const PassTiles pass = pass_tiles(film, control.executor ? control.executor->total_threads() : workers);
-    stop.begin_pass(film.min_samples() > 0);
+    // (Without a time limit the answer is not needed: no sweep of the film.)
+    stop.begin_pass(control.time_limit_seconds > 0.0 && film.min_samples() > 0);
     if (control.executor) {
       control.executor->run_pass(film, pass, stop, local);
     } else {
@@ -150,6 +154,7 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
       });
     }
     const Pause why = stop.pause();
+    pass_done = why == Pause::None;
     if (why == Pause::Interrupt || why == Pause::TimeLimit) {
       end = why == Pause::Interrupt ? RenderEnd::Interrupted : RenderEnd::TimeLimit;
       break;
