@@ -48,9 +48,10 @@ int control_variate_samples(const RenderOptions& options);
 // least one light sample, and a sampler with independent earlier samples
 // (independent, or R > 1 replicates); under CvSamples::Auto (the default)
 // only where exactly one light of the scene can take the wide n
-// (wide_cv_lights). Measured (docs/estimators.md): with one such light the
-// wide n paid (quad_occlusion 4.0x mis against 1.2x, the default scene 1.7x
-// against 1.5x), with two (mixed_lights) it lost (0.45x against 0.73x).
+// (wide_cv_lights). Measured (docs/estimators.md, 256 spp): with one such
+// light the wide n paid (quad_occlusion 4.1x mis against 1.4x for fixed n,
+// the default scene 1.7x against 1.5x), with two (mixed_lights) it lost
+// (0.44x against 0.76x).
 inline constexpr int kWideFactor = 8;
 bool adaptive_cv_samples(const Scene& scene, const RenderOptions& options);
 // The lights that can take the wide n: extended, not environments, with a
