@@ -119,12 +119,8 @@ int control_variate_samples_wide(const Scene& scene, const RenderOptions& option
 
 int wide_cv_lights(const Scene& scene, Estimator estimator) {
   int count = 0;
-  for (const auto& light : scene.lights) {
-    if (light->is_delta() || light->is_environment()) continue;
-    bool any = false;
-    for (const auto& bsdf : scene.bsdfs) any = any || ControlVariates::applies(*light, *bsdf, estimator);
-    count += any;
-  }
+  for (const auto& light : scene.lights)
+    count += !light->is_delta() && !light->is_environment() && ControlVariates::applies_somewhere(scene, *light, estimator);
   return count;
 }
 
@@ -146,6 +142,11 @@ bool ControlVariates::applies(const Light& light, const Bsdf& bsdf, Estimator es
   const auto* phong = dynamic_cast<const Phong*>(&bsdf);
   if (estimator == Estimator::Auto && phong && phong->exponent() > float(kAutoMaxPhongExponent)) return false;
   return true;
+}
+
+bool ControlVariates::applies_somewhere(const Scene& scene, const Light& light, Estimator estimator) {
+  return std::any_of(scene.bsdfs.begin(), scene.bsdfs.end(),
+                     [&](const auto& bsdf) { return applies(light, *bsdf, estimator); });
 }
 
 bool ControlVariates::covers(int k, const SurfaceHit& hit) const {
@@ -281,8 +282,7 @@ std::string light_estimators(const Scene& scene, const RenderOptions& options) {
     } else if (!cv) {
       method = to_string(options.estimator);
     } else {
-      bool any = false;
-      for (const auto& bsdf : scene.bsdfs) any = any || ControlVariates::applies(light, *bsdf, options.estimator);
+      const bool any = ControlVariates::applies_somewhere(scene, light, options.estimator);
       const bool lambert_only = options.estimator == Estimator::Auto && light.is_environment();
       // Environments keep the narrow n (light_estimate).
       const std::string n = "n = " + std::to_string(control_variate_samples(options)) +

@@ -77,6 +77,8 @@ class ControlVariates {
   // sampling is a poor match for the lobe; and not a Phong lobe sharper
   // than kAutoMaxPhongExponent).
   static bool applies(const Light& light, const Bsdf& bsdf, Estimator estimator);
+  // Whether it applies on some material of the scene.
+  static bool applies_somewhere(const Scene& scene, const Light& light, Estimator estimator);
 
   // Whether light k (an index into scene.lights) is estimated here at this
   // hit; every other light is left to mis.

@@ -151,7 +151,7 @@ void run_error_bars(int spp, int seeds, double coverage_lo, double coverage_hi) 
 // coverage was 0.90-0.94 (pixels on edges, where a few samples decide the
 // mean), at 64 spp 0.92-0.94, at 256 spp 0.937-0.953 (docs/estimators.md).
 TEST(ErrorBars, StderrMatchesTheSpreadAndIntervalsCoverOnThreeScenes) {
-  // 10 seeds of 128 spp: the coverage of ~1700 intervals per case is known
+  // 10 seeds of 256 spp: the coverage of ~1700 intervals per case is known
   // to about +-0.5% (correlated pixels: a little more), so the band is
   // widened by 1% below; the slow run holds 93-97%.
   run_error_bars(256, 10, 0.92, 0.97);
