@@ -52,14 +52,21 @@ struct Image {
   Rgb rgb(int x, int y) const;
 };
 
-// What a render accumulates per pixel.
-struct PixelState {
+// What a render accumulates per pixel and touches for every sample: one
+// 64-byte cache line (the film's arrays start on a line, large_buffer.h), so
+// that a pass's sweeps of the film and each tile's rounds read and write
+// one line per pixel, not the two or three a 136-byte record straddles.
+struct alignas(64) PixelState {
   PixelStats radiance;
   // The count the current pass brings this pixel to (saved with the state,
   // so that a resumed render finishes the pass the checkpoint interrupted).
-  // Beside radiance.n: the pass planner's sweeps of the film read the two
-  // from one cache line.
   uint32_t pass_target = 0;
+};
+static_assert(sizeof(PixelState) == 64);
+
+// The rest of a pixel's state, kept apart from PixelState: only a render
+// with AOVs or adaptive control-variate samples touches it.
+struct PixelExtras {
   Vec3d albedo{0.0}, normal{0.0};  // sums over the samples
   double depth = 0.0;              // sum over the samples
   // Adaptive control-variate samples (Film::cv_wide): bit g R + r is set
@@ -90,6 +97,8 @@ class Film {
   const PixelState& pixel(int x, int y) const { return m_pixels[size_t(y) * m_width + x]; }
   PixelState& pixel(size_t i) { return m_pixels[i]; }
   const PixelState& pixel(size_t i) const { return m_pixels[i]; }
+  PixelExtras& extras(size_t i) { return m_extras[i]; }
+  const PixelExtras& extras(size_t i) const { return m_extras[i]; }
   size_t pixel_count() const { return m_pixels.size(); }
   int replicates() const { return m_replicates; }
 
@@ -184,6 +193,7 @@ class Film {
   int m_replicates;
   // (Huge-page blocks: radiant/large_buffer.h.)
   std::vector<PixelState, LargeBufferAllocator<PixelState>> m_pixels;
+  std::vector<PixelExtras, LargeBufferAllocator<PixelExtras>> m_extras;  // beside m_pixels, index for index
   std::vector<Vec3d, LargeBufferAllocator<Vec3d>> m_replicate_sums;  // pixel i's replicate r at i * R + r (R > 1 only)
   std::vector<uint8_t> m_held;          // empty: every pixel
 };

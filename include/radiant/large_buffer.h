@@ -1,6 +1,6 @@
 // Storage for arrays of many megabytes that are filled once and live for a
-// whole render (a Film's pixel state: 120 bytes a pixel, 31 MiB at 512x512,
-// 81 MiB with 8 replicates).
+// whole render (a Film's pixel state: 136 bytes a pixel, 34 MiB at 512x512,
+// 84 MiB with 8 replicates).
 //
 // Fresh memory costs a page fault per 4 KiB page the first time it is
 // touched. In a virtual machine a fault is expensive: on the machine of
@@ -12,7 +12,9 @@
 // madvise(MADV_HUGEPAGE), which the default THP setting "madvise" honours):
 // one fault per 2 MiB. The kernel hands the pages over zeroed. Where huge
 // pages are unavailable the block is an ordinary mapping; smaller blocks and
-// other systems use operator new. Nothing about the values stored changes.
+// other systems use operator new. Every block starts on a 64-byte cache line
+// at least (kLargeBufferAlignment: a Film's PixelState is one line). Nothing
+// about the values stored changes.
 #pragma once
 
 #include <cstddef>
@@ -21,6 +23,7 @@
 namespace radiant {
 
 inline constexpr size_t kLargeBlockBytes = size_t(4) << 20;
+inline constexpr size_t kLargeBufferAlignment = 64;
 
 // Throws std::bad_alloc when the system refuses; free_large() takes the
 // same byte count back.
@@ -34,6 +37,7 @@ struct LargeBufferAllocator {
   LargeBufferAllocator() = default;
   template <class U>
   LargeBufferAllocator(const LargeBufferAllocator<U>&) noexcept {}
+  static_assert(alignof(T) <= kLargeBufferAlignment);
   T* allocate(size_t n) {
     if (n > size_t(-1) / sizeof(T)) throw std::bad_alloc();
     return static_cast<T*>(allocate_large(n * sizeof(T)));

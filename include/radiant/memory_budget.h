@@ -10,11 +10,11 @@
 namespace radiant {
 
 // What one pixel of a render holds, in bytes, for the progressive film:
-// - its PixelState (film.h): Welford's RGB mean and squared deviations and
-//   the albedo, normal and depth sums (13 doubles), the sample count and the
-//   pass target (32 bits each), the two adaptive control-variate masks (64
-//   bits each), with padding: 136 (a test checks it against
-//   sizeof(PixelState));
+// - its PixelState and PixelExtras (film.h): Welford's RGB mean and
+//   squared deviations, the sample count and the pass target in one 64-byte
+//   line; beside it the albedo, normal and depth sums (7 doubles) and the two
+//   adaptive control-variate masks (64 bits each): 136 (a test checks it
+//   against sizeof(PixelState) + sizeof(PixelExtras));
 // - the output image, 4 bytes (float) per output channel (3 + AOV channels);
 // - the same again for the interleaved buffer the image writer fills;
 // - the checkpoint's state channels: each double as two 32-bit channels,

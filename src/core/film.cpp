@@ -37,7 +37,8 @@ Film::Film(int width, int height, std::vector<std::string> aovs, int replicates)
       m_height(height),
       m_aovs(std::move(aovs)),
       m_replicates(std::max(1, replicates)),
-      m_pixels(size_t(width) * height) {
+      m_pixels(size_t(width) * height),
+      m_extras(m_pixels.size()) {
   if (m_replicates > 1) m_replicate_sums.assign(m_pixels.size() * size_t(m_replicates), Vec3d(0.0));
 }
 
@@ -85,13 +86,14 @@ size_t Film::held_count() const {
 
 void Film::copy_pixel(const Film& other, size_t i) {
   m_pixels[i] = other.m_pixels[i];
+  m_extras[i] = other.m_extras[i];
   for (int r = 0; r < m_replicates && m_replicates > 1; ++r)
     m_replicate_sums[i * m_replicates + r] = other.m_replicate_sums[i * m_replicates + r];
 }
 
 void Film::note_cv_sample(size_t i, uint32_t penumbra_lights) {
-  PixelState& p = m_pixels[i];
-  const uint32_t n = p.radiance.n;  // the sample was number n - 1
+  PixelExtras& p = m_extras[i];
+  const uint32_t n = m_pixels[i].radiance.n;  // the sample was number n - 1
   const uint32_t R = uint32_t(m_replicates), G = uint32_t(cv_light_groups()), r = (n - 1) % R;
   for (uint32_t b = 0; b < 32; ++b)
     if (penumbra_lights & (1u << b)) p.cv_seen |= uint64_t(1) << ((b % G) * R + r);
@@ -99,7 +101,7 @@ void Film::note_cv_sample(size_t i, uint32_t penumbra_lights) {
 }
 
 uint32_t Film::cv_wide(size_t i, uint32_t s) const {
-  const uint64_t snapshot = m_pixels[i].cv_snapshot;
+  const uint64_t snapshot = m_extras[i].cv_snapshot;
   if (s < 2 || snapshot == 0) return 0;
   const uint32_t R = uint32_t(m_replicates), G = uint32_t(cv_light_groups()), r = s % R;
   const uint64_t replicates = R >= 64 ? ~uint64_t(0) : (uint64_t(1) << R) - 1;
@@ -152,22 +154,22 @@ namespace {
 
 // The doubles of a pixel's state, named as their EXR channels (each saved as
 // "<name>.hi" and "<name>.lo", the two halves of its bit pattern).
-using Field = std::function<double&(PixelState&)>;
+using Field = std::function<double&(PixelState&, PixelExtras&)>;
 std::vector<std::pair<std::string, Field>> state_fields(const Film& film) {
   std::vector<std::pair<std::string, Field>> f;
   const char* rgb[3] = {"R", "G", "B"};
   const char* xyz[3] = {"X", "Y", "Z"};
   for (int c = 0; c < 3; ++c)
-    f.emplace_back(std::string("state.mean.") + rgb[c], [c](PixelState& p) -> double& { return p.radiance.mean[c]; });
+    f.emplace_back(std::string("state.mean.") + rgb[c], [c](PixelState& p, PixelExtras&) -> double& { return p.radiance.mean[c]; });
   for (int c = 0; c < 3; ++c)
-    f.emplace_back(std::string("state.m2.") + rgb[c], [c](PixelState& p) -> double& { return p.radiance.m2[c]; });
+    f.emplace_back(std::string("state.m2.") + rgb[c], [c](PixelState& p, PixelExtras&) -> double& { return p.radiance.m2[c]; });
   if (film.has_aov("albedo"))
     for (int c = 0; c < 3; ++c)
-      f.emplace_back(std::string("state.albedo.") + rgb[c], [c](PixelState& p) -> double& { return p.albedo[c]; });
+      f.emplace_back(std::string("state.albedo.") + rgb[c], [c](PixelState&, PixelExtras& e) -> double& { return e.albedo[c]; });
   if (film.has_aov("normal"))
     for (int c = 0; c < 3; ++c)
-      f.emplace_back(std::string("state.normal.") + xyz[c], [c](PixelState& p) -> double& { return p.normal[c]; });
-  if (film.has_aov("depth")) f.emplace_back("state.depth.Z", [](PixelState& p) -> double& { return p.depth; });
+      f.emplace_back(std::string("state.normal.") + xyz[c], [c](PixelState&, PixelExtras& e) -> double& { return e.normal[c]; });
+  if (film.has_aov("depth")) f.emplace_back("state.depth.Z", [](PixelState&, PixelExtras& e) -> double& { return e.depth; });
   return f;
 }
 
@@ -217,21 +219,21 @@ void get_double_plane(const Image& image, const std::string& name, const std::st
   }
 }
 
-// The adaptive control-variate masks (PixelState::cv_seen, cv_snapshot), as
+// The adaptive control-variate masks (PixelExtras::cv_seen, cv_snapshot), as
 // "<name>.hi" and "<name>.lo"; written only when some pixel has a bit set,
 // and read as 0 where absent (a film without them has none set).
-using MaskField = uint64_t PixelState::*;
-constexpr std::pair<const char*, MaskField> kMaskFields[] = {{"state.cv_seen", &PixelState::cv_seen},
-                                                             {"state.cv_snapshot", &PixelState::cv_snapshot}};
+using MaskField = uint64_t PixelExtras::*;
+constexpr std::pair<const char*, MaskField> kMaskFields[] = {{"state.cv_seen", &PixelExtras::cv_seen},
+                                                             {"state.cv_snapshot", &PixelExtras::cv_snapshot}};
 
-void put_mask_planes(Image& image, std::span<const PixelState> pixels) {
-  const bool any = std::any_of(pixels.begin(), pixels.end(), [](const PixelState& p) { return p.cv_seen != 0; });
+void put_mask_planes(Image& image, std::span<const PixelExtras> pixels) {
+  const bool any = std::any_of(pixels.begin(), pixels.end(), [](const PixelExtras& p) { return p.cv_seen != 0; });
   if (!any) return;
   for (const auto& field : kMaskFields)
     put_u64_plane(image, field.first, pixels.size(), [&pixels, &field](size_t i) { return pixels[i].*field.second; });
 }
 
-void get_mask_planes(const Image& image, const std::string& file, std::span<PixelState> pixels) {
+void get_mask_planes(const Image& image, const std::string& file, std::span<PixelExtras> pixels) {
   for (const auto& field : kMaskFields) {
     const std::string name = field.first;
     const int hi = image.uint_channel(name + ".hi"), lo = image.uint_channel(name + ".lo");
@@ -258,6 +260,7 @@ Image Film::to_image(bool with_state) const {
             c_depth = image.channel("depth.Z"), c_stderr = image.channel("stderr.R");
   for (size_t i = 0; i < m_pixels.size(); ++i) {
     const PixelState& p = m_pixels[i];
+    const PixelExtras& e = m_extras[i];
     for (int c = 0; c < 3; ++c) image.planes[c][i] = static_cast<float>(p.radiance.mean[c]);
     if (c_stderr >= 0) {
       const Vec3d se = error_known(i) ? standard_error(i) : Vec3d(-1.0);
@@ -265,10 +268,10 @@ Image Film::to_image(bool with_state) const {
     }
     const double inv = p.radiance.n ? 1.0 / p.radiance.n : 0.0;
     if (c_albedo >= 0)
-      for (int c = 0; c < 3; ++c) image.planes[c_albedo + c][i] = static_cast<float>(p.albedo[c] * inv);
+      for (int c = 0; c < 3; ++c) image.planes[c_albedo + c][i] = static_cast<float>(e.albedo[c] * inv);
     if (c_normal >= 0)
-      for (int c = 0; c < 3; ++c) image.planes[c_normal + c][i] = static_cast<float>(p.normal[c] * inv);
-    if (c_depth >= 0) image.planes[c_depth][i] = static_cast<float>(p.depth * inv);
+      for (int c = 0; c < 3; ++c) image.planes[c_normal + c][i] = static_cast<float>(e.normal[c] * inv);
+    if (c_depth >= 0) image.planes[c_depth][i] = static_cast<float>(e.depth * inv);
   }
   if (with_state) {
     const size_t count = m_pixels.size();
@@ -283,10 +286,11 @@ Image Film::to_image(bool with_state) const {
       const auto& field = state.second;
       put_double_plane(image, state.first, count, [this, &field](size_t i) {
         PixelState p = m_pixels[i];
-        return field(p);
+        PixelExtras e = m_extras[i];
+        return field(p, e);
       });
     }
-    put_mask_planes(image, m_pixels);
+    put_mask_planes(image, m_extras);
     if (m_replicates > 1)
       for (int r = 0; r < m_replicates; ++r)
         for (int c = 0; c < 3; ++c)
@@ -311,9 +315,9 @@ Film Film::from_image(const Image& image, const std::vector<std::string>& aovs, 
     const std::string& name = state.first;
     const auto& field = state.second;
     const bool non_negative = name.find(".m2.") != std::string::npos || name == "state.depth.Z";
-    get_double_plane(image, name, file, non_negative, [&film, &field](size_t i, double v) { field(film.m_pixels[i]) = v; });
+    get_double_plane(image, name, file, non_negative, [&film, &field](size_t i, double v) { field(film.m_pixels[i], film.m_extras[i]) = v; });
   }
-  get_mask_planes(image, file, film.m_pixels);
+  get_mask_planes(image, file, film.m_extras);
   const int R = film.m_replicates;
   if (R > 1)
     for (int r = 0; r < R; ++r)

@@ -19,7 +19,7 @@ size_t round_up(size_t bytes, size_t to) { return (bytes + to - 1) / to * to; }
 #if defined(__linux__)
 
 void* allocate_large(size_t bytes) {
-  if (bytes < kLargeBlockBytes) return ::operator new(bytes);
+  if (bytes < kLargeBlockBytes) return ::operator new(bytes, std::align_val_t(kLargeBufferAlignment));
   const size_t size = round_up(bytes, kHugePage);
   // Map a huge page more than needed, then give back the unaligned head and
   // the tail, so that the block starts on a 2 MiB boundary.
@@ -41,7 +41,7 @@ void* allocate_large(size_t bytes) {
 void free_large(void* p, size_t bytes) noexcept {
   if (!p) return;
   if (bytes < kLargeBlockBytes) {
-    ::operator delete(p);
+    ::operator delete(p, std::align_val_t(kLargeBufferAlignment));
     return;
   }
   munmap(p, round_up(bytes, kHugePage));
@@ -49,8 +49,8 @@ void free_large(void* p, size_t bytes) noexcept {
 
 #else
 
-void* allocate_large(size_t bytes) { return ::operator new(bytes); }
-void free_large(void* p, size_t) noexcept { ::operator delete(p); }
+void* allocate_large(size_t bytes) { return ::operator new(bytes, std::align_val_t(kLargeBufferAlignment)); }
+void free_large(void* p, size_t) noexcept { ::operator delete(p, std::align_val_t(kLargeBufferAlignment)); }
 
 #endif
 

@@ -212,7 +212,7 @@ void TileRenderer::accumulate(Film& film) {
     if (m_cv_adaptive) film.note_cv_sample(index, m_queues.shadows.partial[i]);
     const SurfaceHit* h = aovs ? hit(i) : nullptr;
     if (!h) continue;
-    PixelState& p = film.pixel(index);
+    PixelExtras& p = film.extras(index);
     if (m_aov_albedo && h->bsdf) p.albedo += Vec3d(h->bsdf->diffuse_albedo());
     if (m_aov_normal) p.normal += Vec3d(h->ns);
     if (m_aov_depth) p.depth += h->t;

@@ -23,15 +23,16 @@ Layout layout_of(const Film& film) {
 template <typename FilmT, typename F>
 void for_each_field(FilmT& film, const Layout& l, size_t i, F&& f) {
   auto& p = film.pixel(i);
+  auto& e = film.extras(i);
   f(p.radiance.mean);
   f(p.radiance.m2);
   f(p.radiance.n);
   f(p.pass_target);
-  f(p.cv_seen);
-  f(p.cv_snapshot);
-  if (l.albedo) f(p.albedo);
-  if (l.normal) f(p.normal);
-  if (l.depth) f(p.depth);
+  f(e.cv_seen);
+  f(e.cv_snapshot);
+  if (l.albedo) f(e.albedo);
+  if (l.normal) f(e.normal);
+  if (l.depth) f(e.depth);
   for (int r = 0; l.replicates > 1 && r < l.replicates; ++r) f(film.replicate_sum(i, r));
 }
 

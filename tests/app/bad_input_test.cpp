@@ -237,7 +237,7 @@ uint64_t per_pixel(int aov_channels) {
 
 TEST(MemoryBudget, RenderBytesArePixelsTimesThePerPixelBudget) {
   EXPECT_EQ(per_pixel(0), 288u);  // the figures of memory_budget.h: 136 + 128 + 2 * 4 * 3
-  EXPECT_EQ(kAccumulatorBytesPerPixel, sizeof(PixelState));
+  EXPECT_EQ(kAccumulatorBytesPerPixel, sizeof(PixelState) + sizeof(PixelExtras));
   for (const auto& [w, h, aov] : {std::tuple{1, 1, 0}, {640, 480, 0}, {1920, 1080, 10}, {32768, 32768, 3}}) {
     EXPECT_EQ(render_memory_bytes(w, h, aov), uint64_t(w) * uint64_t(h) * per_pixel(aov)) << w << "x" << h;
   }

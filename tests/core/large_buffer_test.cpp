@@ -7,6 +7,8 @@
 
 #include <cstdint>
 #include <cstring>
+#include <utility>
+#include <vector>
 
 namespace radiant::test {
 namespace {
@@ -30,13 +32,28 @@ TEST(LargeBuffer, BigBlocksStartOn2MiBBoundariesAndAreZeroed) {
   free_large(small, 64);
 }
 
+// A Film's PixelState is one 64-byte cache line: every block, small ones
+// included, starts on a line, and so does every pixel of a small film.
+TEST(LargeBuffer, EveryBlockAndEveryPixelStartsOnACacheLine) {
+  std::vector<std::pair<void*, size_t>> blocks;
+  for (size_t bytes : {size_t(24), size_t(40), size_t(64), size_t(100), size_t(1000), kLargeBlockBytes})
+    for (int k = 0; k < 4; ++k) blocks.emplace_back(allocate_large(bytes), bytes);
+  for (const auto& block : blocks) {
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(block.first) % kLargeBufferAlignment, 0u) << block.second;
+    free_large(block.first, block.second);
+  }
+  const Film film(3, 5, {}, 1);
+  for (size_t i = 0; i < film.pixel_count(); ++i)
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(&film.pixel(i)) % 64, 0u) << i;
+}
+
 TEST(LargeBuffer, AFilmOnHugePagesStartsEmpty) {
   Film film(512, 512, {"albedo"}, 8);
   for (size_t i = 0; i < film.pixel_count(); i += 997) {
     const PixelState& p = film.pixel(i);
     EXPECT_EQ(p.radiance.n, 0u);
     EXPECT_EQ(p.radiance.mean, Vec3d(0.0));
-    EXPECT_EQ(p.albedo, Vec3d(0.0));
+    EXPECT_EQ(film.extras(i).albedo, Vec3d(0.0));
     EXPECT_EQ(film.replicate_sum(i, 7), Vec3d(0.0));
   }
   EXPECT_TRUE(film.add_sample(film.pixel_count() - 1, Rgb(1.0f)));

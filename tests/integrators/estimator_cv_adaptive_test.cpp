@@ -87,7 +87,7 @@ TEST(CvAdaptiveRule, SnapshotsAtPowersOfTwoAndExcludesTheOwnReplicate) {
   EXPECT_EQ(film.cv_round_limit(0), 1u);
   film.add_sample(0, Rgb(1.0f));
   film.note_cv_sample(0, 0u);
-  EXPECT_EQ(film.pixel(0).cv_snapshot, 1u);
+  EXPECT_EQ(film.extras(0).cv_snapshot, 1u);
   EXPECT_EQ(film.cv_round_limit(0), 2u);  // samples 2 and 3, then 4 needs the snapshot at 4
   EXPECT_EQ(film.cv_wide(0, 0), 0u);
   EXPECT_EQ(film.cv_wide(0, 1), 0u);
@@ -96,16 +96,16 @@ TEST(CvAdaptiveRule, SnapshotsAtPowersOfTwoAndExcludesTheOwnReplicate) {
   // Sample 2 (replicate 2) sees penumbra: not in the snapshot until 4.
   film.add_sample(0, Rgb(1.0f));
   film.note_cv_sample(0, 1u);
-  EXPECT_EQ(film.pixel(0).cv_snapshot, 1u);
-  EXPECT_EQ(film.pixel(0).cv_seen, 5u);
+  EXPECT_EQ(film.extras(0).cv_snapshot, 1u);
+  EXPECT_EQ(film.extras(0).cv_seen, 5u);
   film.add_sample(0, Rgb(1.0f));
   film.note_cv_sample(0, 0u);
-  EXPECT_EQ(film.pixel(0).cv_snapshot, 5u);
+  EXPECT_EQ(film.extras(0).cv_snapshot, 5u);
   EXPECT_EQ(film.cv_round_limit(0), 4u);
   EXPECT_NE(film.cv_wide(0, 4), 0u);  // replicate 0: replicate 2 saw penumbra
   // A pixel where only replicate 0 saw penumbra: its own later samples stay narrow.
   Film one(1, 1, {}, 4);
-  one.pixel(0).cv_snapshot = 1;
+  one.extras(0).cv_snapshot = 1;
   one.pixel(0).radiance.n = 8;
   EXPECT_EQ(one.cv_wide(0, 8), 0u);
   EXPECT_NE(one.cv_wide(0, 9), 0u);
@@ -113,12 +113,12 @@ TEST(CvAdaptiveRule, SnapshotsAtPowersOfTwoAndExcludesTheOwnReplicate) {
   // 9, 17 and 25, not light 0.
   Film lights(1, 1, {}, 8);
   EXPECT_EQ(lights.cv_light_groups(), 8);
-  lights.pixel(0).cv_snapshot = uint64_t(1) << (1 * 8 + 0);  // light 1, replicate 0
+  lights.extras(0).cv_snapshot = uint64_t(1) << (1 * 8 + 0);  // light 1, replicate 0
   EXPECT_EQ(lights.cv_wide(0, 9), (1u << 1) | (1u << 9) | (1u << 17) | (1u << 25));
   EXPECT_EQ(lights.cv_wide(0, 8), 0u);  // replicate 0's own
   // R = 1 (the independent sampler): its own earlier samples count.
   Film ind(1, 1, {}, 1);
-  ind.pixel(0).cv_snapshot = 1;
+  ind.extras(0).cv_snapshot = 1;
   EXPECT_NE(ind.cv_wide(0, 2), 0u);
 }
 
@@ -221,8 +221,8 @@ bool same_bits(const Film& a, const Film& b) {
   for (size_t i = 0; i < a.pixel_count(); ++i) {
     const PixelState &p = a.pixel(i), &q = b.pixel(i);
     if (p.radiance.n != q.radiance.n || std::memcmp(&p.radiance.mean, &q.radiance.mean, sizeof(Vec3d)) != 0 ||
-        std::memcmp(&p.radiance.m2, &q.radiance.m2, sizeof(Vec3d)) != 0 || p.cv_seen != q.cv_seen ||
-        p.cv_snapshot != q.cv_snapshot)
+        std::memcmp(&p.radiance.m2, &q.radiance.m2, sizeof(Vec3d)) != 0 || a.extras(i).cv_seen != b.extras(i).cv_seen ||
+        a.extras(i).cv_snapshot != b.extras(i).cv_snapshot)
       return false;
   }
   return true;
@@ -238,7 +238,7 @@ TEST(EstimatorCvAdaptive, SameImageForAnyThreadCount) {
     EXPECT_TRUE(same_bits(one, render_film(scene, o, Film(24, 20, {}, 8)).film)) << threads << " threads";
   }
   size_t penumbra = 0;
-  for (size_t i = 0; i < one.pixel_count(); ++i) penumbra += one.pixel(i).cv_seen != 0;
+  for (size_t i = 0; i < one.pixel_count(); ++i) penumbra += one.extras(i).cv_seen != 0;
   EXPECT_GT(penumbra, 0u) << "no pixel saw penumbra: the test proves nothing";
 }
 
@@ -288,14 +288,14 @@ TEST(EstimatorCvAdaptive, CheckpointWithoutMasksReadsAsNone) {
   film.add_sample(0, Rgb(1.0f));
   Image image = film.to_image(true);
   EXPECT_LT(image.uint_channel("state.cv_seen.hi"), 0);
-  film.pixel(1).cv_seen = 0x8000000000000001ULL;
-  film.pixel(1).cv_snapshot = 1;
+  film.extras(1).cv_seen = 0x8000000000000001ULL;
+  film.extras(1).cv_snapshot = 1;
   image = film.to_image(true);
   ASSERT_GE(image.uint_channel("state.cv_seen.hi"), 0);
   const Film back = Film::from_image(image, {}, "k.exr", 8);
-  EXPECT_EQ(back.pixel(1).cv_seen, 0x8000000000000001ULL);
-  EXPECT_EQ(back.pixel(1).cv_snapshot, 1u);
-  EXPECT_EQ(back.pixel(0).cv_seen, 0u);
+  EXPECT_EQ(back.extras(1).cv_seen, 0x8000000000000001ULL);
+  EXPECT_EQ(back.extras(1).cv_snapshot, 1u);
+  EXPECT_EQ(back.extras(0).cv_seen, 0u);
 }
 
 }  // namespace

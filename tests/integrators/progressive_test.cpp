@@ -44,15 +44,18 @@ void expect_same_state(const Film& a, const Film& b) {
   ASSERT_EQ(a.pixel_count(), b.pixel_count());
   for (size_t i = 0; i < a.pixel_count(); ++i) {
     const PixelState &p = a.pixel(i), &q = b.pixel(i);
+    const PixelExtras &e = a.extras(i), &f = b.extras(i);
     ASSERT_EQ(p.radiance.n, q.radiance.n) << "pixel " << i;
     for (int c = 0; c < 3; ++c) {
       // Bit for bit, not approximately.
       ASSERT_EQ(std::bit_cast<uint64_t>(p.radiance.mean[c]), std::bit_cast<uint64_t>(q.radiance.mean[c])) << i;
       ASSERT_EQ(std::bit_cast<uint64_t>(p.radiance.m2[c]), std::bit_cast<uint64_t>(q.radiance.m2[c])) << i;
-      ASSERT_EQ(p.albedo[c], q.albedo[c]) << i;
-      ASSERT_EQ(p.normal[c], q.normal[c]) << i;
+      ASSERT_EQ(e.albedo[c], f.albedo[c]) << i;
+      ASSERT_EQ(e.normal[c], f.normal[c]) << i;
     }
-    ASSERT_EQ(p.depth, q.depth) << i;
+    ASSERT_EQ(e.depth, f.depth) << i;
+    ASSERT_EQ(e.cv_seen, f.cv_seen) << i;
+    ASSERT_EQ(e.cv_snapshot, f.cv_snapshot) << i;
   }
   ASSERT_EQ(a.replicates(), b.replicates());
   if (a.replicates() > 1)

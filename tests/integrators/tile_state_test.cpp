@@ -22,9 +22,12 @@ Film scrambled_film(int replicates, uint32_t seed) {
     const int n = 1 + int(rng() % 9);
     for (int k = 0; k < n; ++k) film.add_sample(i, Rgb(u(rng), u(rng), u(rng)));
     PixelState& p = film.pixel(i);
-    p.albedo = Vec3d(u(rng), u(rng), u(rng));
-    p.normal = Vec3d(u(rng), u(rng), u(rng));
-    p.depth = u(rng);
+    PixelExtras& e = film.extras(i);
+    e.albedo = Vec3d(u(rng), u(rng), u(rng));
+    e.normal = Vec3d(u(rng), u(rng), u(rng));
+    e.depth = u(rng);
+    e.cv_seen = rng();
+    e.cv_snapshot = rng();
     p.pass_target = p.radiance.n + uint32_t(rng() % 5);
   }
   return film;
@@ -32,10 +35,11 @@ Film scrambled_film(int replicates, uint32_t seed) {
 
 bool same_state(const Film& a, const Film& b, size_t i) {
   const PixelState &p = a.pixel(i), &q = b.pixel(i);
+  const PixelExtras &e = a.extras(i), &f = b.extras(i);
   bool same = std::memcmp(&p.radiance.mean, &q.radiance.mean, sizeof p.radiance.mean) == 0 &&
               std::memcmp(&p.radiance.m2, &q.radiance.m2, sizeof p.radiance.m2) == 0 &&
-              p.radiance.n == q.radiance.n && p.pass_target == q.pass_target && p.albedo == q.albedo &&
-              p.normal == q.normal && p.depth == q.depth;
+              p.radiance.n == q.radiance.n && p.pass_target == q.pass_target && e.albedo == f.albedo &&
+              e.normal == f.normal && e.depth == f.depth && e.cv_seen == f.cv_seen && e.cv_snapshot == f.cv_snapshot;
   for (int r = 0; a.replicates() > 1 && r < a.replicates(); ++r) same = same && a.replicate_sum(i, r) == b.replicate_sum(i, r);
   return same;
 }
