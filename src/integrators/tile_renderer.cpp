@@ -7,8 +7,13 @@
 namespace radiant {
 
 namespace {
-// A round of a tile traces about this many samples at once.
-constexpr size_t kRoundSamples = 16 * 16;
+// A round of a tile traces about this many samples at once: four samples of
+// each pixel of a 16x16 tile, when the pass asks for that many. A pixel's
+// samples then lie side by side in the round, and so do their camera rays
+// and shadow rays in the 16-wide packets: the point-light box traced 158 ns
+// a camera sample (8 spp minus 1 spp, one thread) in rounds of 256, 139 in
+// rounds of 1,024 (docs/performance_rounds.md, branch i12box3).
+constexpr size_t kRoundSamples = 4 * 16 * 16;
 }  // namespace
 
 TileRenderer::TileRenderer(const Scene& scene, const Integrator& integrator, const Sampler& prototype,

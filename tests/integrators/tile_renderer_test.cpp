@@ -91,10 +91,11 @@ long allocations_after_warm_up(Estimator estimator, SamplerType sampler_type) {
   StopPolicy stop(control);
   TileRenderer tiles(scene, *integrator, *sampler, film);
   const TileRect tile{0, 0, 16, 16};
-  // Warm-up: the buffers grow to a round's needs.
+  // Warm-up: the buffers grow to a round's needs (a round is four samples
+  // of each of the tile's pixels).
   set_targets(film, 4);
   EXPECT_EQ(tiles.render(film, tile, stop), 4u * 256u);
-  // Counted: eight more rounds.
+  // Counted: eight more samples a pixel, two more rounds.
   set_targets(film, 12);
   g_allocations = 0;
   t_counting = true;
