@@ -180,6 +180,7 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
 
 std::map<std::string, std::string> render_metadata(const Scene& scene, const RenderOptions& options,
                                                    const Film& film, RenderEnd end, const RenderStats& stats) {
+  const Film::SampleRange range = film.sample_range();  // one sweep of the film for both counts
   std::map<std::string, std::string> m = {
       {"version", RADIANT_VERSION},
       {"scene", scene.source},
@@ -199,8 +200,8 @@ std::map<std::string, std::string> render_metadata(const Scene& scene, const Ren
       {"nonfinite_samples", std::to_string(stats.nonfinite_samples)},
       {"rays_traced", std::to_string(stats.rays())},
       {"rays_per_second", format_double(stats.seconds > 0.0 ? double(stats.rays()) / stats.seconds : 0.0)},
-      {"samples_min", std::to_string(film.min_samples())},
-      {"samples_max", std::to_string(film.max_samples())},
+      {"samples_min", std::to_string(range.min)},
+      {"samples_max", std::to_string(range.max)},
       {"samples_total", std::to_string(film.total_samples())},
       {"render_end", to_string(end)},
       {"embree_kernels", scene.ray_kernels()},
