@@ -14,6 +14,8 @@ namespace {
 // a camera sample (8 spp minus 1 spp, one thread) in rounds of 256, 139 in
 // rounds of 1,024 (docs/performance_rounds.md, branch i12box3).
 constexpr size_t kRoundSamples = 4 * 16 * 16;
+// A round lists a tile's pixels in blocks of this many a side.
+constexpr int kBlock = 4;
 }  // namespace
 
 TileRenderer::TileRenderer(const Scene& scene, const Integrator& integrator, const Sampler& prototype,
@@ -69,21 +71,26 @@ bool TileRenderer::plan_round(const Film& film, const TileRect& tile) {
   PixelSample* active = m_active.data();
   uint32_t* remaining = m_remaining.data();
   size_t listed = 0;
-  for (int y = tile.y0; y < tile.y1; ++y) {
-    const PixelState* row = &film.pixel(0, y);
-    for (int x = tile.x0; x < tile.x1; ++x) {
-      const PixelState& p = row[x];
-      const uint32_t n = p.radiance.n;
-      if (n >= p.pass_target) continue;
-      uint32_t left = p.pass_target - n;
-      // Adaptive n: a round stops at the pixel's next power of two, so that
-      // every sample's snapshot exists before it is drawn (Film::cv_wide).
-      if (m_cv_adaptive) left = std::min(left, film.cv_round_limit(size_t(y) * film.width() + x));
-      active[listed] = {Pixel(x, y), n};
-      remaining[listed] = left;
-      ++listed;
-    }
-  }
+  // Block by block of kBlock x kBlock pixels, each row-major: a 16-wide
+  // packet of one sample a pixel is a compact block, not a row.
+  for (int by = tile.y0; by < tile.y1; by += kBlock)
+    for (int bx = tile.x0; bx < tile.x1; bx += kBlock)
+      for (int y = by; y < std::min(by + kBlock, tile.y1); ++y) {
+        const PixelState* row = &film.pixel(0, y);
+        for (int x = bx; x < std::min(bx + kBlock, tile.x1); ++x) {
+          const PixelState& p = row[x];
+          const uint32_t n = p.radiance.n;
+          if (n >= p.pass_target) continue;
+          uint32_t left = p.pass_target - n;
+          // Adaptive n: a round stops at the pixel's next power of two, so
+          // that every sample's snapshot exists before it is drawn
+          // (Film::cv_wide).
+          if (m_cv_adaptive) left = std::min(left, film.cv_round_limit(size_t(y) * film.width() + x));
+          active[listed] = {Pixel(x, y), n};
+          remaining[listed] = left;
+          ++listed;
+        }
+      }
   m_active.resize(listed);
   const size_t pending = m_active.size();
   if (pending == 0) return false;
