@@ -58,11 +58,12 @@ uint64_t TileRenderer::render(Film& film, const TileRect& tile, StopPolicy& stop
   return drawn;
 }
 
-// One sample per pending pixel, or several in a row when few pixels are
-// pending (late adaptive passes), so that a round traces about a full tile
-// of rays. Each pixel draws sample numbers n, n + 1, ... from its count n.
-// One scan of the tile lists the pending pixels; that list is the round
-// when each takes one sample (every full pass), else it is expanded.
+// One sample per pending pixel, or several in a row when the pass asks for
+// more and kRoundSamples leaves room (four a pixel of a full tile, more
+// when few pixels are pending: late adaptive passes). Each pixel draws
+// sample numbers n, n + 1, ... from its count n. One scan of the tile lists
+// the pending pixels; that list is the round when each takes one sample,
+// else it is expanded.
 bool TileRenderer::plan_round(const Film& film, const TileRect& tile) {
   // Written through pointers into arrays of the tile's size (kept across
   // rounds), then cut to the pending pixels.

@@ -1,5 +1,5 @@
 // The tile renderer: draws the samples a pass asks of one tile, in rounds of
-// about a tile's worth of pixel samples: camera rays -> closest hits (built
+// up to four samples of each of a 16x16 tile's pixels: camera rays -> closest hits (built
 // in place) -> the delta lights for all hits (one call per light) ->
 // shading of the extended lights, which queues the rays it can -> the
 // round's direction (BSDF) rays in one batch -> its shadow rays as 16-wide
