@@ -7,9 +7,10 @@
 
 #include <radiant/trig.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
-#include <array>
 #include <numbers>
 
 namespace radiant::analytic {
@@ -114,7 +115,32 @@ class BoundarySums {
       s.t_km1 = s.a * st + s.b * (1.0 - ct);  // T^1
       s.f_pow = s.f_end;                   // f_end^(k-1), a^(k-1) for k = 2
       s.a_pow = s.a;
+      s.theta = arc.theta;
+      // rho = max |w . u| over the arc, so that |T^k| <= theta rho^k: the
+      // in-plane peak sqrt(a^2 + b^2) where the arc reaches its direction (or
+      // the opposite one), else the larger end. A hair above, for rounding.
+      const bool peak_on_arc = (s.b >= 0.0 && s.g_end >= 0.0) || (s.b <= 0.0 && s.g_end <= 0.0);
+      const double rho = peak_on_arc ? std::sqrt(s.ab2) : std::max(std::abs(s.a), std::abs(s.f_end));
+      s.rho = std::min(1.0, rho * (1.0 + 0x1p-40));
+      m_scale += arc.theta * (std::abs(s.c) + std::abs(s.cw));
     }
+  }
+
+  // The size of the sums' terms (sum of theta_i (|v . gamma_i| + |w .
+  // gamma_i|)), against which a tail counts as nothing.
+  double scale() const { return m_scale; }
+
+  // The largest |w . u| on the polygon's boundary, and whether w lies inside
+  // (w . gamma_i > 0 on every arc: the polygon is convex).
+  double rho_max() const {
+    double rho = 0.0;
+    for (size_t i = 0; i < m_n; ++i) rho = std::max(rho, m_state[i].rho);
+    return rho;
+  }
+  bool axis_inside() const {
+    for (size_t i = 0; i < m_n; ++i)
+      if (!(m_state[i].cw > 0.0)) return false;
+    return true;
   }
 
   // The index k of the sums the next call returns.
@@ -145,25 +171,51 @@ class BoundarySums {
 
  private:
   struct State {
-    double c, cw, a, b, f_end, g_end, ab2, t_km2, t_km1, f_pow, a_pow;
+    double c, cw, a, b, f_end, g_end, ab2, t_km2, t_km1, f_pow, a_pow, theta, rho;
   };
   std::array<State, Polygon::kCapacity> m_state;
   size_t m_n;
   int m_k = 0;
+  double m_scale = 0.0;
+};
+
+// The moments' recurrences run in full up to this order (so moments of
+// lower order are what they always were). Past it, a lobe that meets no
+// edge is taken whole or not at all, leaving out at most kMomentTolerance
+// times the size of the recurrence's terms.
+constexpr int kMomentFullOrder = 128;
+constexpr double kMomentTolerance = 0x1p-55;
+
+struct AxialMoment {
+  double tau;
+  bool whole;  // the lobe was taken whole or not at all (with_v: S_(m+1) negligible)
 };
 
 // tau^m(w) from the boundary sums with v = w (the w sums of `sums`, which
 // must stand at k = 0; k = 0..m-1 are consumed): the recurrence
 // tau^j = ((j - 1) tau^(j-2) + S_(j-1)) / (j + 1) from tau^0 and tau^1.
-double axial_moment_from_sums(std::span<const Vec3d> polygon, BoundarySums& sums, int m) {
-  if (m == 0) return solid_angle(polygon);
-  double tau_m2 = solid_angle(polygon), tau_m1 = 0.5 * sums.next().w;  // tau^(j-2), tau^(j-1)
+// Past kMomentFullOrder, a lobe whose axis is far from every edge (|w . u|
+// <= rho_max on the boundary, rho_max^m negligible) needs no recurrence: it
+// is the whole lobe, 2 pi / (m + 1), when the axis is inside the polygon,
+// else nothing, for the rest lies where (w . u)^m <= rho_max^m, on at most
+// 2 pi sr. Then a sharp lobe costs m steps only where it straddles an edge.
+// with_v: the v sum of index m + 1 (|S| <= scale rho_max^(m+1)) must be
+// negligible too.
+AxialMoment axial_moment_from_sums(std::span<const Vec3d> polygon, BoundarySums& sums, int m, bool with_v) {
+  const double omega = solid_angle(polygon);
+  if (m == 0) return {omega, false};
+  if (m > kMomentFullOrder) {
+    const double rest = (2.0 * kPiD * double(m + 1) + (with_v ? sums.scale() : 0.0)) * std::pow(sums.rho_max(), m);
+    if (rest <= kMomentTolerance * (omega + sums.scale()))
+      return {sums.axis_inside() ? 2.0 * kPiD / double(m + 1) : 0.0, true};
+  }
+  double tau_m2 = omega, tau_m1 = 0.5 * sums.next().w;  // tau^(j-2), tau^(j-1)
   for (int j = 2; j <= m; ++j) {
     const double tau = (double(j - 1) * tau_m2 + sums.next().w) / double(j + 1);
     tau_m2 = tau_m1;
     tau_m1 = tau;
   }
-  return tau_m1;
+  return {tau_m1, false};
 }
 
 }  // namespace
@@ -209,7 +261,7 @@ double axial_moment(std::span<const Vec3d> polygon, Vec3d w, int m) {
   if (arcs.n < 3) return 0.0;
   if (m == 0) return solid_angle(polygon);
   BoundarySums sums(arcs, w, w);
-  return std::max(0.0, axial_moment_from_sums(polygon, sums, m));
+  return std::max(0.0, axial_moment_from_sums(polygon, sums, m, false).tau);
 }
 
 double double_axis_moment(std::span<const Vec3d> polygon, Vec3d w, Vec3d v, int m) {
@@ -220,10 +272,11 @@ double double_axis_moment(std::span<const Vec3d> polygon, Vec3d w, Vec3d v, int 
   // the same edge integrals.
   BoundarySums sums(arcs, w, v);
   if (m == 0) return std::max(0.0, 0.5 * sums.next().v);
-  const double tau = axial_moment_from_sums(polygon, sums, m - 1);
+  const AxialMoment tau = axial_moment_from_sums(polygon, sums, m - 1, true);
+  if (tau.whole) return std::max(0.0, double(m) * glm::dot(w, v) * tau.tau / double(m + 2));
   while (sums.k() < m) sums.next();
   const double s_m = sums.next().v;
-  return std::max(0.0, (double(m) * glm::dot(w, v) * tau + s_m) / double(m + 2));
+  return std::max(0.0, (double(m) * glm::dot(w, v) * tau.tau + s_m) / double(m + 2));
 }
 
 double polygon_irradiance(std::span<const Vec3d> polygon, Vec3d n) {
@@ -259,6 +312,11 @@ double lune_moment(double cos_theta, int m) {
   double w_jm2 = kPiD, w_jm1 = 2.0;                                     // W_(j-2), W_(j-1)
   double m_jm2 = 2.0 * (kPiD - theta), m_jm1 = kPiD * (1.0 + cos_theta) / 2.0;  // M_(j-2), M_(j-1)
   if (m <= 0) return m_jm2;
+  // As for the polygons' axial moments, past kMomentFullOrder a lobe above
+  // the horizon and far from it (r . u <= sin(theta) beyond it) is whole.
+  if (m > kMomentFullOrder && cos_theta > 0.0 &&
+      2.0 * kPiD * double(m + 1) * std::pow(sin_theta, m) <= kMomentTolerance * 3.0 * kPiD)
+    return 2.0 * kPiD / double(m + 1);
   double sin_pow = sin_theta;  // sin^(j-1) for j = 2
   for (int j = 2; j <= m; ++j) {
     const double m_j = (double(j - 1) * m_jm2 + cos_theta * sin_pow * w_jm1) / double(j + 1);
@@ -276,14 +334,20 @@ double normalized_phong_albedo(double cos_theta, int p) {
   if (p < 1) return 0.0;
   cos_theta = std::clamp(cos_theta, -1.0, 1.0);
   const double sin_theta = std::sqrt(std::max(0.0, 1.0 - cos_theta * cos_theta));
-  // Wallis' integrals W_j = int_0^pi sin^j.
-  double w_jm2 = kPiD, w_jm1 = 2.0;  // W_(j-2), W_(j-1): W_p by the recurrence, nothing allocated
-  for (int j = 2; j <= p; ++j) {
-    const double w_j = double(j - 1) / double(j) * w_jm2;
-    w_jm2 = w_jm1;
-    w_jm1 = w_j;
+  const double sin_p = std::pow(sin_theta, p);
+  // Wallis' integrals W_j = int_0^pi sin^j (W_p <= pi), by the recurrence,
+  // nothing allocated; past kMomentFullOrder only where sin^p W_p counts.
+  double w_jm2 = kPiD, w_jm1 = 2.0;  // W_(j-2), W_(j-1)
+  if (p <= kMomentFullOrder || kPiD * sin_p > kMomentTolerance * 2.0 * kPiD) {
+    for (int j = 2; j <= p; ++j) {
+      const double w_j = double(j - 1) / double(j) * w_jm2;
+      w_jm2 = w_jm1;
+      w_jm1 = w_j;
+    }
+  } else {
+    w_jm1 = 0.0;
   }
-  return (double(p) * cos_theta * lune_moment(cos_theta, p - 1) + std::pow(sin_theta, p) * w_jm1) / (2.0 * kPiD);
+  return (double(p) * cos_theta * lune_moment(cos_theta, p - 1) + sin_p * w_jm1) / (2.0 * kPiD);
 }
 
 }  // namespace radiant::analytic

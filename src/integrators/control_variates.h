@@ -60,12 +60,14 @@ int wide_cv_lights(const Scene& scene, Estimator estimator);
 // The wide n (the narrow one when the rule is off).
 int control_variate_samples_wide(const Scene& scene, const RenderOptions& options);
 
-// The largest Phong exponent auto gives a control variate: the polygon
-// closed forms' moments (Arvo 1995) take time proportional to the exponent.
-// Measured (docs/estimators.md) on the hostile Phong floor under a quad
-// light at 16 spp, auto over mis in efficiency: 1.75x at exponent 16, 1.23x
-// at 64, 0.89x at 256, 0.41x at 1024, and 180x slower at 1e5.
-inline constexpr int kAutoMaxPhongExponent = 128;
+// The largest Phong exponent auto gives a control variate. Past order 128
+// the polygon moments (Arvo 1995) take a lobe that meets no edge whole, but
+// a lobe that straddles an edge still costs time in proportion to the
+// exponent. Measured (docs/estimators.md, 64x64, 64 spp, cv over mis in
+// efficiency): quad_occlusion with a normalized Phong floor 4.3x at 128,
+// 4.7x at 1024, 2.0x at 4096, 1.2x at 8192, 0.34x at 30000; the hostile
+// floor under a light covering the lobe 6.1x at 1024, 1.4x at 1e5.
+inline constexpr int kAutoMaxPhongExponent = 4096;
 
 class ControlVariates {
  public:

@@ -111,6 +111,57 @@ TEST(AnalyticClosedForm, SharpLobeMomentStaysFinite) {
   EXPECT_NEAR(tau, ref, 1e-4 * ref);
 }
 
+// Past order 128 a lobe that meets no edge of the polygon is taken whole or
+// not at all, without the recurrence (analytic_polygon.cpp). Checked where
+// the answer is known without it: a lobe deep inside a polygon gives the whole
+// lobe, 2 pi / (m + 1) (what lies beyond 60 degrees is below 2^-200 here);
+// a lobe far outside gives 0; a lobe whose axis lies on a straight edge gives
+// half of it (that edge has no decay, so the recurrence runs in full there).
+TEST(AnalyticClosedForm, SharpLobeMomentsMatchTheirLimits) {
+  const double h = std::tan(deg(60));
+  const auto wide = quad(Vec3d(-h, -h, 1.0), Vec3d(2 * h, 0, 0), Vec3d(0, 2 * h, 0));  // 60+ degrees each way
+  const auto half = quad(Vec3d(0, -h, 1.0), Vec3d(h, 0, 0), Vec3d(0, 2 * h, 0));       // x >= 0
+  const auto far = quad(Vec3d(2, -0.5, 1.0), Vec3d(1, 0, 0), Vec3d(0, 1, 0));          // beyond 60 degrees
+  const Vec3d w(0, 0, 1);
+  for (int m : {300, 1001, 10000, 100000}) {
+    const double lobe = 2 * kPiD / (m + 1);
+    EXPECT_NEAR(analytic::axial_moment(wide, w, m) / lobe, 1.0, 1e-12) << m;
+    EXPECT_NEAR(analytic::double_axis_moment(wide, w, w, m) / (2 * kPiD / (m + 2)), 1.0, 1e-12) << m;
+    EXPECT_NEAR(analytic::axial_moment(half, w, m) / lobe, 0.5, 1e-9) << m;
+    EXPECT_NEAR(analytic::axial_moment(far, w, m) / lobe, 0.0, 1e-12) << m;
+    EXPECT_NEAR(analytic::double_axis_moment(far, w, w, m) / lobe, 0.0, 1e-12) << m;
+    // The lune about a mirror direction 40 degrees from the normal holds the
+    // whole lobe (its edge, the horizon, is 50 degrees away).
+    EXPECT_NEAR(analytic::lune_moment(std::cos(deg(40)), m) / lobe, 1.0, 1e-12) << m;
+  }
+}
+
+// Sharp moments against quadrature where the lobe is taken whole (its axis
+// 0.46 rad from the nearest edge; the integrand vanishes at the quad's
+// edges, so the midpoint rule is accurate far beyond 1e-9) and where an edge
+// crosses the lobe (the recurrence runs in full; there the midpoint rule is
+// second order, about 5e-6 with these cells).
+TEST(AnalyticClosedForm, SharpMomentsMatchQuadrature) {
+  const Vec3d w = glm::normalize(Vec3d(0.02, -0.03, 1.0)), v = glm::normalize(Vec3d(0.3, 0.1, 1.0));
+  struct Case {
+    Vec3d c, eu, ev;
+    double tolerance;
+  };
+  for (const Case& q : {Case{Vec3d(-0.5, -0.5, 1.0), Vec3d(1, 0, 0), Vec3d(0, 1, 0), 1e-9},
+                        Case{Vec3d(0.0, -0.5, 1.0), Vec3d(0.5, 0, 0.1), Vec3d(0, 1, 0), 2e-5}}) {
+    const auto poly = quad(q.c, q.eu, q.ev);
+    for (int m : {1000, 2001}) {
+      const double tau_ref =
+          area_quadrature(q.c, q.eu, q.ev, [&](Vec3d u) { return std::pow(glm::dot(w, u), m); }, 1500);
+      EXPECT_NEAR(analytic::axial_moment(poly, w, m), tau_ref, q.tolerance * tau_ref) << "tau^" << m << " " << q.c.x;
+      const double dbl_ref = area_quadrature(
+          q.c, q.eu, q.ev, [&](Vec3d u) { return std::pow(glm::dot(w, u), m) * glm::dot(v, u); }, 1500);
+      EXPECT_NEAR(analytic::double_axis_moment(poly, w, v, m), dbl_ref, q.tolerance * dbl_ref)
+          << "double axis " << m << " " << q.c.x;
+    }
+  }
+}
+
 TEST(AnalyticClosedForm, NormalizedPhongAlbedoWorkedValues) {
   EXPECT_NEAR(analytic::normalized_phong_albedo(std::cos(deg(30)), 1), 0.880843, 1e-6);
   EXPECT_NEAR(analytic::normalized_phong_albedo(std::cos(deg(60)), 1), 0.608998, 1e-6);
