@@ -41,7 +41,8 @@ MaterialKind material_kind(const Bsdf& bsdf) {
   if (dynamic_cast<const Lambert*>(&bsdf)) return MaterialKind::Lambert;
   if (const auto* p = dynamic_cast<const Phong*>(&bsdf)) {
     const float e = p->exponent();
-    return (e >= 0.0f && e == std::floor(e)) ? MaterialKind::Phong : MaterialKind::Unsupported;
+    return (e >= 0.0f && e <= float(analytic::kMaxExponent) && e == std::floor(e)) ? MaterialKind::Phong
+                                                                                     : MaterialKind::Unsupported;
   }
   return MaterialKind::Unsupported;
 }
@@ -126,7 +127,8 @@ AnalyticIntegrator::AnalyticIntegrator(const Scene& scene, const RenderOptions& 
       if (!has_closed_form(light, *scene.bsdfs[b])) {
         throw InputError(scene.source + ": --estimator analytic: " + material_name(b) + " under " + light_name +
                          " has no closed form (supported: Lambert under sphere, quad, mesh and constant environment "
-                         "lights; Phong with an integer exponent under quad, mesh and constant environment lights)");
+                         "lights; Phong with an integer exponent up to 2^20 under quad, mesh and constant environment "
+                         "lights)");
       }
     }
   }

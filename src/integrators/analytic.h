@@ -10,7 +10,7 @@
 //   sphere light               Lambert (Snyder 1996: horizon-clipped)
 //   quad, triangle/mesh light  Lambert (Lambert 1760 / Arvo 1994, the polygon
 //                              clipped to the tangent plane);
-//                              Phong, integer exponent (Arvo 1995 axial and
+//                              Phong, integer exponent up to kMaxExponent (Arvo 1995 axial and
 //                              double-axis moments, the polygon clipped to
 //                              both the tangent plane and the lobe's half-space)
 //   constant environment       Lambert (rho L); Phong, integer exponent
@@ -36,6 +36,12 @@ class Phong;
 namespace analytic {
 
 using Vec3d = glm::dvec3;
+
+// The largest Phong exponent with a closed form here: the moments'
+// recurrence takes that many steps where a lobe straddles an edge (about 10
+// ms a hit at 2^20), and an exponent the recurrence counts must fit an int.
+// Sharper lobes are mirrors for any purpose a renderer has; they go to mis.
+inline constexpr int kMaxExponent = 1 << 20;
 
 // Irradiance per unit radiance, E / L (sr, cosine-weighted), at a receiver
 // with unit normal n from a uniform sphere of radius R whose centre is at

@@ -283,8 +283,11 @@ TEST(AnalyticIntegrator, MatchesMonteCarloForTriangleMeshLights) {
 }
 
 TEST(AnalyticIntegrator, NamesWhatHasNoClosedForm) {
-  // Blinn-Phong under a quad light, Phong under a sphere light.
+  // Blinn-Phong under a quad light, Phong under a sphere light, Phong past
+  // kMaxExponent (its recurrence would take 2^31 steps a hit, and overflow).
   const std::pair<std::string, std::string> cases[] = {
+      {R"({"type": "phong", "diffuse": 0.2, "specular": 0.3, "exponent": 3e9})",
+       R"({"type": "quad", "corner": [-0.5, 1, -0.5], "edge_u": [0, 0, 1], "edge_v": [1, 0, 0], "radiance": 1})"},
       {R"({"type": "blinn_phong", "diffuse": 0.2, "specular": 0.3, "exponent": 10})",
        R"({"type": "quad", "corner": [-0.5, 1, -0.5], "edge_u": [0, 0, 1], "edge_v": [1, 0, 0], "radiance": 1})"},
       {R"({"type": "phong", "diffuse": 0.2, "specular": 0.3, "exponent": 10})",
