@@ -76,7 +76,9 @@ Outcome adaptive(const Scene& scene, SamplerType sampler, double target, int min
 // The renders keep a fixed control-variate n: with the default rule, which
 // is adaptive n on this one-light scene, the same runs achieved 0.74-0.93
 // of the target at --min-spp 16 and 0.97-1.09 at --min-spp 8 (stopping
-// late, never early; why is not established: docs/long_renders.md).
+// late, never early): more light samples per camera sample make the
+// replicate means more normal and the selection effect the bound corrects
+// smaller; fixed n = 16 lands as low (docs/long_renders.md).
 TEST(TargetError, AchievedErrorLandsNearTheTarget) {
   const Scene scene = scene_from_json(kScene);
   RenderOptions ro;
