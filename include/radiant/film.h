@@ -169,10 +169,11 @@ class Film {
   uint64_t total_samples() const;
   uint32_t min_samples() const { return sample_range().min; }
   uint32_t max_samples() const { return sample_range().max; }
-  // The fewest and most samples of a held pixel, in one sweep of the film
-  // (0 and 0 when it holds none).
+  // The fewest and most samples of a held pixel and their total, in one
+  // sweep of the film (0, 0 and 0 when it holds none).
   struct SampleRange {
     uint32_t min, max;
+    uint64_t total;
   };
   SampleRange sample_range() const;
 
@@ -191,10 +192,11 @@ class Film {
   int m_width, m_height;
   std::vector<std::string> m_aovs;
   int m_replicates;
-  // (Huge-page blocks: radiant/large_buffer.h.)
-  std::vector<PixelState, LargeBufferAllocator<PixelState>> m_pixels;
-  std::vector<PixelExtras, LargeBufferAllocator<PixelExtras>> m_extras;  // beside m_pixels, index for index
-  std::vector<Vec3d, LargeBufferAllocator<Vec3d>> m_replicate_sums;  // pixel i's replicate r at i * R + r (R > 1 only)
+  // (Huge-page blocks, zeroed by the kernel and first touched by the render
+  // or not at all: radiant/large_buffer.h. Sized once, in the constructor.)
+  std::vector<PixelState, ZeroedBufferAllocator<PixelState>> m_pixels;
+  std::vector<PixelExtras, ZeroedBufferAllocator<PixelExtras>> m_extras;  // beside m_pixels, index for index
+  std::vector<Vec3d, ZeroedBufferAllocator<Vec3d>> m_replicate_sums;  // pixel i's replicate r at i * R + r (R > 1 only)
   std::vector<uint8_t> m_held;          // empty: every pixel
 };
 

@@ -15,10 +15,22 @@
 // other systems use operator new. Every block starts on a 64-byte cache line
 // at least (kLargeBufferAlignment: a Film's PixelState is one line). Nothing
 // about the values stored changes.
+//
+// ZeroedBufferAllocator goes one step further for arrays sized once, when
+// they are built: its blocks come zeroed (the kernel's fresh pages, or a
+// memset for small blocks), and it leaves value-initialised elements as those
+// zero bytes, so that building a vector of n elements writes nothing. A page
+// is then first touched by whatever uses it: a Film's pixel state by the
+// first pass, its AOV sums only by a render that has AOVs. Only for types
+// whose value-initialised object is all zero bytes (trivially copyable, no
+// pointer members; a test checks each type used) and only for vectors that
+// never grow or shrink in place.
 #pragma once
 
 #include <cstddef>
 #include <new>
+#include <type_traits>
+#include <utility>
 
 namespace radiant {
 
@@ -29,6 +41,8 @@ inline constexpr size_t kLargeBufferAlignment = 64;
 // same byte count back.
 void* allocate_large(size_t bytes);
 void free_large(void* p, size_t bytes) noexcept;
+// As allocate_large, every byte 0 (free it with free_large).
+void* allocate_large_zeroed(size_t bytes);
 
 // A std::allocator stand-in over allocate_large (for std::vector).
 template <class T>
@@ -45,6 +59,34 @@ struct LargeBufferAllocator {
   void deallocate(T* p, size_t n) noexcept { free_large(p, n * sizeof(T)); }
   template <class U>
   bool operator==(const LargeBufferAllocator<U>&) const noexcept {
+    return true;
+  }
+};
+
+// LargeBufferAllocator whose blocks start zeroed and whose value
+// initialisation (construct(p) with no argument) writes nothing (see above).
+template <class T>
+struct ZeroedBufferAllocator {
+  using value_type = T;
+  ZeroedBufferAllocator() = default;
+  template <class U>
+  ZeroedBufferAllocator(const ZeroedBufferAllocator<U>&) noexcept {}
+  static_assert(alignof(T) <= kLargeBufferAlignment);
+  static_assert(std::is_trivially_copyable_v<T> && std::is_trivially_destructible_v<T>);
+  T* allocate(size_t n) {
+    if (n > size_t(-1) / sizeof(T)) throw std::bad_alloc();
+    return static_cast<T*>(allocate_large_zeroed(n * sizeof(T)));
+  }
+  void deallocate(T* p, size_t n) noexcept { free_large(p, n * sizeof(T)); }
+  // The block's zero bytes are the value-initialised element.
+  template <class U>
+  void construct(U*) noexcept {}
+  template <class U, class A, class... Rest>
+  void construct(U* p, A&& a, Rest&&... rest) {
+    ::new (static_cast<void*>(p)) U(std::forward<A>(a), std::forward<Rest>(rest)...);
+  }
+  template <class U>
+  bool operator==(const ZeroedBufferAllocator<U>&) const noexcept {
     return true;
   }
 };

@@ -38,8 +38,8 @@ Film::Film(int width, int height, std::vector<std::string> aovs, int replicates)
       m_aovs(std::move(aovs)),
       m_replicates(std::max(1, replicates)),
       m_pixels(size_t(width) * height),
-      m_extras(m_pixels.size()) {
-  if (m_replicates > 1) m_replicate_sums.assign(m_pixels.size() * size_t(m_replicates), Vec3d(0.0));
+      m_extras(m_pixels.size()),
+      m_replicate_sums(m_replicates > 1 ? m_pixels.size() * size_t(m_replicates) : 0) {
 }
 
 Vec3d Film::standard_error(size_t i) const {
@@ -142,12 +142,15 @@ uint64_t Film::total_samples() const {
 
 Film::SampleRange Film::sample_range() const {
   uint32_t lo = UINT32_MAX, hi = 0;
+  uint64_t total = 0;
   for (size_t i = 0; i < m_pixels.size(); ++i)
     if (holds(i)) {
-      lo = std::min(lo, m_pixels[i].radiance.n);
-      hi = std::max(hi, m_pixels[i].radiance.n);
+      const uint32_t n = m_pixels[i].radiance.n;
+      lo = std::min(lo, n);
+      hi = std::max(hi, n);
+      total += n;
     }
-  return {lo == UINT32_MAX ? 0 : lo, hi};
+  return {lo == UINT32_MAX ? 0 : lo, hi, total};
 }
 
 namespace {

@@ -1,6 +1,7 @@
 #include <radiant/large_buffer.h>
 
 #include <cstdint>
+#include <cstring>
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -47,7 +48,15 @@ void free_large(void* p, size_t bytes) noexcept {
   munmap(p, round_up(bytes, kHugePage));
 }
 
+void* allocate_large_zeroed(size_t bytes) {
+  void* p = allocate_large(bytes);
+  if (bytes < kLargeBlockBytes) std::memset(p, 0, bytes);  // a fresh mapping is zeroed already
+  return p;
+}
+
 #else
+
+void* allocate_large_zeroed(size_t bytes) { return std::memset(allocate_large(bytes), 0, bytes); }
 
 void* allocate_large(size_t bytes) { return ::operator new(bytes, std::align_val_t(kLargeBufferAlignment)); }
 void free_large(void* p, size_t) noexcept { ::operator delete(p, std::align_val_t(kLargeBufferAlignment)); }

@@ -48,7 +48,8 @@ class ProgressReport {
       : m_control(control),
         m_stop(stop),
         m_planned(uint64_t(film.held_count()) * uint64_t(options.spp)),
-        m_at_start(film.total_samples()) {}
+        // (Only a progress callback reads it: no sweep of the film without one.)
+        m_at_start(control.progress ? film.total_samples() : 0) {}
 
   // Adaptive: (target / error)^2, the share of the samples still to come.
   void begin_pass(const Film& film) {
@@ -180,7 +181,7 @@ RenderResult render_film(const Scene& scene, const RenderOptions& options, Film 
 
 std::map<std::string, std::string> render_metadata(const Scene& scene, const RenderOptions& options,
                                                    const Film& film, RenderEnd end, const RenderStats& stats) {
-  const Film::SampleRange range = film.sample_range();  // one sweep of the film for both counts
+  const Film::SampleRange range = film.sample_range();  // one sweep of the film for the three counts
   std::map<std::string, std::string> m = {
       {"version", RADIANT_VERSION},
       {"scene", scene.source},
@@ -202,7 +203,7 @@ std::map<std::string, std::string> render_metadata(const Scene& scene, const Ren
       {"rays_per_second", format_double(stats.seconds > 0.0 ? double(stats.rays()) / stats.seconds : 0.0)},
       {"samples_min", std::to_string(range.min)},
       {"samples_max", std::to_string(range.max)},
-      {"samples_total", std::to_string(film.total_samples())},
+      {"samples_total", std::to_string(range.total)},
       {"render_end", to_string(end)},
       {"embree_kernels", scene.ray_kernels()},
   };

@@ -106,23 +106,28 @@ TEST(FilmStderr, FewerThanTwoSamplesHaveAnUnknownErrorNeverZero) {
 namespace radiant::test {
 namespace {
 
-// sample_range: the fewest and most samples of the held pixels in one
-// sweep, as min_samples and max_samples give them; 0 and 0 for none held.
+// sample_range: the fewest and most samples of the held pixels and their
+// total in one sweep, as min_samples, max_samples and total_samples give
+// them; 0, 0 and 0 for none held.
 TEST(FilmSampleRange, HeldPixelsOnly) {
   Film film(3, 2, {});
   const uint32_t counts[6] = {4, 9, 2, 7, 30, 5};
   for (size_t i = 0; i < 6; ++i) film.pixel(i).radiance.n = counts[i];
   EXPECT_EQ(film.sample_range().min, 2u);
   EXPECT_EQ(film.sample_range().max, 30u);
+  EXPECT_EQ(film.sample_range().total, 57u);
   // Pixels 2 (the fewest) and 4 (the most) not held.
   film.hold_only({1, 1, 0, 1, 0, 1});
   EXPECT_EQ(film.sample_range().min, 4u);
   EXPECT_EQ(film.sample_range().max, 9u);
+  EXPECT_EQ(film.sample_range().total, 25u);
+  EXPECT_EQ(film.sample_range().total, film.total_samples());
   EXPECT_EQ(film.min_samples(), 4u);
   EXPECT_EQ(film.max_samples(), 9u);
   film.hold_only(std::vector<uint8_t>(6, 0));
   EXPECT_EQ(film.sample_range().min, 0u);
   EXPECT_EQ(film.sample_range().max, 0u);
+  EXPECT_EQ(film.sample_range().total, 0u);
 }
 
 }  // namespace

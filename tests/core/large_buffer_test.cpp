@@ -1,5 +1,6 @@
 // Huge-page blocks for a Film's per-pixel state (radiant/large_buffer.h):
-// aligned to 2 MiB, zeroed, writable, and a Film built on them starts empty.
+// aligned to 2 MiB, zeroed, writable, and a Film built on them starts empty;
+// the zeroed allocator's vectors start zero without writing a byte.
 #include <radiant/film.h>
 #include <radiant/large_buffer.h>
 
@@ -58,6 +59,48 @@ TEST(LargeBuffer, AFilmOnHugePagesStartsEmpty) {
   }
   EXPECT_TRUE(film.add_sample(film.pixel_count() - 1, Rgb(1.0f)));
   EXPECT_EQ(film.total_samples(), 1u);
+}
+
+// ZeroedBufferAllocator leaves value-initialised elements as the block's
+// zero bytes: that is right only if each type's value-initialised object is
+// all zero bytes (the Film's three arrays).
+template <class T>
+bool value_initialised_is_zero_bytes() {
+  const T value{};
+  unsigned char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));
+  for (unsigned char b : bytes)
+    if (b != 0) return false;
+  return true;
+}
+
+TEST(LargeBuffer, TheFilmsTypesValueInitialiseToZeroBytes) {
+  EXPECT_TRUE(value_initialised_is_zero_bytes<PixelState>());
+  EXPECT_TRUE(value_initialised_is_zero_bytes<PixelExtras>());
+  EXPECT_TRUE(value_initialised_is_zero_bytes<Vec3d>());
+}
+
+// Small blocks come from operator new, which hands out memory used before:
+// a vector on the zeroed allocator still starts with every element zero.
+TEST(LargeBuffer, ZeroedVectorsStartZeroEvenOnReusedMemory) {
+  for (size_t count : {size_t(3), size_t(40), size_t(1000)}) {
+    for (int round = 0; round < 4; ++round) {
+      // Dirty blocks of the same size, freed: the next allocation may reuse one.
+      for (int k = 0; k < 4; ++k) {
+        void* dirty = allocate_large(count * sizeof(PixelState));
+        std::memset(dirty, 0x5a, count * sizeof(PixelState));
+        free_large(dirty, count * sizeof(PixelState));
+      }
+      const std::vector<PixelState, ZeroedBufferAllocator<PixelState>> v(count);
+      size_t nonzero = 0;
+      for (const PixelState& p : v)
+        nonzero += p.radiance.n != 0 || p.pass_target != 0 || p.radiance.mean != Vec3d(0.0) || p.radiance.m2 != Vec3d(0.0);
+      EXPECT_EQ(nonzero, 0u) << count;
+    }
+  }
+  // Elements built from a value are that value.
+  const std::vector<Vec3d, ZeroedBufferAllocator<Vec3d>> ones(5, Vec3d(1.0));
+  for (const Vec3d& v : ones) EXPECT_EQ(v, Vec3d(1.0));
 }
 
 }  // namespace
