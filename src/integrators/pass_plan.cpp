@@ -89,7 +89,10 @@ bool plan_adaptive_pass(Film& film, const RenderOptions& options, const RenderCo
 // samples, then by 64 a pass up to 256 and by a quarter beyond (a step of
 // max(64, n / 4)), so that the image is even wherever a time limit, a signal
 // or a checkpoint finds it. The levels come from the held pixels only (a
-// shard's, Film::hold_only), and only they are planned.
+// shard's, Film::hold_only), and only they are planned. A render that
+// nothing can look at before it ends (film_unobserved) takes one pass to
+// the cap: each pixel still draws its samples in order, so its bits are
+// the same, in fewer rounds of four samples a pixel.
 bool plan_next_pass(Film& film, const RenderOptions& options, const RenderControl& control) {
   if (control.target_error > 0.0) return plan_adaptive_pass(film, options, control);
   const uint32_t cap = static_cast<uint32_t>(options.spp);
@@ -98,7 +101,7 @@ bool plan_next_pass(Film& film, const RenderOptions& options, const RenderContro
   const uint32_t step = std::max(1u, std::min(reached, std::max(64u, reached / 4)));
   // Pixels a stopped pass left behind first catch up with the others.
   const uint64_t next = range.min < reached ? uint64_t(reached) : uint64_t(reached) + step;
-  const uint32_t level = static_cast<uint32_t>(std::min<uint64_t>(cap, next));
+  const uint32_t level = film_unobserved(control) ? cap : static_cast<uint32_t>(std::min<uint64_t>(cap, next));
   bool any = false;
   for (size_t i = 0; i < film.pixel_count(); ++i) {
     if (!film.holds(i)) continue;
@@ -107,6 +110,11 @@ bool plan_next_pass(Film& film, const RenderOptions& options, const RenderContro
     any = any || p.radiance.n < p.pass_target;
   }
   return any;
+}
+
+bool film_unobserved(const RenderControl& control) {
+  return control.time_limit_seconds <= 0.0 && control.target_error <= 0.0 && control.checkpoint_seconds <= 0.0 &&
+         !control.interrupt && !control.executor;
 }
 
 bool pass_pending(const Film& film) {

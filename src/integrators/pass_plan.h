@@ -15,6 +15,10 @@ namespace radiant {
 // Sets every pixel's pass_target for the next pass; false when the render is
 // complete.
 bool plan_next_pass(Film& film, const RenderOptions& options, const RenderControl& control);
+// True when nothing can look at the film before the render ends: no time
+// limit, error target, checkpoint timer, interrupt flag or executor (a
+// progress callback sees only counts). plan_next_pass then plans one pass.
+bool film_unobserved(const RenderControl& control);
 
 // Whether some pixel is below its pass_target.
 bool pass_pending(const Film& film);
