@@ -11,7 +11,8 @@
 // same batches are traced with each of Embree's interfaces (TraceMode:
 // rtcIntersect1/rtcOccluded1, 8- and 16-wide packets, 1M streams). The best
 // variant is the ceiling. radiant renders the scene as `radiant render` does
-// (its "render" block applied, then the bench's spp and threads) and gives two
+// (its "render" block applied, then the bench's spp and threads; the signal
+// flag and checkpoint timer of the command line set: cli_render) and gives two
 // figures: the rays it counted (RenderStats) over the CPU time of the whole
 // render() call at kSpp (film, passes, image: what a user waits for), and the
 // per-sample rate, the extra rays of a kSpp render over a 1-spp render divided
@@ -35,6 +36,7 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <atomic>
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
@@ -213,13 +215,32 @@ struct RadiantRate {
   RenderStats stats;        // of the kSpp render
 };
 
+// A render as `radiant render` runs one: with the SIGINT flag and the
+// default 60 s checkpoint timer set, so that its passes are planned as the
+// command line's are (a render nothing can look at before it ends takes a
+// single pass: docs/long_renders.md), and the image and header made after.
+RenderStats cli_render(const Scene& scene, const RenderOptions& o) {
+  const std::atomic<bool> interrupted(false);
+  RenderControl control;
+  control.interrupt = &interrupted;
+  control.checkpoint_seconds = 60.0;
+  control.checkpoint = [](const Film&) {};
+  const RenderResult r = render_film(
+      scene, o, Film(scene.camera.width(), scene.camera.height(), {}, effective_replicates(o.sampler, o.replicates)),
+      control);
+  Image image = r.film.to_image(false);
+  image.metadata = render_metadata(scene, o, r.film, r.end, r.stats);
+  benchmark::DoNotOptimize(image.planes.data());
+  return r.stats;
+}
+
 RadiantRate radiant_rate(const Scene& scene, RenderOptions o) {
   const auto best_of_3 = [&scene, &o](int spp, RenderStats& stats) {
     o.spp = spp;
     double t = 1e30;
     for (int r = 0; r < 3; ++r) {
       const double start = cpu_now();
-      render(scene, o, {}, &stats);
+      stats = cli_render(scene, o);
       t = std::min(t, cpu_now() - start);
     }
     return t;
