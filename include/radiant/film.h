@@ -166,7 +166,7 @@ class Film {
   // stopping rule of --target-error); +infinity when any pixel's error is
   // unknown, 0 when every pixel is black.
   double mean_relative_error() const;
-  uint64_t total_samples() const;
+  uint64_t total_samples() const { return sample_range().total; }
   uint32_t min_samples() const { return sample_range().min; }
   uint32_t max_samples() const { return sample_range().max; }
   // The fewest and most samples of a held pixel and their total, in one

@@ -134,12 +134,6 @@ double Film::mean_relative_error() const {
   return n ? sum / double(n) : 0.0;
 }
 
-uint64_t Film::total_samples() const {
-  uint64_t n = 0;
-  for (size_t i = 0; i < m_pixels.size(); ++i) n += holds(i) ? m_pixels[i].radiance.n : 0;
-  return n;
-}
-
 Film::SampleRange Film::sample_range() const {
   uint32_t lo = UINT32_MAX, hi = 0;
   uint64_t total = 0;

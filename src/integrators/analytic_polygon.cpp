@@ -116,26 +116,29 @@ class BoundarySums {
       s.f_pow = s.f_end;                   // f_end^(k-1), a^(k-1) for k = 2
       s.a_pow = s.a;
       s.theta = arc.theta;
-      // rho = max |w . u| over the arc, so that |T^k| <= theta rho^k: the
-      // in-plane peak sqrt(a^2 + b^2) where the arc reaches its direction (or
-      // the opposite one), else the larger end. A hair above, for rounding.
-      const bool peak_on_arc = (s.b >= 0.0 && s.g_end >= 0.0) || (s.b <= 0.0 && s.g_end <= 0.0);
-      const double rho = peak_on_arc ? std::sqrt(s.ab2) : std::max(std::abs(s.a), std::abs(s.f_end));
-      s.rho = std::min(1.0, rho * (1.0 + 0x1p-40));
-      m_scale += arc.theta * (std::abs(s.c) + std::abs(s.cw));
     }
   }
 
   // The size of the sums' terms (sum of theta_i (|v . gamma_i| + |w .
   // gamma_i|)), against which a tail counts as nothing.
-  double scale() const { return m_scale; }
+  double scale() const {
+    double scale = 0.0;
+    for (size_t i = 0; i < m_n; ++i) scale += m_state[i].theta * (std::abs(m_state[i].c) + std::abs(m_state[i].cw));
+    return scale;
+  }
 
   // The largest |w . u| on the polygon's boundary, and whether w lies inside
-  // (w . gamma_i > 0 on every arc: the polygon is convex).
+  // (w . gamma_i > 0 on every arc: the polygon is convex). On each arc it is
+  // the in-plane peak sqrt(a^2 + b^2) where the arc reaches its direction
+  // (or the opposite one), else the larger end; a hair above, for rounding.
   double rho_max() const {
     double rho = 0.0;
-    for (size_t i = 0; i < m_n; ++i) rho = std::max(rho, m_state[i].rho);
-    return rho;
+    for (size_t i = 0; i < m_n; ++i) {
+      const State& s = m_state[i];
+      const bool peak_on_arc = (s.b >= 0.0 && s.g_end >= 0.0) || (s.b <= 0.0 && s.g_end <= 0.0);
+      rho = std::max(rho, peak_on_arc ? std::sqrt(s.ab2) : std::max(std::abs(s.a), std::abs(s.f_end)));
+    }
+    return std::min(1.0, rho * (1.0 + 0x1p-40));
   }
   bool axis_inside() const {
     for (size_t i = 0; i < m_n; ++i)
@@ -171,12 +174,11 @@ class BoundarySums {
 
  private:
   struct State {
-    double c, cw, a, b, f_end, g_end, ab2, t_km2, t_km1, f_pow, a_pow, theta, rho;
+    double c, cw, a, b, f_end, g_end, ab2, t_km2, t_km1, f_pow, a_pow, theta;
   };
   std::array<State, Polygon::kCapacity> m_state;
   size_t m_n;
   int m_k = 0;
-  double m_scale = 0.0;
 };
 
 // The moments' recurrences run in full up to this order (so moments of
@@ -205,8 +207,9 @@ AxialMoment axial_moment_from_sums(std::span<const Vec3d> polygon, BoundarySums&
   const double omega = solid_angle(polygon);
   if (m == 0) return {omega, false};
   if (m > kMomentFullOrder) {
-    const double rest = (2.0 * kPiD * double(m + 1) + (with_v ? sums.scale() : 0.0)) * std::pow(sums.rho_max(), m);
-    if (rest <= kMomentTolerance * (omega + sums.scale()))
+    const double scale = sums.scale();
+    const double rest = (2.0 * kPiD * double(m + 1) + (with_v ? scale : 0.0)) * std::pow(sums.rho_max(), m);
+    if (rest <= kMomentTolerance * (omega + scale))
       return {sums.axis_inside() ? 2.0 * kPiD / double(m + 1) : 0.0, true};
   }
   double tau_m2 = omega, tau_m1 = 0.5 * sums.next().w;  // tau^(j-2), tau^(j-1)
