@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <new>
 #include <utility>
 #include <vector>
 
@@ -62,19 +63,25 @@ TEST(LargeBuffer, AFilmOnHugePagesStartsEmpty) {
 }
 
 // ZeroedBufferAllocator leaves value-initialised elements as the block's
-// zero bytes: that is right only if each type's value-initialised object is
-// all zero bytes (the Film's three arrays).
+// zero bytes: that is right only if value-initialising each type over zero
+// bytes leaves them zero (the Film's three arrays). Built in place over a
+// zeroed buffer, as the allocator would have built it: a copy of a local
+// would carry whatever its padding held (clang's sanitizer build left
+// PixelState's padding nonzero).
 template <class T>
 bool value_initialised_is_zero_bytes() {
-  const T value{};
-  unsigned char bytes[sizeof(T)];
-  std::memcpy(bytes, &value, sizeof(T));
+  alignas(T) unsigned char bytes[sizeof(T)] = {};
+  ::new (static_cast<void*>(bytes)) T{};
   for (unsigned char b : bytes)
     if (b != 0) return false;
   return true;
 }
 
 TEST(LargeBuffer, TheFilmsTypesValueInitialiseToZeroBytes) {
+  struct NotZero {  // the check's own power: a member that starts at 1
+    uint32_t n = 1;
+  };
+  EXPECT_FALSE(value_initialised_is_zero_bytes<NotZero>());
   EXPECT_TRUE(value_initialised_is_zero_bytes<PixelState>());
   EXPECT_TRUE(value_initialised_is_zero_bytes<PixelExtras>());
   EXPECT_TRUE(value_initialised_is_zero_bytes<Vec3d>());
